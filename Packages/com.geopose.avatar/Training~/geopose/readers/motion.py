@@ -1,0 +1,137 @@
+"""SourceMotion: one mocap clip on the canonical 22 points, in Unity space, before any
+avatar-frame or local-rotation step (those live in the representation code)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class SourceMotion:
+    path: str             # the source file
+    naming: str           # "cgspeed", "cgspeed-3dsmax", "daz", "asf"
+    fps: float            # after resampling (60.0)
+    source_fps: float     # from the file (AMC: 120 unless told)
+    positions: np.ndarray  # (T, 22, 3) float64, world, Unity space, metres
+    rotations: np.ndarray  # (T, 22, 3, 3) float64 global rotations, Unity space (S R S);
+    #                        identity = the source's own rest pose (zero channels / zero dofs)
+    rest_positions: np.ndarray  # (22, 3) rest pose (zero rotations, root at the origin), Unity, m
+    standing_height: float      # metres, from the rest pose (see namings.HEAD_TOP)
+    unit_scale: float           # metres per file unit used
+    source_frames: int = 0      # frames in the file, before dropping the T-pose and resampling
+
+
+# --- shared by the readers: rotations, the Unity conversion, the table lookup ----------------
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+def axis_rotation(axis: str, radians: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) right-handed rotations about one axis ('x', 'y' or 'z')."""
+    c, s = np.cos(radians), np.sin(radians)
+    out = np.zeros(np.shape(radians) + (3, 3))
+    i = _AXIS[axis.lower()]
+    j, k = (i + 1) % 3, (i + 2) % 3
+    out[..., i, i] = 1.0
+    out[..., j, j] = c
+    out[..., k, k] = c
+    out[..., k, j] = s
+    out[..., j, k] = -s
+    return out
+
+
+def euler_matrix(axes: str, radians: np.ndarray) -> np.ndarray:
+    """R = R_axes[0] @ R_axes[1] @ ...: the BVH reading of a CHANNELS list ("ZYX" means
+    Rz Ry Rx, i.e. X is applied to a vector first). ``radians`` is (..., len(axes))."""
+    radians = np.asarray(radians, dtype=np.float64)
+    out = None
+    for n, a in enumerate(axes):
+        r = axis_rotation(a, radians[..., n])
+        out = r if out is None else out @ r
+    if out is None:
+        out = np.broadcast_to(np.eye(3), radians.shape[:-1] + (3, 3)).copy()
+    return out
+
+
+_S = np.array([1.0, 1.0, -1.0])
+
+HEIGHT_RANGE_M = (1.4, 2.0)  # a plausible standing height; outside it the units are wrong
+CHECK_HEIGHT = True
+
+
+def to_unity_points(p: np.ndarray, scale: float) -> np.ndarray:
+    """Right-handed y-up mocap -> Unity (left-handed): p_unity = S p, S = diag(1, 1, -1)."""
+    return p * (scale * _S)
+
+
+def to_unity_rotations(r: np.ndarray) -> np.ndarray:
+    """R_unity = S R S."""
+    return r * (_S[:, None] * _S[None, :])
+
+
+def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, rest_pos,
+                 rest_end, unit_scale, target_fps, keep_tpose, height_line=None):
+    """Pick the 22 canonical points from source FK results and finish a SourceMotion.
+
+    pos, end: (T, J, 3), rot: (T, J, 3, 3) in file units, right-handed; end[:, j] is the end of
+    joint j's bone (NaN where it has none); rest_*: the same for the rest pose, (J, 3).
+    """
+    from . import namings
+    from .resample import resample
+    from ..errors import MocapError
+
+    index = {n: i for i, n in enumerate(names)}
+    table = namings.TABLES[naming]
+
+    def point(entry, P, E, R):
+        if isinstance(entry, namings.End):
+            i = index[entry.joint]
+            return E[..., i, :], (None if R is None else R[..., i, :, :])
+        if isinstance(entry, namings.Mid):
+            a, b = index[entry.a], index[entry.b]
+            return 0.5 * (P[..., a, :] + P[..., b, :]), (None if R is None else R[..., a, :, :])
+        i = index[entry]
+        return P[..., i, :], (None if R is None else R[..., i, :, :])
+
+    cp, cr, rp = [], [], []
+    for c in namings.CANONICAL:
+        p, r = point(table[c], pos, end, rot)
+        cp.append(p)
+        cr.append(r)
+        rp.append(point(table[c], rest_pos, rest_end, None)[0])
+    positions = to_unity_points(np.stack(cp, axis=1), unit_scale)
+    rotations = to_unity_rotations(np.stack(cr, axis=1))
+    rest = to_unity_points(np.stack(rp, axis=0), unit_scale)
+
+    top_entry = namings.HEAD_TOP[naming]
+    top, _ = point(top_entry, rest_pos, rest_end, None)
+    top_y = top[1] * unit_scale + (0.0 if isinstance(top_entry, namings.End) else namings.HEAD_MARGIN_M)
+    pts = np.concatenate([rest_pos, rest_end[np.isfinite(rest_end[:, 1])]], axis=0)
+    height = float(top_y - pts[:, 1].min() * unit_scale)
+    if CHECK_HEIGHT and not (HEIGHT_RANGE_M[0] <= height <= HEIGHT_RANGE_M[1]):
+        raise MocapError(path, height_line,
+                         f"standing height {height:.3f} m with {unit_scale:.6g} m per unit is not "
+                         f"in 1.4-2.0 m: wrong units or a broken skeleton")
+
+    if not keep_tpose and naming in namings.TPOSE_FIRST_FRAME and len(positions) > 1:
+        positions, rotations = positions[1:], rotations[1:]
+    positions, rotations = resample(positions, rotations, source_fps, target_fps)
+    return SourceMotion(path=str(path), naming=naming, fps=float(target_fps),
+                        source_fps=float(source_fps), positions=positions, rotations=rotations,
+                        rest_positions=rest, standing_height=height, unit_scale=float(unit_scale),
+                        source_frames=int(source_frames))
+
+
+def read_text(path) -> str:
+    """A text file, plain or gzip-compressed (told apart by its magic bytes)."""
+    import gzip
+    from ..errors import MocapError
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+        if data[:2] == b"\x1f\x8b":
+            data = gzip.decompress(data)
+    except (OSError, EOFError) as e:  # EOFError: a truncated .gz
+        raise MocapError(path, None, f"cannot read: {e}") from None
+    return data.decode("latin-1")
