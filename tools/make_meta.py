@@ -128,6 +128,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("package", nargs="?", default=PACKAGE)
     ap.add_argument("--check", action="store_true", help="only list what lacks a .meta; exit 1 if any")
+    ap.add_argument("--under", action="append", default=[], metavar="REL",
+                    help="only paths under this package-relative path (repeatable); the folders above it get metas too")
     args = ap.parse_args(argv)
     root = os.path.abspath(args.package)
     if not os.path.isfile(os.path.join(root, "package.json")):
@@ -135,7 +137,10 @@ def main(argv=None):
         return 2
     taken = existing_guids(root)
     missing = []
+    limits = [os.path.normpath(os.path.join(root, u)) for u in args.under]
     for path, is_dir in wanted(root):
+        if limits and not any(path == l or path.startswith(l + os.sep) or l.startswith(path + os.sep) for l in limits):
+            continue
         meta = path + ".meta"
         if os.path.exists(meta):
             continue
