@@ -130,9 +130,10 @@ DETECT: Dict[str, tuple] = {
 DEFAULT_UNIT = {"cgspeed": 0.0254 / 0.45, "cgspeed-3dsmax": 0.0254 / 0.45, "daz": 0.01,
                 "asf": 0.0254 / 0.45}
 
-# Namings whose first frame is the converter's T-pose, not motion (the Daz files are cgspeed
-# conversions too: 08_01 has 278 frames against the AMC's 277, and its frame 0 is all zeros).
-TPOSE_FIRST_FRAME = {"cgspeed", "cgspeed-3dsmax", "daz"}
+# Namings whose first frame is the converter's T-pose, not motion. The Daz files are cgspeed
+# conversions too (08_01: 278 frames against the AMC's 277, frame 0 a T-pose). The 3ds Max files
+# (131_*) are not: their frame 0 is motion, continuous with frame 1, so it is kept.
+TPOSE_FIRST_FRAME = {"cgspeed", "daz"}
 
 
 def source_names(entry: Entry) -> tuple:
