@@ -1,0 +1,64 @@
+using System;
+
+namespace GeoPose.Core
+{
+    /// <summary>
+    /// One-euro filter (Casiez et al. 2012) for positions and rotations: a low-pass whose cutoff
+    /// rises with speed, so the output is smooth at rest and lags little in fast motion. Rotations
+    /// are filtered by slerp with the same adaptive alpha, their speed being the angular speed.
+    /// </summary>
+    public static class OneEuro
+    {
+        /// <summary>Smoothing factor of a first-order low-pass of cutoffHz over dt seconds.</summary>
+        public static float Alpha(float cutoffHz, float dt)
+        {
+            if (!(dt > 0f) || !(cutoffHz > 0f)) return 1f;
+            float tau = 1f / (2f * (float)Math.PI * cutoffHz);
+            return 1f / (1f + tau / dt);
+        }
+    }
+
+    /// <summary>One-euro state of a 3-vector.</summary>
+    public struct OneEuroVec3
+    {
+        Vec3 _value;
+        float _speed;
+        bool _started;
+
+        /// <summary>Forgets the history: the next sample passes through unchanged.</summary>
+        public void Reset() { _started = false; _speed = 0f; }
+
+        /// <summary>Filters x taken dt seconds after the previous sample.</summary>
+        public Vec3 Filter(Vec3 x, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
+        {
+            if (!_started || !(dt > 0f)) { _value = x; _speed = 0f; _started = true; return x; }
+            float speed = Vec3.Distance(x, _value) / dt;
+            _speed += OneEuro.Alpha(derivativeCutoffHz, dt) * (speed - _speed);
+            float a = OneEuro.Alpha(minCutoffHz + beta * _speed, dt);
+            _value = Vec3.Lerp(_value, x, a);
+            return _value;
+        }
+    }
+
+    /// <summary>One-euro state of a rotation (speed in radians per second).</summary>
+    public struct OneEuroQuat
+    {
+        Quat _value;
+        float _speed;
+        bool _started;
+
+        /// <summary>Forgets the history: the next sample passes through unchanged.</summary>
+        public void Reset() { _started = false; _speed = 0f; }
+
+        /// <summary>Filters q taken dt seconds after the previous sample.</summary>
+        public Quat Filter(Quat q, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
+        {
+            if (!_started || !(dt > 0f)) { _value = q; _speed = 0f; _started = true; return q; }
+            float speed = Quat.AngleDeg(q, _value) / MathUtil.Rad2Deg / dt;
+            _speed += OneEuro.Alpha(derivativeCutoffHz, dt) * (speed - _speed);
+            float a = OneEuro.Alpha(minCutoffHz + beta * _speed, dt);
+            _value = Quat.Slerp(_value, q, a);
+            return _value;
+        }
+    }
+}

@@ -1,0 +1,62 @@
+namespace GeoPose.Core
+{
+    /// <summary>The 22-point skeleton of conventions.md: names, parents and default offsets, in Y order.</summary>
+    public static class CanonicalSkeleton
+    {
+        /// <summary>Joints with a predicted rotation (indices 0..17).</summary>
+        public const int RotationJointCount = 18;
+        /// <summary>All points including the four end points (indices 18..21).</summary>
+        public const int PointCount = 22;
+
+        /// <summary>Point names; the first 18 are the rotation joints in Y order.</summary>
+        public static readonly string[] Names =
+        {
+            "pelvis", "spine1", "spine2", "spine3", "neck", "head",
+            "left_collar", "left_shoulder", "left_elbow",
+            "right_collar", "right_shoulder", "right_elbow",
+            "left_hip", "left_knee", "right_hip", "right_knee", "left_ankle", "right_ankle",
+            "left_wrist", "right_wrist", "left_toe", "right_toe",
+        };
+
+        /// <summary>Parent of each point (-1 for the pelvis).</summary>
+        public static readonly int[] Parents =
+        {
+            -1, 0, 1, 2, 3, 4,
+            3, 6, 7,
+            3, 9, 10,
+            0, 12, 0, 14, 13, 15,
+            8, 11, 16, 17,
+        };
+
+        /// <summary>
+        /// Default rest offsets of an adult of about 1.75 m (metres, parent frame, T-pose facing +Z;
+        /// left is -X). Pelvis height at rest is 0.92 m and the HMD point 1.60 m: only used until a
+        /// rig or a clip supplies its own, and by tests.
+        /// </summary>
+        public static readonly Vec3[] DefaultOffsets =
+        {
+            new Vec3(0f, 0f, 0f),          // pelvis (root, unused)
+            new Vec3(0f, 0.11f, 0f),       // spine1
+            new Vec3(0f, 0.13f, 0f),       // spine2
+            new Vec3(0f, 0.06f, 0f),       // spine3
+            new Vec3(0f, 0.21f, 0f),       // neck
+            new Vec3(0f, 0.09f, 0.01f),    // head
+            new Vec3(-0.08f, 0.11f, 0f),   // left_collar
+            new Vec3(-0.12f, 0.03f, 0f),   // left_shoulder
+            new Vec3(-0.26f, 0f, 0f),      // left_elbow
+            new Vec3(0.08f, 0.11f, 0f),    // right_collar
+            new Vec3(0.12f, 0.03f, 0f),    // right_shoulder
+            new Vec3(0.26f, 0f, 0f),       // right_elbow
+            new Vec3(-0.09f, -0.08f, 0f),  // left_hip
+            new Vec3(0f, -0.38f, 0f),      // left_knee
+            new Vec3(0.09f, -0.08f, 0f),   // right_hip
+            new Vec3(0f, -0.38f, 0f),      // right_knee
+            new Vec3(0f, -0.40f, 0f),      // left_ankle
+            new Vec3(0f, -0.40f, 0f),      // right_ankle
+            new Vec3(-0.25f, 0f, 0f),      // left_wrist
+            new Vec3(0.25f, 0f, 0f),       // right_wrist
+            new Vec3(0f, -0.06f, 0.13f),   // left_toe
+            new Vec3(0f, -0.06f, 0.13f),   // right_toe
+        };
+    }
+}
