@@ -331,7 +331,7 @@ def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps
     sk = parse_asf(asf)
     missing = sorted(namings.needed_names("asf") - set(sk.bones) - {"root"})
     if missing:
-        unknown = [b for b in sk.bones.values() if b.name not in namings.known_names()]
+        unknown = [b for b in sk.bones.values() if b.name not in namings.JOINTS["asf"]]
         raise MocapError(str(asf), unknown[0].line if unknown else sk.root_line,
                          f"naming 'asf' needs bone(s) {missing}" +
                          (f"; unknown bone {unknown[0].name!r}" if unknown else ""))

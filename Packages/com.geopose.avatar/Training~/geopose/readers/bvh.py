@@ -230,15 +230,13 @@ def load_bvh(path, target_fps=60.0, keep_tpose=False, naming=None):
     if naming is None:
         try:
             naming = namings.detect_naming(names)
-        except ValueError as e:
-            unknown = [j for j in joints if j.name not in namings.known_names()]
-            raise MocapError(path, unknown[0].line if unknown else joints[0].line, str(e) + (
-                f"; unknown joint {unknown[0].name!r}" if unknown else "")) from None
+        except ValueError:
+            naming = namings.best_naming(names)  # then report what it lacks
     if naming == "asf":  # a BVH with ASF bone names: its root (here "hip") is the ASF root
         joints[0].name = names[0] = "root"
     missing = sorted(namings.needed_names(naming) - set(names))
     if missing:
-        unknown = [j for j in joints if j.name not in namings.known_names()]
+        unknown = [j for j in joints if j.name not in namings.JOINTS[naming]]
         raise MocapError(path, unknown[0].line if unknown else joints[0].line,
                          f"naming {naming!r} needs joint(s) {missing}" +
                          (f"; unknown joint {unknown[0].name!r}" if unknown else ""))

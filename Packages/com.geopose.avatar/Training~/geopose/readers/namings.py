@@ -116,6 +116,30 @@ TABLES: Dict[str, Dict[str, Entry]] = {
 # HEAD_MARGIN_M.
 HEAD_TOP: Dict[str, Entry] = {"cgspeed": "Head", "cgspeed-3dsmax": "Head", "daz": "head", "asf": "head"}
 
+# Every joint/bone name of each naming as the files have it (the ASF root is "root"). A name
+# outside its naming's set is reported as unknown; the naming of a file is the set it fits best.
+JOINTS: Dict[str, frozenset] = {
+    "cgspeed": frozenset(
+        "Hips LHipJoint LeftUpLeg LeftLeg LeftFoot LeftToeBase RHipJoint RightUpLeg RightLeg "
+        "RightFoot RightToeBase LowerBack Spine Spine1 Neck Neck1 Head LeftShoulder LeftArm "
+        "LeftForeArm LeftHand LeftFingerBase LeftHandIndex1 LThumb RightShoulder RightArm "
+        "RightForeArm RightHand RightFingerBase RightHandIndex1 RThumb".split()),
+    "cgspeed-3dsmax": frozenset(
+        "Hips LHipJoint LeftHip LeftKnee LeftAnkle LeftToe RHipJoint RightHip RightKnee "
+        "RightAnkle RightToe lowerback Chest Chest2 lowerneck Neck Head LeftCollar LeftShoulder "
+        "LeftElbow LeftWrist lhand LFingers LThumb RightCollar RightShoulder RightElbow "
+        "RightWrist rhand RFingers RThumb".split()),
+    "daz": frozenset(
+        "hip abdomen chest neck head leftEye rightEye rCollar rShldr rForeArm rHand rThumb1 "
+        "rThumb2 rIndex1 rIndex2 rMid1 rMid2 rRing1 rRing2 rPinky1 rPinky2 lCollar lShldr "
+        "lForeArm lHand lThumb1 lThumb2 lIndex1 lIndex2 lMid1 lMid2 lRing1 lRing2 lPinky1 "
+        "lPinky2 rButtock rThigh rShin rFoot lButtock lThigh lShin lFoot".split()),
+    "asf": frozenset(
+        "root lhipjoint lfemur ltibia lfoot ltoes rhipjoint rfemur rtibia rfoot rtoes lowerback "
+        "upperback thorax lowerneck upperneck head lclavicle lhumerus lradius lwrist lhand "
+        "lfingers lthumb rclavicle rhumerus rradius rwrist rhand rfingers rthumb".split()),
+}
+
 # Names that tell the BVH namings apart (all must be present).
 DETECT: Dict[str, tuple] = {
     "cgspeed": ("Hips", "LeftUpLeg", "Spine1", "LeftForeArm"),
@@ -151,11 +175,10 @@ def needed_names(naming: str) -> set:
     return out
 
 
-def known_names() -> set:
-    out = set()
-    for n in TABLES:
-        out |= needed_names(n)
-    return out
+def best_naming(names: Iterable[str]) -> str:
+    """The naming whose joint set shares the most names with ``names`` (the root excluded)."""
+    names = set(names)
+    return max(JOINTS, key=lambda n: len(names & JOINTS[n]))
 
 
 def detect_naming(names: Iterable[str]) -> str:
