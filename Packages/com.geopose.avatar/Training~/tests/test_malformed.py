@@ -168,3 +168,15 @@ def test_not_a_mocap_file(tmp_path):
     p = tmp_path / "x.fbx"
     p.write_text("nothing")
     expect_error(p, None, "format")
+
+
+def test_asf_in_wrong_units_names_the_asf(tmp_path, mocap_dir, amc_lines):
+    asf = (mocap_dir / "cmu/asf-amc/08/08.asf").read_text().splitlines()
+    asf = [l.replace("length 0.45", "length 0.045") for l in asf]
+    k = next(i for i, l in enumerate(asf) if l.strip() == ":units")
+    (tmp_path / "08.asf").write_text("\n".join(asf) + "\n")
+    p = write(tmp_path, "08_01.amc", amc_lines)
+    with pytest.raises(MocapError) as e:
+        load_motion(p)
+    assert e.value.file == str(tmp_path / "08.asf") and e.value.line == k + 1
+    assert "standing height" in e.value.reason

@@ -45,6 +45,7 @@ class Skeleton:
         self.root_axis = "XYZ"
         self.root_orientation = np.zeros(3)
         self.root_line = 1
+        self.units_line = None
         self.bones: Dict[str, _Bone] = {}
         self.order: List[str] = []  # root first, parents before children
 
@@ -85,6 +86,8 @@ def parse_asf(path) -> Skeleton:
             bone = None
             if section == ":root":
                 sk.root_line = n
+            if section == ":units":
+                sk.units_line = n
             if section == ":hierarchy":
                 hier_seen = True
             if section == ":units" and len(s) > 1:  # ":units length 0.45" on one line
@@ -344,4 +347,5 @@ def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps
     zero = {b: np.zeros((1, v.shape[1])) for b, v in motion.items()}
     _, rpos, _, rend = _fk(sk, zero, 1, degrees)
     return build_motion(path, "asf", amc_fps, frames, names, pos, rot, end, rpos[0], rend[0],
-                        sk.unit, target_fps, keep_tpose, height_line=sk.root_line)
+                        sk.unit, target_fps, keep_tpose, height_line=sk.units_line,
+                        height_file=str(asf))

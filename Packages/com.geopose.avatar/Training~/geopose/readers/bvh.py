@@ -4,6 +4,9 @@ from the file, plain or .gz. Forward kinematics is vectorised over frames (one l
 A joint's local transform: translation = OFFSET, with any position channels replacing their
 component (the root's are the world position); rotation = product of the rotation channels in
 the order listed (CHANNELS ... Zrotation Yrotation Xrotation -> Rz Ry Rx).
+The rate is 1 / Frame Time, rounded to a whole number of Hz when within 0.01 Hz of one
+(".0083333" is 120 Hz). The naming comes from the joint names (namings.detect_naming), the unit
+from the naming (namings.DEFAULT_UNIT), checked by the standing height.
 """
 from __future__ import annotations
 

@@ -71,11 +71,14 @@ def to_unity_rotations(r: np.ndarray) -> np.ndarray:
 
 
 def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, rest_pos,
-                 rest_end, unit_scale, target_fps, keep_tpose, height_line=None):
+                 rest_end, unit_scale, target_fps, keep_tpose, height_line=None,
+                 height_file=None):
     """Pick the 22 canonical points from source FK results and finish a SourceMotion.
 
     pos, end: (T, J, 3), rot: (T, J, 3, 3) in file units, right-handed; end[:, j] is the end of
     joint j's bone (NaN where it has none); rest_*: the same for the rest pose, (J, 3).
+    A failed height check names height_file (default: path) at height_line, the file that sets
+    the skeleton and units.
     """
     from . import namings
     from .resample import resample
@@ -110,7 +113,7 @@ def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, 
     pts = np.concatenate([rest_pos, rest_end[np.isfinite(rest_end[:, 1])]], axis=0)
     height = float(top_y - pts[:, 1].min() * unit_scale)
     if CHECK_HEIGHT and not (HEIGHT_RANGE_M[0] <= height <= HEIGHT_RANGE_M[1]):
-        raise MocapError(path, height_line,
+        raise MocapError(height_file or path, height_line,
                          f"standing height {height:.3f} m with {unit_scale:.6g} m per unit is not "
                          f"in 1.4-2.0 m: wrong units or a broken skeleton")
 
