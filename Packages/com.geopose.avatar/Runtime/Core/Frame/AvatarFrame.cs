@@ -35,14 +35,18 @@ namespace GeoPose.Core
         /// positions and a unit quaternion; non-finite inputs are the caller's (TrackerGuard's) job,
         /// but even then the rotation stays a proper rotation.
         /// </summary>
-        public static AvatarFrame Solve(Vec3 head, Quat headRotation, Vec3 left, Vec3 right, Vec3 previousForward)
+        public static AvatarFrame Solve(Vec3 head, Quat headRotation, Vec3 left, Vec3 right, Vec3 previousForward) =>
+            Solve(head, headRotation.ToMat3(), left, right, previousForward);
+
+        /// <summary>The same with the head rotation as a matrix (its columns 2 and 1 give forward and up).</summary>
+        public static AvatarFrame Solve(Vec3 head, Mat3 headRotation, Vec3 left, Vec3 right, Vec3 previousForward)
         {
             float minX = Math.Min(head.X, Math.Min(left.X, right.X)), maxX = Math.Max(head.X, Math.Max(left.X, right.X));
             float minZ = Math.Min(head.Z, Math.Min(left.Z, right.Z)), maxZ = Math.Max(head.Z, Math.Max(left.Z, right.Z));
             Vec3 origin = new Vec3(0.5f * (minX + maxX), 0f, 0.5f * (minZ + maxZ));
             if (!origin.IsFinite) origin = Vec3.Zero;
 
-            Mat3 rh = headRotation.ToMat3();
+            Mat3 rh = headRotation;
             Vec3 f = rh.Column(2);
             Vec3 h = new Vec3(f.X, 0f, f.Z);
             Vec3 z;

@@ -133,12 +133,15 @@ namespace GeoPose.Core
             return new Quat(a.X * wa + b.X * wb, a.Y * wa + b.Y * wb, a.Z * wa + b.Z * wb, a.W * wa + b.W * wb).Normalized;
         }
 
-        /// <summary>Angle in degrees between two unit rotations.</summary>
+        /// <summary>
+        /// Angle in degrees between two unit rotations, from atan2 of the relative rotation's vector
+        /// and scalar parts: acos of a float dot product would lose ~0.05 deg near zero.
+        /// </summary>
         public static float AngleDeg(Quat a, Quat b)
         {
-            double d = Math.Abs(Dot(a, b));
-            if (d > 1.0) d = 1.0;
-            return (float)(2.0 * Math.Acos(d) * (180.0 / Math.PI));
+            Quat d = a.Conjugate * b;
+            double v = Math.Sqrt((double)d.X * d.X + (double)d.Y * d.Y + (double)d.Z * d.Z);
+            return (float)(2.0 * Math.Atan2(v, Math.Abs((double)d.W)) * (180.0 / Math.PI));
         }
 
         /// <inheritdoc/>
