@@ -107,13 +107,17 @@ namespace GeoPose.Core
             return m;
         }
 
-        /// <summary>Angle in degrees of the rotation a b^T (the geodesic distance of two rotations).</summary>
+        /// <summary>
+        /// Angle in degrees of the rotation a b^T (the geodesic distance of two rotations), as
+        /// atan2(sin, cos) from the skew and trace parts: acos of the trace alone loses ~0.05 deg near 0.
+        /// </summary>
         public static float AngleBetweenDeg(Mat3 a, Mat3 b)
         {
             Mat3 d = a * b.Transposed;
             double cos = (d.M00 + d.M11 + d.M22 - 1.0) * 0.5;
-            if (cos > 1.0) cos = 1.0; else if (cos < -1.0) cos = -1.0;
-            return (float)(Math.Acos(cos) * (180.0 / Math.PI));
+            double sx = d.M21 - d.M12, sy = d.M02 - d.M20, sz = d.M10 - d.M01;
+            double sin = 0.5 * Math.Sqrt(sx * sx + sy * sy + sz * sz);
+            return (float)(Math.Atan2(sin, cos) * (180.0 / Math.PI));
         }
     }
 }
