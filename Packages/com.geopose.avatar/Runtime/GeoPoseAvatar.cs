@@ -1,0 +1,231 @@
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
+using System;
+using GeoPose.Avatar.Solvers;
+using GeoPose.Core;
+using UnityEngine;
+
+namespace GeoPose.Avatar
+{
+    /// <summary>When <see cref="GeoPoseAvatar"/> reads the trackers and drives the rig.</summary>
+    public enum UpdateTiming
+    {
+        /// <summary>
+        /// LateUpdate (default): after the Animator and after TrackedPoseDriver's Update, so the
+        /// written bones win and everything later in the frame (physics queries, networking, the
+        /// recorder) sees this frame's body.
+        /// </summary>
+        LateUpdate,
+        /// <summary>
+        /// Application.onBeforeRender: the freshest HMD/controller poses (TrackedPoseDriver updates
+        /// again there), one frame less latency for what is rendered, but it runs after every
+        /// script's LateUpdate, so other scripts see the previous frame's body.
+        /// </summary>
+        BeforeRender,
+    }
+
+    /// <summary>
+    /// A full body for the user from the HMD and two controllers, on any Humanoid rig. This
+    /// component only wires the life cycle: the tracker source gives poses in tracking space,
+    /// Runtime/Core's <see cref="PosePipeline"/> runs the model (<see cref="InferencePoseModel"/>),
+    /// and an <see cref="IPoseRetargeter"/> (default <see cref="HumanoidRetargeter"/>) writes the bones.
+    /// Put the rig in T-pose (facing its +Z) when the component first enables: that pose is the
+    /// retargeting reference.
+    /// </summary>
+    [AddComponentMenu("GeoPose/GeoPose Avatar")]
+    [DisallowMultipleComponent]
+    [DefaultExecutionOrder(100)]
+    public sealed class GeoPoseAvatar : MonoBehaviour
+    {
+        /// <summary>The Humanoid rig to drive.</summary>
+        [Tooltip("The Humanoid rig to drive.")]
+        public Animator animator;
+
+        /// <summary>The models and their constants.</summary>
+        [Tooltip("The models and their constants (GeoPose Default Resources).")]
+        public GeoPoseResourceSet resources;
+
+        /// <summary>Where the HMD and controller poses come from.</summary>
+        [Tooltip("Where the HMD and controller poses come from.")]
+        public GeoPoseTrackerSource trackerSource;
+
+        /// <summary>Windowed (as trained: 35 frames rerun every tick) or streaming (one LSTM step per tick).</summary>
+        [Tooltip("Windowed (as trained) or streaming (cheaper, state carried).")]
+        public PoseModelKind mode = PoseModelKind.Windowed;
+
+        /// <summary>Inference backend. Never GPUPixel (no LSTM there).</summary>
+        [Tooltip("CPU (default, allocation-free) or GPUCompute.")]
+        public InferenceDevice device = InferenceDevice.CPU;
+
+        /// <summary>When the frame is processed.</summary>
+        [Tooltip("LateUpdate (default) or just before rendering.")]
+        public UpdateTiming updateTiming = UpdateTiming.LateUpdate;
+
+        /// <summary>Measure the user's standing eye height automatically.</summary>
+        [Tooltip("Measure the user's standing eye height automatically while they stand and look ahead.")]
+        public bool autoCalibrateHeight = true;
+
+        /// <summary>Robustness and smoothing (Runtime/Core).</summary>
+        public PipelineSettings pipeline = new PipelineSettings();
+
+        /// <summary>IK, foot lock, floor clamp.</summary>
+        public RigOptions rig = new RigOptions();
+
+        /// <summary>Device-to-tracker rotations.</summary>
+        public DeviceOffsets deviceOffsets = new DeviceOffsets();
+
+        PosePipeline _pipeline;
+        HeightCalibration _height;
+        IPoseRetargeter _retargeter;
+        ITrackerSource _source;
+        TrackerFrame _frame, _scaled;
+        bool _subscribed, _loggedError;
+        double _lastTime = double.NaN;
+
+        /// <summary>The latest pose in tracking space at training scale (null before the first enable).</summary>
+        public AvatarPose Pose => _pipeline?.Pose(0);
+
+        /// <summary>The latest tracker frame in tracking space (device offsets applied, user scale).</summary>
+        public TrackerFrame LastTrackers => _frame;
+
+        /// <summary>The height calibration (null before the first enable).</summary>
+        public HeightCalibration Height => _height;
+
+        /// <summary>True while the model and the rig are ready and frames are processed.</summary>
+        public bool IsRunning => _pipeline != null && _retargeter != null && _retargeter.IsReady;
+
+        /// <summary>Why the component is not running (null when it is).</summary>
+        public string Problem { get; private set; }
+
+        /// <summary>The tracker source in use: the inspector's, or one set from code (a plain C# source).</summary>
+        public ITrackerSource Source
+        {
+            get => _source ?? trackerSource;
+            set => _source = value;
+        }
+
+        /// <summary>The retargeter (default: <see cref="HumanoidRetargeter"/> on <see cref="animator"/>). Set before enabling to replace it.</summary>
+        public IPoseRetargeter Retargeter
+        {
+            get => _retargeter;
+            set { _retargeter = value; if (_retargeter != null && !_retargeter.IsReady) _retargeter.CaptureRestPose(); }
+        }
+
+        void Reset()
+        {
+            animator = GetComponent<Animator>();
+            trackerSource = GetComponent<GeoPoseTrackerSource>();
+        }
+
+        void OnEnable()
+        {
+            Problem = Initialize();
+            if (Problem != null)
+            {
+                Debug.LogWarning("GeoPoseAvatar on '" + name + "' is not running: " + Problem, this);
+                return;
+            }
+            if (updateTiming == UpdateTiming.BeforeRender) { Application.onBeforeRender += OnBeforeRender; _subscribed = true; }
+        }
+
+        void OnDisable()
+        {
+            if (_subscribed) { Application.onBeforeRender -= OnBeforeRender; _subscribed = false; }
+            _pipeline?.Dispose(); // owns the model: disposes the worker and its tensors
+            _pipeline = null;
+        }
+
+        string Initialize()
+        {
+            if (animator == null) animator = GetComponent<Animator>();
+            if (animator == null) return "no Animator";
+            if (resources == null) return "no GeoPoseResourceSet assigned";
+            var asset = resources.ModelFor(mode);
+            if (asset == null) return "the resource set has no " + mode + " model";
+            if (Source == null) return "no tracker source";
+            if (_retargeter == null)
+            {
+                var humanoid = new HumanoidRetargeter(animator, rig);
+                humanoid.CaptureRestPose(); // first enable only: later enables keep the T-pose reference
+                _retargeter = humanoid;
+                if (!humanoid.IsReady) { _retargeter = null; return humanoid.Problem; }
+            }
+            if (_height == null)
+            {
+                try { _height = new HeightCalibration(resources.trainingEyeHeight); }
+                catch (ArgumentOutOfRangeException e) { return e.Message; }
+            }
+            try
+            {
+                var model = new InferencePoseModel(asset, mode, device, 1, resources.window);
+                _pipeline = new PosePipeline(model, Skeleton.Canonical(), 1, pipeline, ownsModel: true);
+            }
+            catch (Exception e)
+            {
+                return "the model could not be loaded: " + e.Message;
+            }
+            _lastTime = double.NaN;
+            return null;
+        }
+
+        void LateUpdate()
+        {
+            if (updateTiming == UpdateTiming.LateUpdate) Step();
+        }
+
+        void OnBeforeRender() => Step();
+
+        /// <summary>Processes one frame now (called by the chosen update timing; public for tests and custom loops).</summary>
+        public void Step()
+        {
+            if (!IsRunning) return;
+            var source = Source;
+            if (source == null || !source.TryGetFrame(ref _frame)) return;
+            try
+            {
+                if (source.ReportsDevicePoses) deviceOffsets.Apply(ref _frame);
+                float dt = double.IsNaN(_lastTime) ? 0f : (float)(_frame.Time - _lastTime);
+                _lastTime = _frame.Time;
+                if (autoCalibrateHeight && _frame.Head.Tracked)
+                    _height.AddSample(_frame.Head.Position.Y, _frame.Head.Rotation * Vec3.UnitZ, dt);
+                float s = _height.InputScale;
+                _scaled = _frame;
+                _scaled.Head.Position = _frame.Head.Position * s;
+                _scaled.Left.Position = _frame.Left.Position * s;
+                _scaled.Right.Position = _frame.Right.Position * s;
+                AvatarPose pose = _pipeline.Push(in _scaled);
+                var input = new RetargetInput
+                {
+                    Pose = pose,
+                    Trackers = _frame,
+                    TrackingSpace = source.TrackingSpace,
+                    UserScale = 1f / s,
+                    RigScale = _retargeter.RigEyeHeight / _height.TrainingEyeHeight,
+                    DeltaTime = dt > 0f && dt < 1f ? dt : 0f,
+                };
+                _retargeter.Apply(in input);
+            }
+            catch (Exception e)
+            {
+                // A frame never throws into the player loop; log once, keep the last pose.
+                if (!_loggedError) { Debug.LogException(e, this); _loggedError = true; }
+            }
+        }
+
+        /// <summary>Sets the user's standing eye height from the HMD now (the user stands straight, looking ahead). Returns false when implausible.</summary>
+        public bool CalibrateHeight()
+        {
+            if (_height == null) return false;
+            return _height.Calibrate(_frame.Head.Position.Y);
+        }
+
+        /// <summary>Sets the user's standing eye height explicitly, metres.</summary>
+        public bool CalibrateHeight(float eyeHeight) => _height != null && _height.Calibrate(eyeHeight);
+
+        /// <summary>Forgets the height calibration.</summary>
+        public void ResetHeight() => _height?.Reset();
+
+        /// <summary>Re-captures the rig's current pose as its T-pose reference.</summary>
+        public void CaptureRestPose() => _retargeter?.CaptureRestPose();
+    }
+}
+#endif

@@ -1,0 +1,46 @@
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
+using GeoPose.Core;
+using UnityEngine;
+#if GEOPOSE_INFERENCE_ENGINE
+using Unity.InferenceEngine;
+#elif GEOPOSE_SENTIS
+using Unity.Sentis;
+#endif
+
+namespace GeoPose.Avatar
+{
+    /// <summary>
+    /// The model files and the constants they were trained with (keijiro-style resource set).
+    /// The package ships one, "GeoPose Default Resources", pointing at Runtime/Models/.
+    /// </summary>
+    [CreateAssetMenu(fileName = "GeoPoseResourceSet", menuName = "GeoPose/Resource Set")]
+    public sealed class GeoPoseResourceSet : ScriptableObject
+    {
+        /// <summary>geopose-windowed.onnx: x [B, 35, 27] -> y [B, 111].</summary>
+        [Tooltip("geopose-windowed.onnx (x [B,35,27] -> y [B,111]).")]
+        public ModelAsset windowedModel;
+
+        /// <summary>geopose-streaming.onnx: x [B, 27], h, c [9, B, 100] -> y, h_out, c_out.</summary>
+        [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out).")]
+        public ModelAsset streamingModel;
+
+        /// <summary>Frames in the windowed model's input (metadata geopose.window).</summary>
+        [Tooltip("Window length of the windowed model, frames (geopose.window).")]
+        public int window = ModelShape.Window;
+
+        /// <summary>The model's clock, Hz (metadata geopose.rate_hz).</summary>
+        [Tooltip("The model's frame rate, Hz (geopose.rate_hz).")]
+        public int rateHz = ModelShape.RateHz;
+
+        /// <summary>
+        /// Standing HMD (eye) height of the training skeletons, metres: tracker inputs are scaled by
+        /// trainingEyeHeight / userEyeHeight so a tall or short user looks like the training data.
+        /// </summary>
+        [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it).")]
+        public float trainingEyeHeight = 1.60f;
+
+        /// <summary>The model asset for a mode (null when not assigned).</summary>
+        public ModelAsset ModelFor(PoseModelKind kind) => kind == PoseModelKind.Streaming ? streamingModel : windowedModel;
+    }
+}
+#endif

@@ -1,0 +1,73 @@
+using System;
+using UnityEngine;
+using Object = UnityEngine.Object;
+
+namespace UnityEditor
+{
+    internal static class F
+    {
+        internal static NotImplementedException X() => new NotImplementedException("compile-only UnityEditor facade");
+    }
+
+    [AttributeUsage(AttributeTargets.Class, AllowMultiple = true, Inherited = false)]
+    public sealed class CustomEditor : Attribute
+    {
+        public CustomEditor(Type inspectedType) => throw F.X();
+    }
+
+    [AttributeUsage(AttributeTargets.Method, AllowMultiple = true)]
+    public sealed class MenuItem : Attribute
+    {
+        public MenuItem(string itemName) => throw F.X();
+        public MenuItem(string itemName, bool isValidateFunction) => throw F.X();
+        public MenuItem(string itemName, bool isValidateFunction, int priority) => throw F.X();
+    }
+
+    public class Editor : UnityEngine.ScriptableObject
+    {
+        public Object target { get => throw F.X(); set => throw F.X(); }
+        public virtual void OnInspectorGUI() => throw F.X();
+        public bool DrawDefaultInspector() => throw F.X();
+        public void Repaint() => throw F.X();
+    }
+
+    public enum MessageType
+    {
+        None = 0, Info = 1, Warning = 2, Error = 3,
+    }
+
+    public class EditorGUILayout
+    {
+        public static void HelpBox(string message, MessageType type) => throw F.X();
+        public static void LabelField(string label, string label2, params GUILayoutOption[] options) => throw F.X();
+    }
+
+    public sealed class Selection
+    {
+        public static GameObject activeGameObject { get => throw F.X(); set => throw F.X(); }
+    }
+
+    public class Undo
+    {
+        public static void RecordObject(Object objectToUndo, string name) => throw F.X();
+        public static T AddComponent<T>(GameObject gameObject) where T : Component => throw F.X();
+        public static void RegisterCreatedObjectUndo(Object objectToUndo, string name) => throw F.X();
+    }
+
+    public sealed class EditorUtility
+    {
+        public static void SetDirty(Object target) => throw F.X();
+    }
+
+    public sealed class AssetDatabase
+    {
+        public static string[] FindAssets(string filter) => throw F.X();
+        public static string GUIDToAssetPath(string guid) => throw F.X();
+        public static T LoadAssetAtPath<T>(string assetPath) where T : Object => throw F.X();
+    }
+
+    public sealed class EditorApplication
+    {
+        public static bool isPlaying { get => throw F.X(); set => throw F.X(); }
+    }
+}
