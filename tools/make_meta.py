@@ -8,6 +8,7 @@ those). Run from anywhere: `python3 tools/make_meta.py [package_dir]`; `--check`
 """
 import argparse
 import os
+import subprocess
 import sys
 import uuid
 
@@ -130,6 +131,8 @@ def main(argv=None):
     ap.add_argument("--check", action="store_true", help="only list what lacks a .meta; exit 1 if any")
     ap.add_argument("--under", action="append", default=[], metavar="REL",
                     help="only paths under this package-relative path (repeatable); the folders above it get metas too")
+    ap.add_argument("--tracked-only", action="store_true",
+                    help="only files (and their folders) that git tracks: what a clean clone will contain")
     args = ap.parse_args(argv)
     root = os.path.abspath(args.package)
     if not os.path.isfile(os.path.join(root, "package.json")):
@@ -137,9 +140,22 @@ def main(argv=None):
         return 2
     taken = existing_guids(root)
     missing = []
+    tracked = None
+    if args.tracked_only:
+        out = subprocess.run(["git", "ls-files", "-z", "."], cwd=root, capture_output=True, check=True).stdout
+        tracked = set()
+        for rel in out.decode("utf-8").split("\0"):
+            if not rel:
+                continue
+            p = os.path.normpath(os.path.join(root, rel))
+            while p.startswith(root + os.sep):
+                tracked.add(p)
+                p = os.path.dirname(p)
     limits = [os.path.normpath(os.path.join(root, u)) for u in args.under]
     for path, is_dir in wanted(root):
         if limits and not any(path == l or path.startswith(l + os.sep) or l.startswith(path + os.sep) for l in limits):
+            continue
+        if tracked is not None and os.path.normpath(path) not in tracked:
             continue
         meta = path + ".meta"
         if os.path.exists(meta):
