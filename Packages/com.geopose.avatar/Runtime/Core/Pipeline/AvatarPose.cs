@@ -19,7 +19,7 @@ namespace GeoPose.Core
         public readonly Mat3[] GlobalMatrices;
         /// <summary>Positions of all points (22 for the canonical skeleton).</summary>
         public readonly Vec3[] Positions;
-        /// <summary>The pipeline clock's time of this pose, seconds.</summary>
+        /// <summary>The pipeline's clock at this pose, seconds: 0 at the avatar's first frame, then the input's time deltas (garbage stamps and gaps absorbed).</summary>
         public double Time;
         /// <summary>How many model steps produced poses so far (0: this is the rest pose).</summary>
         public long Steps;

@@ -24,7 +24,7 @@ namespace GeoPose.Core
     /// standing default (HMD 1.6 m above the origin) stands in.</item>
     /// <item>A tracker that comes back blends from the held pose to the live one over
     /// <see cref="PipelineSettings.RecoveryBlendFrames"/> frames instead of snapping.</item>
-    /// <item>Time: the guard keeps its own monotonic clock advanced by the raw time deltas. A stamp
+    /// <item>Time: the guard keeps its own monotonic clock, 0 at the first frame, advanced by the raw time deltas. A stamp
     /// that does not advance is dropped (a duplicate) and re-anchors the raw clock, so a clock that
     /// jumps back recovers on the very next frame; after StalledClockFrames such frames, or for a
     /// NaN stamp, the clock advances by NominalFrameSeconds so a broken clock does not freeze the
@@ -76,7 +76,10 @@ namespace GeoPose.Core
             _rawTime = 0; _cleanTime = 0;
         }
 
-        /// <summary>Sanitises one raw frame into clean (finite, unit quaternions, monotonic time).</summary>
+        /// <summary>
+        /// Sanitises one raw frame into clean (finite, unit quaternions, tracked). clean.Time is the
+        /// guard's own clock: 0 at the first frame, then the raw deltas (see the class remarks).
+        /// </summary>
         public GuardVerdict Process(in TrackerFrame raw, out TrackerFrame clean)
         {
             GuardVerdict verdict = AdvanceClock(raw.Time);
@@ -127,13 +130,15 @@ namespace GeoPose.Core
             return teleport || verdict == GuardVerdict.Discontinuity ? GuardVerdict.Discontinuity : GuardVerdict.Accepted;
         }
 
+        // The clean clock starts at 0 and advances by the raw deltas, clamped: a garbage stamp of 1e30
+        // must not push it where adding 1/90 s no longer changes a double.
         GuardVerdict AdvanceClock(double t)
         {
             if (!_haveTime)
             {
                 _haveTime = true;
                 _rawTime = MathUtil.IsFinite(t) ? t : 0.0;
-                _cleanTime = _rawTime;
+                _cleanTime = 0.0;
                 return GuardVerdict.Accepted;
             }
             if (!MathUtil.IsFinite(t))
@@ -150,8 +155,14 @@ namespace GeoPose.Core
                 return GuardVerdict.Accepted;
             }
             _stalled = 0;
+            if (dt > _settings.MaxGapSeconds)
+            {
+                // The history restarts anyway; how long the gap was does not matter.
+                _cleanTime += _settings.MaxGapSeconds;
+                return GuardVerdict.Discontinuity;
+            }
             _cleanTime += dt;
-            return dt > _settings.MaxGapSeconds ? GuardVerdict.Discontinuity : GuardVerdict.Accepted;
+            return GuardVerdict.Accepted;
         }
 
         bool TryAccept(int s, in TrackerSample raw, out TrackerSample accepted)

@@ -32,6 +32,9 @@ namespace GeoPose.Core
             _period = 1.0 / rateHz;
         }
 
+        /// <summary>Tolerance on tick times, seconds.</summary>
+        public const double TickSlackSeconds = 1e-6;
+
         /// <summary>Seconds between ticks.</summary>
         public double Period => _period;
 
@@ -54,9 +57,12 @@ namespace GeoPose.Core
             }
             double t0 = _prev.Time;
             if (!(t > t0)) return 0;
-            if (t < _nextTick) { _prev = frame; return 0; }
+            // A microsecond of slack: a 60 Hz stream's stamps summed in floating point land a hair
+            // before the tick they mean, which would otherwise shift every tick by a whole frame.
+            double te = t + TickSlackSeconds;
+            if (te < _nextTick) { _prev = frame; return 0; }
 
-            double due = Math.Floor((t - _nextTick) / _period) + 1.0;
+            double due = Math.Floor((te - _nextTick) / _period) + 1.0;
             if (due > ticks.Length)
             {
                 gap = true;
