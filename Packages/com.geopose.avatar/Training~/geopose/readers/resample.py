@@ -6,48 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def matrix_to_quat(r: np.ndarray) -> np.ndarray:
-    """(..., 3, 3) rotation matrices -> (..., 4) unit quaternions (x, y, z, w), w >= 0."""
-    m = r
-    t = np.stack([1 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2],
-                  1 - m[..., 0, 0] + m[..., 1, 1] - m[..., 2, 2],
-                  1 - m[..., 0, 0] - m[..., 1, 1] + m[..., 2, 2],
-                  1 + m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]], axis=-1)
-    k = np.argmax(t, axis=-1)  # Shepperd: divide by the largest component
-    q = np.empty(m.shape[:-2] + (4,))
-    x = np.stack([t[..., 0], m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0], m[..., 2, 1] - m[..., 1, 2]], -1)
-    y = np.stack([m[..., 0, 1] + m[..., 1, 0], t[..., 1], m[..., 1, 2] + m[..., 2, 1], m[..., 0, 2] - m[..., 2, 0]], -1)
-    z = np.stack([m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1], t[..., 2], m[..., 1, 0] - m[..., 0, 1]], -1)
-    w = np.stack([m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1], t[..., 3]], -1)
-    for i, v in enumerate((x, y, z, w)):
-        sel = k == i
-        q[sel] = v[sel]
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    return q * np.where(q[..., 3:] < 0, -1.0, 1.0)
-
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    x, y, z, w = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
-
-
-def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Shortest-arc slerp of (..., 4) quaternions, u broadcast over the last axis."""
-    d = np.sum(q0 * q1, axis=-1, keepdims=True)
-    q1 = np.where(d < 0, -q1, q1)
-    d = np.abs(d).clip(max=1.0)
-    theta = np.arccos(d)
-    sin = np.sin(theta)
-    small = sin < 1e-8
-    safe = np.where(small, 1.0, sin)
-    a = np.where(small, 1.0 - u, np.sin((1.0 - u) * theta) / safe)
-    b = np.where(small, u, np.sin(u * theta) / safe)
-    q = a * q0 + b * q1
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+from ..geometry import mat_to_quat as matrix_to_quat, quat_to_mat as quat_to_matrix, slerp  # noqa: F401
 
 
 def sample_times(frames: int, source_fps: float, target_fps: float) -> np.ndarray:

@@ -1,0 +1,124 @@
+"""`python3 -m geopose <command>`: prepare, train, evaluate, export, golden, render, recording."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _prepare(a):
+    from .dataset import prepare, print_summary
+    s = prepare(Path(a.data), Path(a.out), seed=a.seed, workers=a.workers, force=a.force)
+    print_summary(s)
+    if s["clips"] == 0:
+        print("prepare: no clip could be read", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _train(a):
+    from .train import TrainConfig, train
+    cfg = TrainConfig.from_dict(json.loads(Path(a.config).read_text())) if a.config else TrainConfig()
+    for k in ("mode", "frame", "split", "iterations", "batch", "seed", "threads", "init", "max_clips",
+              "val_every", "ckpt_every", "chunks"):
+        v = getattr(a, k, None)
+        if v is not None:
+            setattr(cfg, k, v)
+    cfg.__post_init__()
+    r = train(Path(a.dataset), Path(a.out), cfg)
+    print(f"trained {r['step']} iterations at {r['it_per_s']:.2f} it/s on {r['world_size']} process(es)")
+    return 0
+
+
+def _evaluate(a):
+    from .evaluate import main as evaluate_main
+    return evaluate_main(a)
+
+
+def _export(a):
+    from .export import export_models
+    paths = export_models(Path(a.checkpoint), Path(a.out), golden=Path(a.golden) if a.golden else None)
+    for p in paths:
+        print(p)
+    return 0
+
+
+def _golden(a):
+    from .golden import write_frame_golden
+    print(write_frame_golden(Path(a.out)))
+    return 0
+
+
+def _render(a):
+    from .render import render_clip
+    for p in render_clip(Path(a.file), Path(a.out), frame=a.frame):
+        print(p)
+    return 0
+
+
+def _recording(a):
+    from .recording import write_recording
+    for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate):
+        print(p)
+    return 0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="geopose", description="GeoPose Avatar training side")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    s = sub.add_parser("prepare", help="mocap folder -> dataset (X, Y, splits)")
+    s.add_argument("--data", required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--workers", type=int, default=None)
+    s.add_argument("--force", action="store_true")
+    s.set_defaults(fn=_prepare)
+
+    s = sub.add_parser("train", help="train the p-LSTM chain")
+    s.add_argument("--dataset", required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config", help="JSON TrainConfig (command-line flags override it)")
+    s.add_argument("--mode", choices=["windowed", "streaming"])
+    s.add_argument("--frame", choices=["avatar", "head-world"])
+    s.add_argument("--split", choices=["paper", "heldout"])
+    for k in ("iterations", "batch", "seed", "threads", "max_clips", "val_every", "ckpt_every", "chunks"):
+        s.add_argument("--" + k.replace("_", "-"), dest=k, type=int)
+    s.add_argument("--init")
+    s.set_defaults(fn=_train)
+
+    s = sub.add_parser("evaluate", help="metrics, baselines and reports")
+    from .evaluate import add_arguments
+    add_arguments(s)
+    s.set_defaults(fn=_evaluate)
+
+    s = sub.add_parser("export", help="checkpoint -> windowed + streaming ONNX (+ golden pairs)")
+    s.add_argument("--checkpoint", required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--golden", help="folder for golden-model.json")
+    s.set_defaults(fn=_export)
+
+    s = sub.add_parser("golden", help="write golden-frame.json for the C# tests")
+    s.add_argument("--out", required=True)
+    s.set_defaults(fn=_golden)
+
+    s = sub.add_parser("render", help="PNG of one clip's frame: skeleton, trackers, avatar frame")
+    s.add_argument("--file", required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--frame", type=int, default=60)
+    s.set_defaults(fn=_render)
+
+    s = sub.add_parser("recording", help="tracker CSV (+ ground truth) from a mocap clip")
+    s.add_argument("--file", required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--seconds", type=float, default=10.0)
+    s.add_argument("--start", type=float, default=0.0)
+    s.add_argument("--rate", type=float, default=90.0, help="headset rate of the recording (Hz)")
+    s.set_defaults(fn=_recording)
+
+    a = p.parse_args(argv)
+    return a.fn(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,282 @@
+"""`prepare`: a folder of mocap clips -> the GeoPose dataset (X, Y, avatar frames, skeletons, splits).
+
+The output folder holds `data.npz` (all frames of all clips, in clip order), `manifest.tsv`,
+`splits.json` and `skipped.tsv`. It is cached: rerunning with the same files and code version
+reuses it.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import os
+import re
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import features as F
+from .errors import MocapError
+
+FORMAT_VERSION = 1
+MOTION_SUFFIXES = (".bvh", ".bvh.gz", ".amc", ".amc.gz")
+# When a trial exists in several formats, the original capture format wins.
+FORMAT_PRIORITY = {"asf": 0, "cgspeed": 1, "cgspeed-3dsmax": 2, "daz": 3}
+SEGMENT = 120          # frames per chunk of the `paper` split (2 s at 60 Hz; whole 35-frame windows)
+
+
+@dataclass
+class ClipInfo:
+    clip: str
+    dataset: str
+    subject: str
+    trial: str
+    category: str
+    source_file: str
+    naming: str = ""
+    frames: int = 0
+    standing_height: float = 0.0
+    description: str = ""
+
+
+def find_motion_files(data: Path) -> list[Path]:
+    return sorted(p for p in data.rglob("*") if p.is_file() and p.name.lower().endswith(MOTION_SUFFIXES))
+
+
+def _stem(p: Path) -> str:
+    name = p.name
+    for s in sorted(MOTION_SUFFIXES, key=len, reverse=True):
+        if name.lower().endswith(s):
+            return name[: -len(s)]
+    return p.stem
+
+
+def describe(path: Path, data: Path, manifest: dict) -> ClipInfo:
+    """Dataset, subject, trial and category of a file, from MANIFEST.tsv when present, else its name."""
+    rel = path.relative_to(data).as_posix()
+    stem = _stem(path)
+    row = manifest.get(rel, {})
+    m = re.match(r"^HDM_([a-z]{2})_(.+)$", stem)
+    if m:
+        dataset, subject, trial = "HDM05", m.group(1), stem
+    else:
+        m = re.match(r"^(\d+)_(\d+)$", stem)
+        dataset = "CMU" if (m or "cmu" in rel.lower()) else "other"
+        subject = m.group(1) if m else path.parent.name
+        trial = stem
+    return ClipInfo(clip=rel, dataset=row.get("dataset", dataset), subject=row.get("subject", subject),
+                    trial=row.get("trial", trial), category=row.get("category", "unknown") or "unknown",
+                    source_file=rel, description=row.get("description", ""))
+
+
+def read_manifest(data: Path) -> dict:
+    f = data / "MANIFEST.tsv"
+    if not f.exists():
+        return {}
+    with open(f, newline="") as fh:
+        return {r["path"]: r for r in csv.DictReader(fh, delimiter="\t")}
+
+
+def _load(args):
+    """Worker: one file -> (info, arrays) or (info, error string). Never raises."""
+    path, info = args
+    from .readers import load_motion
+    try:
+        motion = load_motion(str(path))
+        clip = F.canonicalize(motion)
+        x, y, origin, m = F.features(clip)
+        if not (np.isfinite(x).all() and np.isfinite(y).all()):
+            raise MocapError(str(path), None, "non-finite values after conversion")
+        info.naming = motion.naming
+        info.frames = clip.frames
+        info.standing_height = float(motion.standing_height)
+        return info, dict(x=x.astype(np.float32), y=y.astype(np.float32), origin=origin.astype(np.float32),
+                          m=m.astype(np.float32), offsets=clip.offsets.astype(np.float32))
+    except MocapError as e:
+        return info, str(e)
+    except Exception as e:  # a reader bug must not lose the other clips either
+        return info, f"{path}: unexpected {type(e).__name__}: {e}"
+
+
+def dedupe(infos: list[ClipInfo], namings: dict) -> tuple[list[ClipInfo], list[tuple[ClipInfo, str]]]:
+    """One clip per (dataset, trial): the best format wins; the others are listed as duplicates."""
+    best: dict = {}
+    for info in infos:
+        key = (info.dataset, info.trial)
+        pri = FORMAT_PRIORITY.get(namings.get(info.clip, ""), 9)
+        if key not in best or pri < best[key][0]:
+            best[key] = (pri, info)
+    keep = {id(v[1]) for v in best.values()}
+    kept = [i for i in infos if id(i) in keep]
+    dropped = [(i, f"duplicate of {best[(i.dataset, i.trial)][1].clip}") for i in infos if id(i) not in keep]
+    return kept, dropped
+
+
+def make_splits(infos: list[ClipInfo], seed: int, test_fraction: float = 0.1) -> dict:
+    """`paper`: random 90/10 over 2-s chunks of every clip (the paper splits frames at random);
+    `heldout`: 90/10 by trial within each dataset, so no trial is on both sides.
+    Each split is a list of [clip index, start frame, end frame) segments."""
+    rng = np.random.default_rng(seed)
+    paper = {"train": [], "test": []}
+    for ci, info in enumerate(infos):
+        cuts = list(range(0, info.frames, SEGMENT)) + [info.frames]
+        if len(cuts) > 2 and cuts[-1] - cuts[-2] < 35:   # fold a short tail into the chunk before
+            del cuts[-2]
+        for s, e in zip(cuts[:-1], cuts[1:]):
+            paper["test" if rng.random() < test_fraction else "train"].append([ci, s, e])
+    heldout = {"train": [], "test": []}
+    for ds in sorted({i.dataset for i in infos}):
+        trials = sorted({i.trial for i in infos if i.dataset == ds})
+        order = rng.permutation(len(trials))
+        n_test = max(1, int(round(test_fraction * len(trials)))) if len(trials) > 1 else 0
+        test_trials = {trials[k] for k in order[:n_test]}
+        for ci, info in enumerate(infos):
+            if info.dataset == ds:
+                heldout["test" if info.trial in test_trials else "train"].append([ci, 0, info.frames])
+    return {"seed": seed, "segment": SEGMENT, "paper": paper, "heldout": heldout}
+
+
+def _fingerprint(files: list[Path], seed: int) -> str:
+    h = hashlib.sha1(f"v{FORMAT_VERSION};seed={seed}".encode())
+    code = Path(__file__).parent
+    for src in sorted(list(code.glob("*.py")) + list((code / "readers").glob("*.py"))):
+        h.update(src.read_bytes())
+    for f in files:
+        st = f.stat()
+        h.update(f"{f}:{st.st_size}:{int(st.st_mtime)}".encode())
+    return h.hexdigest()
+
+
+def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, force: bool = False,
+            progress: bool = True) -> dict:
+    """Build (or reuse) the dataset; returns the summary dict (also written as summary.json)."""
+    data, out = Path(data), Path(out)
+    if not data.is_dir():
+        raise SystemExit(f"prepare: data folder not found: {data}")
+    files = find_motion_files(data)
+    fp = _fingerprint(files, seed)
+    summary_file = out / "summary.json"
+    if not force and summary_file.exists():
+        s = json.loads(summary_file.read_text())
+        if s.get("fingerprint") == fp and (out / "data.npz").exists():
+            s["cached"] = True
+            return s
+    manifest = read_manifest(data)
+    infos = [describe(p, data, manifest) for p in files]
+    t0 = time.time()
+    workers = workers or min(os.cpu_count() or 1, 4)
+    results = []
+    jobs = list(zip(files, infos))
+    bar = _bar(len(jobs), "reading clips", progress)
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as ex:
+            for r in ex.map(_load, jobs, chunksize=4):
+                results.append(r)
+                bar.update(1)
+    else:
+        for j in jobs:
+            results.append(_load(j))
+            bar.update(1)
+    bar.close()
+    ok = [(i, a) for i, a in results if isinstance(a, dict)]
+    skipped = [(i, a) for i, a in results if not isinstance(a, dict)]
+    namings = {i.clip: i.naming for i, _ in ok}
+    kept, dups = dedupe([i for i, _ in ok], namings)
+    arrays = {i.clip: a for i, a in ok}
+    out.mkdir(parents=True, exist_ok=True)
+    starts = np.cumsum([0] + [i.frames for i in kept])
+    np.savez(out / "data.npz",
+             x=np.concatenate([arrays[i.clip]["x"] for i in kept]),
+             y=np.concatenate([arrays[i.clip]["y"] for i in kept]),
+             origin=np.concatenate([arrays[i.clip]["origin"] for i in kept]),
+             m=np.concatenate([arrays[i.clip]["m"] for i in kept]),
+             offsets=np.stack([arrays[i.clip]["offsets"] for i in kept]),
+             starts=starts)
+    cols = ["clip", "dataset", "subject", "trial", "category", "frames", "standing_height", "source_file", "naming"]
+    with open(out / "manifest.tsv", "w", newline="") as fh:
+        w = csv.writer(fh, delimiter="\t")
+        w.writerow(cols)
+        for i in kept:
+            w.writerow([getattr(i, c) if c != "standing_height" else f"{i.standing_height:.3f}" for c in cols])
+    with open(out / "skipped.tsv", "w", newline="") as fh:
+        w = csv.writer(fh, delimiter="\t")
+        w.writerow(["clip", "reason"])
+        for i, why in skipped:
+            w.writerow([i.clip, why])
+        for i, why in dups:
+            w.writerow([i.clip, why])
+    splits = make_splits(kept, seed)
+    (out / "splits.json").write_text(json.dumps(splits))
+    frames = {name: {side: int(sum(e - s for _, s, e in segs)) for side, segs in sp.items()}
+              for name, sp in splits.items() if isinstance(sp, dict)}
+    summary = {"fingerprint": fp, "files": len(files), "clips": len(kept), "duplicates": len(dups),
+               "skipped": [{"clip": i.clip, "reason": why} for i, why in skipped],
+               "frames": int(starts[-1]), "split_frames": frames, "seconds": round(time.time() - t0, 1),
+               "per_dataset": {ds: int(sum(i.frames for i in kept if i.dataset == ds))
+                               for ds in sorted({i.dataset for i in kept})},
+               "cached": False}
+    summary_file.write_text(json.dumps(summary, indent=1))
+    return summary
+
+
+def print_summary(s: dict, out=sys.stdout) -> None:
+    print(f"{s['files']} files -> {s['clips']} clips ({s['duplicates']} duplicate trials counted once), "
+          f"{s['frames']} frames at 60 Hz" + (" [cached]" if s.get("cached") else f" in {s['seconds']} s"), file=out)
+    for ds, n in s["per_dataset"].items():
+        print(f"  {ds}: {n} frames", file=out)
+    for name, sides in s["split_frames"].items():
+        print(f"  split {name}: " + ", ".join(f"{k} {v} frames" for k, v in sides.items()), file=out)
+    if s["skipped"]:
+        print(f"  skipped {len(s['skipped'])} clips:", file=out)
+        for r in s["skipped"]:
+            print(f"    {r['reason']}", file=out)
+
+
+class _NoBar:
+    def update(self, n): pass
+    def close(self): pass
+
+
+def _bar(total, desc, enabled):
+    if not enabled:
+        return _NoBar()
+    try:
+        from tqdm import tqdm
+        return tqdm(total=total, desc=desc, unit="clip", file=sys.stderr)
+    except ImportError:
+        return _NoBar()
+
+
+@dataclass
+class Dataset:
+    """The prepared dataset in memory."""
+    folder: Path
+    x: np.ndarray
+    y: np.ndarray
+    origin: np.ndarray
+    m: np.ndarray
+    offsets: np.ndarray
+    starts: np.ndarray
+    clips: list = field(default_factory=list)
+    splits: dict = field(default_factory=dict)
+
+    @classmethod
+    def load(cls, folder: Path) -> "Dataset":
+        folder = Path(folder)
+        f = folder / "data.npz"
+        if not f.exists():
+            raise SystemExit(f"no prepared dataset in {folder}: run `prepare` first")
+        d = np.load(f)
+        with open(folder / "manifest.tsv", newline="") as fh:
+            clips = list(csv.DictReader(fh, delimiter="\t"))
+        return cls(folder, d["x"], d["y"], d["origin"], d["m"], d["offsets"], d["starts"], clips,
+                   json.loads((folder / "splits.json").read_text()))
+
+    def segments(self, split: str, side: str) -> list:
+        if split == "all":
+            return [[c, 0, int(self.starts[c + 1] - self.starts[c])] for c in range(len(self.clips))]
+        return self.splits[split][side]

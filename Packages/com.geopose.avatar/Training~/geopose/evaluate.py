@@ -1,0 +1,236 @@
+"""`evaluate`: metrics of the trained network against two baselines, in both run modes.
+
+Methods scored on the same frames:
+  geopose-streaming  one LSTM step per frame, state carried (the runtime default)
+  geopose-windowed   the last 35 frames rerun from a zero state every frame
+  baseline-head-world (b)  the same network and training recipe fed head-relative world inputs
+  baseline-hung-pelvis (a) no learning: pelvis hung below the HMD at a fixed ratio of its height,
+                     facing the avatar frame's heading, every joint in the rest pose
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import features as F
+from . import geometry as g
+from . import metrics as MX
+from . import skeleton as sk
+from .dataset import Dataset, prepare
+from .inference import run_streaming, run_windowed
+
+PAPER = {  # method.md section 9 (GeoPose, AvatarPoser; CMU and HDM05 test sets)
+    "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
+    "AvatarPoser (paper)": {"CMU": [8.37, 5.93, 2.88, 4.91], "HDM05": [8.05, 6.39, 3.87, 7.58]},
+}
+HEADLINE = ("mpjpe", "mpjre", "root_pe", "root_re")
+
+
+def add_arguments(s):
+    s.add_argument("--data", help="mocap folder (prepared into --dataset when that is missing or stale)")
+    s.add_argument("--dataset", help="prepared dataset folder (default: <report>/../dataset cache)")
+    s.add_argument("--model", required=True, help="GeoPose checkpoint (.pt)")
+    s.add_argument("--head-world", help="checkpoint of baseline (b), trained on head-relative world inputs")
+    s.add_argument("--split", default="paper", choices=["paper", "heldout", "all"])
+    s.add_argument("--report", required=True, help="folder for report.json, report.md and plots")
+    s.add_argument("--plot-clip", help="clip (manifest name) for the error-over-time plot")
+    s.add_argument("--command", help="the command line to print in the report (default: this one)")
+
+
+def hung_pelvis_ratio(ds: Dataset, segs) -> float:
+    """Pelvis height / HMD height on the training side (the only 'fitted' number of baseline a)."""
+    idx = np.concatenate([np.arange(ds.starts[c] + s, ds.starts[c] + e) for c, s, e in segs])
+    return float(np.median(ds.y[idx, 1] / np.maximum(ds.x[idx, 1], 1e-3)))
+
+
+def baseline_hung(x, ratio):
+    """Y of baseline (a) from X alone: pelvis below the HMD at ratio x HMD height, all rest pose."""
+    y = np.zeros((len(x), sk.Y_DIM), dtype=np.float32)
+    y[:, 0] = x[:, 0]
+    y[:, 1] = ratio * x[:, 1]
+    y[:, 2] = x[:, 2]
+    ident = g.sixd_encode(np.eye(3))
+    y[:, 3:9] = ident
+    y[:, 9:] = np.tile(ident, sk.N_ROT - 1)
+    return y
+
+
+def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print) -> dict:
+    from .train import model_from_checkpoint
+    net = model_from_checkpoint(model_path)
+    net_b = model_from_checkpoint(head_world) if head_world else None
+    segs = ds.segments(split, "test") if split != "all" else ds.segments("all", "")
+    train_side = ds.segments(split, "train") if split != "all" else segs
+    ratio = hung_pelvis_ratio(ds, train_side)
+    by_clip: dict = {}
+    for c, s, e in segs:
+        by_clip.setdefault(c, []).append((s, e))
+    clips = sorted(by_clip)
+    t0 = time.time()
+    xs = [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips]
+    stream = run_streaming(net, xs)
+    if net_b is not None:
+        xb, yb_dummy, ob, mb = [], [], [], []
+        for c in clips:
+            sl = slice(ds.starts[c], ds.starts[c + 1])
+            tp, _ = F.decode_trackers(ds.x[sl], ds.origin[sl], ds.m[sl])
+            o2, m2 = F.head_world_frame(tp)
+            x2, _ = F.reframe(ds.x[sl], ds.y[sl], ds.origin[sl], ds.m[sl], "head-world")
+            xb.append(x2)
+            ob.append(o2)
+            mb.append(m2)
+        stream_b = run_streaming(net_b, xb)
+    series = {k: [] for k in ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming",
+                              "baseline-head-world-windowed", "baseline-hung-pelvis")}
+    meta = {"dataset": [], "category": [], "clip": []}
+    for i, c in enumerate(clips):
+        frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
+        sl = slice(ds.starts[c], ds.starts[c + 1])
+        x, y, origin, m, off = ds.x[sl], ds.y[sl], ds.origin[sl], ds.m[sl], ds.offsets[c]
+        o, mm = origin[frames], m[frames]
+        true_p, true_r = F.decode_y(y[frames], o, mm, off)
+        preds = {"geopose-streaming": (stream[i][frames], o, mm),
+                 "geopose-windowed": (run_windowed(net, x, frames), o, mm),
+                 "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
+        if net_b is not None:
+            preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
+            preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
+        for k, (yp, oo, mmm) in preds.items():
+            pp, pr = F.decode_y(yp, oo, mmm, off)
+            series[k].append(MX.per_frame(pp, pr, true_p, true_r))
+        info = ds.clips[c]
+        meta["dataset"] += [info["dataset"]] * len(frames)
+        meta["category"] += [info["category"]] * len(frames)
+        meta["clip"] += [info["clip"]] * len(frames)
+    log(f"evaluated {sum(len(v) for v in by_clip.values())} segments of {len(clips)} clips in {time.time() - t0:.0f} s")
+    joined = {k: {m: np.concatenate([d[m] for d in v]) for m in v[0]} for k, v in series.items() if v}
+    ds_arr, cat_arr = np.array(meta["dataset"]), np.array(meta["category"])
+    result = {"split": split, "frames": int(len(ds_arr)), "clips": len(clips), "hung_pelvis_ratio": ratio,
+              "methods": {}}
+    for k, ser in joined.items():
+        r = {"all": MX.summarize(ser)}
+        r["per_dataset"] = {d: MX.summarize(ser, ds_arr == d) for d in sorted(set(ds_arr))}
+        r["per_category"] = {cat: MX.summarize(ser, cat_arr == cat) for cat in sorted(set(cat_arr))}
+        per_joint = None
+        result["methods"][k] = r
+    result["_series"] = joined
+    result["_meta"] = meta
+    return result
+
+
+def per_joint_errors(ds: Dataset, model_path: Path, split: str):
+    """Root-aligned position error per point (cm) of the streaming network on the split."""
+    from .train import model_from_checkpoint
+    net = model_from_checkpoint(model_path)
+    segs = ds.segments(split, "test") if split != "all" else ds.segments("all", "")
+    by_clip: dict = {}
+    for c, s, e in segs:
+        by_clip.setdefault(c, []).append((s, e))
+    clips = sorted(by_clip)
+    stream = run_streaming(net, [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips])
+    errs = []
+    for i, c in enumerate(clips):
+        frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
+        sl = slice(ds.starts[c], ds.starts[c + 1])
+        o, mm = ds.origin[sl][frames], ds.m[sl][frames]
+        tp, _ = F.decode_y(ds.y[sl][frames], o, mm, ds.offsets[c])
+        pp, _ = F.decode_y(stream[i][frames], o, mm, ds.offsets[c])
+        errs.append(np.linalg.norm((pp - pp[:, :1]) - (tp - tp[:, :1]), axis=-1) * 100)
+    e = np.concatenate(errs)
+    e[:, 0] = np.nan
+    return np.nanmean(e, axis=0)
+
+
+def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_path: Path, plot_clip=None):
+    folder.mkdir(parents=True, exist_ok=True)
+    series, meta = result.pop("_series"), result.pop("_meta")
+    result["command"] = command
+    (folder / f"report-{result['split']}.json").write_text(json.dumps(result, indent=1))
+    plots = _plots(result, series, meta, folder, ds, model_path, plot_clip)
+    md = [f"# GeoPose evaluation — split `{result['split']}`", "",
+          f"Produced by:", "", "```", command, "```", "",
+          f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Metrics as in "
+          "`Documentation~/conventions.md` and method.md section 8: MPJPE root-aligned over 22 points, "
+          "MPJRE over the 18 rotation joints' global rotations, rootPE/rootRE of the pelvis in the world.", ""]
+    md += ["## Headline", "", "| method | data | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |", "|---|---|---|---|---|---|"]
+    for k, r in result["methods"].items():
+        for d, v in [("all", r["all"])] + list(r["per_dataset"].items()):
+            md.append(f"| {k} | {d} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE) + " |")
+    if result["split"] == "paper":
+        for k, rows in PAPER.items():
+            for d, v in rows.items():
+                md.append(f"| {k} | {d} | " + " | ".join(f"{x:.2f}" for x in v) + " |")
+    md += ["", "## All metrics (all test frames)", "",
+           "| method | " + " | ".join(f"{m} ({MX.UNITS[m]})" for m in MX.UNITS) + " |",
+           "|---|" + "---|" * len(MX.UNITS)]
+    for k, r in result["methods"].items():
+        md.append(f"| {k} | " + " | ".join(f"{r['all'][m]:.2f}" for m in MX.UNITS) + " |")
+    main = "geopose-streaming"
+    md += ["", f"## Per category ({main})", "", "| category | frames | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg | lower PE cm |",
+           "|---|---|---|---|---|---|---|"]
+    cats = np.array(meta["category"])
+    for cat, v in result["methods"][main]["per_category"].items():
+        md.append(f"| {cat} | {int((cats == cat).sum())} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
+    md += ["", "## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots]
+    (folder / f"report-{result['split']}.md").write_text("\n".join(md) + "\n")
+    return folder / f"report-{result['split']}.md"
+
+
+def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out = []
+    split = result["split"]
+    pj = per_joint_errors(ds, model_path, split)
+    fig, ax = plt.subplots(figsize=(8, 3.2), dpi=110)
+    ax.bar(range(sk.N_POINTS), np.nan_to_num(pj), color="#3a7bd5")
+    ax.set_xticks(range(sk.N_POINTS))
+    ax.set_xticklabels(sk.POINTS, rotation=70, fontsize=7)
+    ax.set_ylabel("root-aligned error (cm)")
+    ax.set_title(f"GeoPose streaming: error per joint ({split} split)", fontsize=9)
+    fig.tight_layout()
+    p = folder / f"per-joint-{split}.png"
+    fig.savefig(p)
+    plt.close(fig)
+    out.append(p)
+    clips = np.array(meta["clip"])
+    name = plot_clip if plot_clip in set(clips) else max(set(clips), key=lambda c: (clips == c).sum())
+    sel = clips == name
+    fig, ax = plt.subplots(figsize=(8, 3.2), dpi=110)
+    for k in ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming", "baseline-hung-pelvis"):
+        if k in series:
+            ax.plot(series[k]["mpjpe"][sel], label=k, lw=1)
+    ax.set_xlabel("test frame of the clip (60 Hz)")
+    ax.set_ylabel("MPJPE (cm)")
+    ax.set_title(f"Error over time: {name}", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    p = folder / f"over-time-{split}.png"
+    fig.savefig(p)
+    plt.close(fig)
+    out.append(p)
+    return out
+
+
+def main(a) -> int:
+    report = Path(a.report)
+    dataset = Path(a.dataset) if a.dataset else report.parent / "dataset"
+    if a.data:
+        s = prepare(Path(a.data), dataset)
+        if s["skipped"]:
+            print(f"skipped {len(s['skipped'])} clips that failed to load:", file=sys.stderr)
+            for r in s["skipped"]:
+                print("  " + r["reason"], file=sys.stderr)
+    ds = Dataset.load(dataset)
+    res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None)
+    cmd = a.command or "python3 -m geopose " + " ".join(sys.argv[1:])
+    path = write_report(res, report, cmd, ds, Path(a.model), a.plot_clip)
+    for k, r in res["methods"].items():
+        print(f"{k:32s} " + "  ".join(f"{m} {r['all'][m]:.2f}" for m in HEADLINE))
+    print(path)
+    return 0

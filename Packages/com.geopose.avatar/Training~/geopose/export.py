@@ -1,0 +1,118 @@
+"""Checkpoint -> the two ONNX graphs Runtime/ loads (Documentation~/conventions.md, "ONNX models").
+
+windowed : x [B, 35, 27]                        -> y [B, 111]  (the last frame; zero initial state)
+streaming: x [B, 27], h [9, B, 100], c [9, B, 100] -> y [B, 111], h_out, c_out
+Normalisation is baked into both graphs; metadata names joints, 6D convention, rate and window.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from . import skeleton as sk
+from .train import model_from_checkpoint
+
+OPSET = 15
+VERSION = "1"
+WINDOW = 35
+RATE_HZ = 60
+
+
+class Windowed(nn.Module):
+    def __init__(self, net):
+        super().__init__()
+        self.net = net
+
+    def forward(self, x):
+        y, _ = self.net(x, None)
+        return y[:, -1]
+
+
+class Streaming(nn.Module):
+    def __init__(self, net):
+        super().__init__()
+        self.net = net
+
+    def forward(self, x, h, c):
+        y, (h2, c2) = self.net(x.unsqueeze(1), (h, c))
+        return y[:, 0], h2, c2
+
+
+def metadata(mode: str) -> dict:
+    return {"geopose.version": VERSION, "geopose.mode": mode, "geopose.joints": ",".join(sk.JOINTS),
+            "geopose.points": ",".join(sk.POINTS), "geopose.sixd": "columns", "geopose.rate_hz": str(RATE_HZ),
+            "geopose.window": str(WINDOW), "geopose.space": "unity-left-handed-y-up-metres",
+            "geopose.x": "3 trackers (head, left, right) x [p_a(3), 6D(R_a)(6)]",
+            "geopose.y": "pelvis p_a(3), 6D(R_a pelvis)(6), 6D(local R) x 17 in joint order"}
+
+
+def _export(module, args, path: Path, inputs, outputs, dynamic, mode):
+    import onnx
+    torch.onnx.export(module, args, str(path), opset_version=OPSET, input_names=inputs, output_names=outputs,
+                      dynamic_axes=dynamic, do_constant_folding=True)
+    m = onnx.load(str(path))
+    for k, v in metadata(mode).items():
+        p = m.metadata_props.add()
+        p.key, p.value = k, v
+    m.producer_name = "geopose-avatar"
+    onnx.checker.check_model(m)
+    onnx.save(m, str(path))
+    return path
+
+
+def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed: int = 0) -> list[Path]:
+    net = model_from_checkpoint(checkpoint)
+    out.mkdir(parents=True, exist_ok=True)
+    n, hdim = net.n_units, net.cfg.lstm_hidden
+    win, stream = Windowed(net).eval(), Streaming(net).eval()
+    x = torch.zeros(2, WINDOW, sk.X_DIM) + net.x_mean
+    paths = [
+        _export(win, (x,), out / "geopose-windowed.onnx", ["x"], ["y"], {"x": {0: "batch"}, "y": {0: "batch"}},
+                "windowed"),
+        _export(stream, (x[:, 0], torch.zeros(n, 2, hdim), torch.zeros(n, 2, hdim)), out / "geopose-streaming.onnx",
+                ["x", "h", "c"], ["y", "h_out", "c_out"],
+                {"x": {0: "batch"}, "h": {1: "batch"}, "c": {1: "batch"}, "y": {0: "batch"},
+                 "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming"),
+    ]
+    if golden is not None:
+        paths.append(write_model_golden(net, golden, seed))
+    return paths
+
+
+@torch.no_grad()
+def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | None = None) -> Path:
+    """Input/output pairs from PyTorch for both graphs (ONNX Runtime must match within 1e-4).
+    Inputs are plausible X: the normalisation mean plus noise, unless real X are given."""
+    rng = np.random.default_rng(seed)
+    mean, std = net.x_mean.numpy(), net.x_std.numpy()
+    if inputs is None:
+        inputs = (mean + 0.5 * std * rng.standard_normal((3, 60, sk.X_DIM))).astype(np.float32)
+    win_cases = []
+    for i in range(len(inputs)):
+        xw = torch.from_numpy(inputs[i:i + 1, -WINDOW:])
+        win_cases.append({"x": _r(xw[0].numpy()), "y": _r(Windowed(net)(xw)[0].numpy())})
+    seq = torch.from_numpy(inputs[:2])          # batch of 2 sequences, stepped one frame at a time
+    h = torch.zeros(net.n_units, 2, net.cfg.lstm_hidden)
+    c = torch.zeros_like(h)
+    ys = []
+    for t in range(seq.shape[1]):
+        y, h, c = Streaming(net)(seq[:, t], h, c)
+        ys.append(y.numpy())
+    stream = {"batch": 2, "frames": int(seq.shape[1]), "x": _r(seq.numpy()), "y": _r(np.stack(ys, 1)),
+              "h_final": _r(h.numpy()), "c_final": _r(c.numpy())}
+    doc = {"schema": "windowed: list of {x [35][27] oldest first, y [111]} (batch 1). streaming: x [batch][frames][27] "
+                     "stepped from zero h/c one frame at a time; y [batch][frames][111]; h_final/c_final [9][batch][100]. "
+                     "Model files: Runtime/Models/geopose-{windowed,streaming}.onnx. Tolerance 1e-4.",
+           "windowed": win_cases, "streaming": stream}
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "golden-model.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def _r(a):
+    return np.round(np.asarray(a, dtype=np.float64), 7).tolist()

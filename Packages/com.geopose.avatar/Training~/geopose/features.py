@@ -1,0 +1,221 @@
+"""The one feature function of GeoPose: mocap -> imaginary trackers -> avatar frame -> X, Y, and back.
+
+Training, evaluation, golden vectors and replay all call these functions; nothing else computes
+the representation. Everything is in Unity space (Documentation~/conventions.md).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import geometry as g
+from . import skeleton as sk
+
+HEADING_EPS = 1e-3
+UP = np.array([0.0, 1.0, 0.0])
+
+
+@dataclass
+class Clip:
+    """One clip on the canonical skeleton at 60 Hz."""
+    name: str
+    fps: float
+    rotations: np.ndarray   # (T, 22, 3, 3) canonical global rotations (identity = T-pose facing +Z)
+    positions: np.ndarray   # (T, 22, 3) source world positions (metres)
+    offsets: np.ndarray     # (22, 3) bone offsets in the parent's canonical frame; row 0 unused
+
+    @property
+    def frames(self) -> int:
+        return self.rotations.shape[0]
+
+
+def rest_facing(rest_positions: np.ndarray) -> np.ndarray:
+    """O = [right up forward] (columns) of a rest pose, from the hips (conventions.md)."""
+    right = rest_positions[sk.INDEX["right_hip"]] - rest_positions[sk.INDEX["left_hip"]]
+    right = g.normalize(right * np.array([1.0, 0.0, 1.0]))
+    fwd = np.cross(right, UP)
+    return np.stack([right, UP, fwd], axis=-1)
+
+
+def swing(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The smallest rotation taking unit direction a onto unit direction b."""
+    axis = np.cross(a, b)
+    s, c = np.linalg.norm(axis), float(np.dot(a, b))
+    if s < 1e-9:
+        return np.eye(3) if c > 0 else g.axis_angle(np.array([0.0, 0.0, 1.0]), np.pi)
+    return g.axis_angle(axis / s, np.arctan2(s, c))
+
+
+def rest_corrections(rest_positions: np.ndarray) -> np.ndarray:
+    """(22, 3, 3) per-point right-multipliers Q with R_canon = R_source Q (conventions.md).
+    Q = swing(O b, d_rest) O: O removes the rest facing; the swing makes each bone's rest
+    direction d_rest the canonical T-pose direction b (a no-op for sources already in a T-pose)."""
+    o = rest_facing(rest_positions)
+    q = np.broadcast_to(o, (sk.N_POINTS, 3, 3)).copy()
+    for name, (child, b) in sk.REST_BONES.items():
+        j = sk.INDEX[name]
+        d = rest_positions[sk.INDEX[child]] - rest_positions[j]
+        if np.linalg.norm(d) > 1e-3:   # zero-length bones (cgspeed spine2 -> spine3) keep O
+            q[j] = swing(o @ b, d / np.linalg.norm(d)) @ o
+    for name, same in sk.REST_SAME_AS.items():
+        q[sk.INDEX[name]] = q[sk.INDEX[same]]
+    return q
+
+
+def canonicalize(motion) -> Clip:
+    """SourceMotion (readers) -> Clip: rest facing and rest bone directions removed, offsets measured."""
+    rot = motion.rotations @ rest_corrections(motion.rest_positions)
+    pos = motion.positions
+    par = sk.PARENTS
+    offsets = np.zeros((sk.N_POINTS, 3))
+    for j in range(1, sk.N_POINTS):
+        p = par[j]
+        d = pos[:, j] - pos[:, p]
+        offsets[j] = np.mean(np.einsum("tji,tj->ti", rot[:, p], d), axis=0)
+    return Clip(name=str(motion.path), fps=float(motion.fps), rotations=rot, positions=pos,
+                offsets=offsets)
+
+
+def local_rotations(glob: np.ndarray) -> np.ndarray:
+    """(T, 22, 3, 3) global -> (T, 18, 3, 3) parent-local for the rotation joints (pelvis: global)."""
+    loc = glob[:, : sk.N_ROT].copy()
+    par = sk.PARENTS[1: sk.N_ROT]
+    loc[:, 1:] = np.swapaxes(glob[:, par], -1, -2) @ glob[:, 1: sk.N_ROT]
+    return loc
+
+
+def trackers(clip: Clip):
+    """Imaginary trackers (T, 3, 3) positions and (T, 3, 3, 3) rotations: head, left, right."""
+    r, p = clip.rotations, clip.positions
+    h, lw, rw = sk.INDEX["head"], sk.INDEX["left_wrist"], sk.INDEX["right_wrist"]
+    tp = np.stack([
+        p[:, h] + r[:, h] @ sk.HMD_OFFSET,
+        p[:, lw] + r[:, lw] @ sk.CONTROLLER_OFFSET["left"],
+        p[:, rw] + r[:, rw] @ sk.CONTROLLER_OFFSET["right"],
+    ], axis=1)
+    tr = np.stack([r[:, h], r[:, lw], r[:, rw]], axis=1)
+    return tp, tr
+
+
+def heading(head_rot: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
+    """Horizontal forward z_a per frame (T, 3) with both fallbacks of conventions.md; never NaN."""
+    head_rot = np.asarray(head_rot)
+    f = head_rot[..., :, 2]
+    u = head_rot[..., :, 1]
+    h = f * np.array([1.0, 0.0, 1.0])
+    ok = np.linalg.norm(h, axis=-1) >= HEADING_EPS
+    sign = -np.where(f[..., 1] >= 0, 1.0, -1.0)[..., None]
+    h2 = sign * u * np.array([1.0, 0.0, 1.0])
+    h = np.where(ok[..., None], h, h2)
+    ok = np.linalg.norm(h, axis=-1) >= HEADING_EPS
+    h = np.nan_to_num(h)
+    ok &= np.isfinite(head_rot).all(axis=(-1, -2))
+    # Fallback 2: the previous good frame's heading (initially +Z), forward-filled.
+    prev = np.array([0.0, 0.0, 1.0]) if previous is None else np.asarray(previous, dtype=np.float64)
+    flat_h, flat_ok = h.reshape(-1, 3), ok.reshape(-1)
+    idx = np.where(flat_ok, np.arange(flat_ok.size), -1)
+    idx = np.maximum.accumulate(idx)
+    out = np.where((idx >= 0)[:, None], flat_h[np.maximum(idx, 0)], prev)
+    return g.normalize(out).reshape(h.shape)
+
+
+def avatar_frame(tracker_pos: np.ndarray, tracker_rot: np.ndarray, previous_heading=None):
+    """Origin a (T, 3) on the floor and M (T, 3, 3) with rows x_a, y_a, z_a (Eqs. 1-7)."""
+    c = 0.5 * (tracker_pos.min(axis=-2) + tracker_pos.max(axis=-2))
+    a = c * np.array([1.0, 0.0, 1.0])
+    z = heading(tracker_rot[..., 0, :, :], previous_heading)
+    y = np.broadcast_to(UP, z.shape)
+    x = np.cross(y, z)
+    m = np.stack([x, y, z], axis=-2)
+    return a, m
+
+
+def encode_x(tracker_pos, tracker_rot, origin, m) -> np.ndarray:
+    """X (T, 27): per tracker p_a (3) then 6D(R_a) (6)."""
+    pa = np.einsum("tij,tsj->tsi", m, tracker_pos - origin[:, None])
+    ra = m[:, None] @ tracker_rot
+    return np.concatenate([pa, g.sixd_encode(ra)], axis=-1).reshape(len(origin), sk.X_DIM)
+
+
+def encode_y(clip: Clip, origin, m) -> np.ndarray:
+    """Y (T, 111): pelvis p_a, 6D(R_a(pelvis)), then 6D of the 17 local rotations."""
+    loc = local_rotations(clip.rotations)
+    pel_p = np.einsum("tij,tj->ti", m, clip.positions[:, 0] - origin)
+    pel_r = m @ clip.rotations[:, 0]
+    return np.concatenate([pel_p, g.sixd_encode(pel_r), g.sixd_encode(loc[:, 1:]).reshape(len(origin), -1)],
+                          axis=-1)
+
+
+def features(clip: Clip):
+    """(X, Y, origin, M) of a clip: the training, evaluation and replay input in one call."""
+    tp, tr = trackers(clip)
+    origin, m = avatar_frame(tp, tr)
+    return encode_x(tp, tr, origin, m), encode_y(clip, origin, m), origin, m
+
+
+def forward_kinematics(pelvis_pos, local, offsets):
+    """Pelvis world position (T, 3), local rotations (T, 18, 3, 3) (pelvis global) and offsets (22, 3)
+    -> world positions (T, 22, 3) and global rotations (T, 18, 3, 3). End points take their parent's
+    rotation."""
+    t = pelvis_pos.shape[0]
+    glob = np.empty((t, sk.N_ROT, 3, 3))
+    pos = np.empty((t, sk.N_POINTS, 3))
+    glob[:, 0] = local[:, 0]
+    pos[:, 0] = pelvis_pos
+    for j in range(1, sk.N_POINTS):
+        p = sk.PARENTS[j]
+        pos[:, j] = pos[:, p] + glob[:, p] @ offsets[j]
+        if j < sk.N_ROT:
+            glob[:, j] = glob[:, p] @ local[:, j]
+    return pos, glob
+
+
+def decode_y(y, origin, m, offsets):
+    """Inverse path (Eqs. 8-9 + FK): Y (T, 111) + avatar frame + skeleton -> world (positions (T, 22, 3),
+    global rotations (T, 18, 3, 3))."""
+    y = np.asarray(y, dtype=np.float64)
+    t = y.shape[0]
+    a_t = np.swapaxes(m, -1, -2)
+    pel_p = np.einsum("tij,tj->ti", a_t, y[:, 0:3]) + origin
+    loc = np.empty((t, sk.N_ROT, 3, 3))
+    loc[:, 0] = a_t @ g.sixd_decode(y[:, 3:9])
+    loc[:, 1:] = g.sixd_decode(y[:, 9:].reshape(t, sk.N_ROT - 1, 6))
+    return forward_kinematics(pel_p, loc, offsets)
+
+
+def to_world(p_a, r_a, origin, m):
+    """Avatar-frame poses back to world (Eqs. 8-9): p_w = M^T p_a + a, R_w = M^T R_a."""
+    a_t = np.swapaxes(m, -1, -2)
+    return np.einsum("tij,tsj->tsi", a_t, p_a) + origin[:, None], a_t[:, None] @ r_a
+
+
+def decode_trackers(x, origin, m):
+    """X (T, 27) + avatar frame -> world tracker positions (T, 3, 3) and rotations (T, 3, 3, 3)."""
+    x = np.asarray(x, dtype=np.float64).reshape(len(x), 3, 9)
+    return to_world(x[..., 0:3], g.sixd_decode(x[..., 3:9]), np.asarray(origin, np.float64), np.asarray(m, np.float64))
+
+
+def head_world_frame(tracker_pos):
+    """The baseline frame: origin under the head, world axes (no heading, no AABB)."""
+    origin = tracker_pos[:, 0] * np.array([1.0, 0.0, 1.0])
+    return origin, np.broadcast_to(np.eye(3), (len(origin), 3, 3)).copy()
+
+
+def reframe(x, y, origin, m, frame: str):
+    """Re-express stored (X, Y) in another reference frame: 'avatar' (unchanged) or 'head-world'
+    (baseline b). Only X and the pelvis part of Y depend on the frame."""
+    if frame == "avatar":
+        return x, y
+    if frame != "head-world":
+        raise ValueError(f"unknown frame '{frame}' (avatar|head-world)")
+    origin, m = np.asarray(origin, np.float64), np.asarray(m, np.float64)
+    tp, tr = decode_trackers(x, origin, m)
+    o2, m2 = head_world_frame(tp)
+    x2 = encode_x(tp, tr, o2, m2)
+    y = np.asarray(y, np.float64)
+    pel_p, pel_r = to_world(y[:, None, 0:3], g.sixd_decode(y[:, None, 3:9]), origin, m)
+    y2 = y.copy()
+    y2[:, 0:3] = pel_p[:, 0] - o2
+    y2[:, 3:9] = g.sixd_encode(pel_r[:, 0])
+    return x2.astype(np.float32), y2.astype(np.float32)

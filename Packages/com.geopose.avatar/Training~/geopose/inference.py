@@ -1,0 +1,43 @@
+"""Running a trained network over clips in the two deployment modes, exactly as the runtime does:
+windowed (each frame sees the last 35 frames, zero state; before 35 frames exist the window is
+padded at the front with the first frame, as Runtime/Core's WindowedHistory does) and streaming
+(one step per frame, state carried from a zero state at the clip's start)."""
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+WINDOW = 35
+
+
+def windows(x: np.ndarray, frames: np.ndarray, window: int = WINDOW) -> np.ndarray:
+    """(T, 27) clip, frame indices -> (N, window, 27) windows ending at those frames."""
+    padded = np.concatenate([np.repeat(x[:1], window - 1, axis=0), x], axis=0)
+    idx = frames[:, None] + np.arange(window)[None]
+    return padded[idx]
+
+
+@torch.no_grad()
+def run_windowed(net, x: np.ndarray, frames: np.ndarray | None = None, batch: int = 512) -> np.ndarray:
+    frames = np.arange(len(x)) if frames is None else frames
+    out = np.empty((len(frames), net.cfg.y_dim), dtype=np.float32)
+    for i in range(0, len(frames), batch):
+        w = torch.from_numpy(windows(x, frames[i:i + batch]).astype(np.float32))
+        y, _ = net(w, None)
+        out[i:i + batch] = y[:, -1].numpy()
+    return out
+
+
+@torch.no_grad()
+def run_streaming(net, clips: list) -> list:
+    """Several clips (each (T_i, 27)) stepped together, one sequence per batch row."""
+    if not clips:
+        return []
+    t_max = max(len(c) for c in clips)
+    xb = np.zeros((len(clips), t_max, clips[0].shape[1]), dtype=np.float32)
+    for i, c in enumerate(clips):
+        xb[i, :len(c)] = c
+        xb[i, len(c):] = c[-1]
+    y, _ = net(torch.from_numpy(xb), None)     # the same as stepping frame by frame (LSTM)
+    y = y.numpy()
+    return [y[i, :len(c)] for i, c in enumerate(clips)]
