@@ -53,7 +53,15 @@ namespace UnityEngine
         public T AddComponent<T>() where T : Component => throw F.X();
         public T GetComponent<T>() => throw F.X();
         public T GetComponentInChildren<T>() => throw F.X();
+        public static GameObject CreatePrimitive(PrimitiveType type) => throw F.X();
     }
+
+    public enum PrimitiveType
+    {
+        Sphere = 0, Capsule = 1, Cylinder = 2, Cube = 3, Plane = 4, Quad = 5,
+    }
+
+    public class Collider : Component { }
 
     public class Transform : Component, System.Collections.IEnumerable
     {
@@ -69,6 +77,7 @@ namespace UnityEngine
         public void SetParent(Transform parent, bool worldPositionStays) => throw F.X();
         public Transform GetChild(int index) => throw F.X();
         public Transform Find(string n) => throw F.X();
+        public Vector3 InverseTransformPoint(Vector3 position) => throw F.X();
         public System.Collections.IEnumerator GetEnumerator() => throw F.X();
     }
 
@@ -80,6 +89,9 @@ namespace UnityEngine
         public Vector3(float x, float y, float z) => throw F.X();
         public static Vector3 zero => throw F.X();
         public static Vector3 one => throw F.X();
+        public static Vector3 up => throw F.X();
+        public static Vector3 left => throw F.X();
+        public static Vector3 right => throw F.X();
         public float magnitude => throw F.X();
         public static Vector3 operator +(Vector3 a, Vector3 b) => throw F.X();
         public static Vector3 operator -(Vector3 a, Vector3 b) => throw F.X();
@@ -95,6 +107,10 @@ namespace UnityEngine
         public float w;
         public Quaternion(float x, float y, float z, float w) => throw F.X();
         public static Quaternion identity => throw F.X();
+        public static float Angle(Quaternion a, Quaternion b) => throw F.X();
+        public static Quaternion Euler(float x, float y, float z) => throw F.X();
+        public static Quaternion Euler(Vector3 euler) => throw F.X();
+        public static Quaternion LookRotation(Vector3 forward, Vector3 upwards) => throw F.X();
         public static Quaternion operator *(Quaternion lhs, Quaternion rhs) => throw F.X();
         public static Vector3 operator *(Quaternion rotation, Vector3 point) => throw F.X();
     }
@@ -118,6 +134,7 @@ namespace UnityEngine
     public static class Debug
     {
         public static void Log(object message) => throw F.X();
+        public static void Log(object message, Object context) => throw F.X();
         public static void LogWarning(object message) => throw F.X();
         public static void LogWarning(object message, Object context) => throw F.X();
         public static void LogError(object message) => throw F.X();
@@ -206,4 +223,12 @@ namespace UnityEngine
     }
 
     public class YieldInstruction { }
+}
+
+namespace Unity.Collections
+{
+    public enum Allocator
+    {
+        Invalid = 0, None = 1, Temp = 2, TempJob = 3, Persistent = 4, AudioKernel = 5, Domain = 6, FirstUserIndex = 64,
+    }
 }

@@ -1,0 +1,97 @@
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
+using UnityEditor;
+using UnityEngine;
+
+namespace GeoPose.Avatar.Editor
+{
+    /// <summary>
+    /// The GeoPoseAvatar inspector: the usual fields, then what is missing (no Humanoid avatar, no
+    /// model, trackers not found) with a button that fixes it where it can, and height calibration.
+    /// </summary>
+    [CustomEditor(typeof(GeoPoseAvatar))]
+    public sealed class GeoPoseAvatarEditor : UnityEditor.Editor
+    {
+        /// <inheritdoc/>
+        public override void OnInspectorGUI()
+        {
+            DrawDefaultInspector();
+            var avatar = (GeoPoseAvatar)target;
+
+            // Animator / Humanoid
+            if (avatar.animator == null)
+            {
+                var found = avatar.GetComponentInChildren<Animator>();
+                EditorGUILayout.HelpBox("No Animator assigned.", MessageType.Error);
+                if (found != null && GUILayout.Button("Use the Animator on '" + found.name + "'"))
+                {
+                    Undo.RecordObject(avatar, "Assign Animator");
+                    avatar.animator = found;
+                    EditorUtility.SetDirty(avatar);
+                }
+            }
+            else if (avatar.animator.avatar == null || !avatar.animator.avatar.isHuman || !avatar.animator.avatar.isValid)
+            {
+                EditorGUILayout.HelpBox("The Animator has no valid Humanoid Avatar. Select the model asset, set Rig > Animation Type " +
+                    "to Humanoid and assign the generated Avatar.", MessageType.Error);
+            }
+
+            // Models
+            if (avatar.resources == null)
+            {
+                EditorGUILayout.HelpBox("No GeoPose resource set (models) assigned.", MessageType.Error);
+                if (GUILayout.Button("Find a GeoPose Resource Set"))
+                {
+                    var set = GeoPoseSetup.FindResourceSet();
+                    if (set != null)
+                    {
+                        Undo.RecordObject(avatar, "Assign GeoPose resources");
+                        avatar.resources = set;
+                        EditorUtility.SetDirty(avatar);
+                    }
+                    else Debug.LogWarning("GeoPose: no GeoPoseResourceSet asset found. Create one with Assets > Create > GeoPose > Resource Set and assign the models from Packages/GeoPose Avatar/Runtime/Models.");
+                }
+            }
+            else if (avatar.resources.ModelFor(avatar.mode) == null)
+            {
+                EditorGUILayout.HelpBox("The resource set has no " + avatar.mode + " model.", MessageType.Error);
+            }
+
+            // Trackers
+            if (avatar.trackerSource == null)
+            {
+                EditorGUILayout.HelpBox("No tracker source.", MessageType.Error);
+                if (GUILayout.Button("Add a Transform Tracker Source (auto-find XR Origin)"))
+                    GeoPoseSetup.AddTransformSource(avatar);
+            }
+            else
+            {
+                string problem = avatar.trackerSource.Problem;
+                if (problem != null)
+                {
+                    EditorGUILayout.HelpBox("Tracker source: " + problem + ".", MessageType.Warning);
+                    var transforms = avatar.trackerSource as TransformTrackerSource;
+                    if (transforms != null && GUILayout.Button("Find trackers (XR Origin: Main Camera, Left/Right Controller)"))
+                    {
+                        Undo.RecordObject(transforms, "Find GeoPose trackers");
+                        if (!transforms.AutoFind()) Debug.LogWarning("GeoPose: some trackers were not found: " + transforms.Problem, transforms);
+                        EditorUtility.SetDirty(transforms);
+                    }
+                }
+            }
+
+            // Run-time state
+            if (EditorApplication.isPlaying)
+            {
+                if (avatar.Problem != null) EditorGUILayout.HelpBox("Not running: " + avatar.Problem, MessageType.Warning);
+                if (avatar.Height != null)
+                    EditorGUILayout.LabelField("User eye height", avatar.Height.IsCalibrated ? avatar.Height.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
+                if (GUILayout.Button("Calibrate height (stand straight, look ahead)"))
+                {
+                    if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);
+                }
+                if (GUILayout.Button("Capture the rig's current pose as its T-pose")) avatar.CaptureRestPose();
+            }
+        }
+    }
+}
+#endif
