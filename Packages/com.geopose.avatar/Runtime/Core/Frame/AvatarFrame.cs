@@ -13,7 +13,7 @@ namespace GeoPose.Core
         /// <summary>Threshold below which a horizontal heading is considered degenerate.</summary>
         public const float HeadingEpsilon = 1e-3f;
 
-        /// <summary>Origin a = (c.x, 0, c.z).</summary>
+        /// <summary>Origin a: the centre of the trackers' box in the heading axes, on the floor.</summary>
         public Vec3 Origin;
         /// <summary>World-to-avatar rotation, rows x_a (right), y_a (up), z_a (forward).</summary>
         public Mat3 M;
@@ -41,11 +41,6 @@ namespace GeoPose.Core
         /// <summary>The same with the head rotation as a matrix (its columns 2 and 1 give forward and up).</summary>
         public static AvatarFrame Solve(Vec3 head, Mat3 headRotation, Vec3 left, Vec3 right, Vec3 previousForward)
         {
-            float minX = Math.Min(head.X, Math.Min(left.X, right.X)), maxX = Math.Max(head.X, Math.Max(left.X, right.X));
-            float minZ = Math.Min(head.Z, Math.Min(left.Z, right.Z)), maxZ = Math.Max(head.Z, Math.Max(left.Z, right.Z));
-            Vec3 origin = new Vec3(0.5f * (minX + maxX), 0f, 0.5f * (minZ + maxZ));
-            if (!origin.IsFinite) origin = Vec3.Zero;
-
             Mat3 rh = headRotation;
             Vec3 f = rh.Column(2);
             Vec3 h = new Vec3(f.X, 0f, f.Z);
@@ -63,6 +58,15 @@ namespace GeoPose.Core
             }
             Vec3 y = Vec3.UnitY;
             Vec3 x = Vec3.Cross(y, z);
+            // The bounding box is taken in the heading-aligned axes, not the world's: a world-axis
+            // box shifts relative to the body as the user turns and breaks yaw invariance
+            // (conventions.md, "Avatar frame").
+            float hx = Vec3.Dot(head, x), lx = Vec3.Dot(left, x), rx = Vec3.Dot(right, x);
+            float hz = Vec3.Dot(head, z), lz = Vec3.Dot(left, z), rz = Vec3.Dot(right, z);
+            float cx = 0.5f * (Math.Min(hx, Math.Min(lx, rx)) + Math.Max(hx, Math.Max(lx, rx)));
+            float cz = 0.5f * (Math.Min(hz, Math.Min(lz, rz)) + Math.Max(hz, Math.Max(lz, rz)));
+            Vec3 origin = x * cx + z * cz;
+            if (!origin.IsFinite) origin = Vec3.Zero;
             return new AvatarFrame(origin, Mat3.FromRows(x, y, z));
         }
 

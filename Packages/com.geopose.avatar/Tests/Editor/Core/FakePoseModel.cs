@@ -51,7 +51,8 @@ namespace GeoPose.Core.Tests
                     {
                         int i = (l * batch + b) * ModelShape.Hidden + k;
                         float xi = x[b * fs + (l + k) % fs];
-                        hOut[i] = (float)Math.Tanh(0.5f * h[i] + 0.1f * xi);
+                        float z = 0.5f * h[i] + 0.1f * xi;
+                        hOut[i] = z / (1f + Math.Abs(z));   // a cheap squashing function keeps the fuzz fast
                         cOut[i] = 0.9f * c[i] + 0.01f * xi;
                     }
             for (int b = 0; b < batch; b++)
