@@ -105,7 +105,7 @@ def heading(head_rot: np.ndarray, previous: np.ndarray | None = None) -> np.ndar
     u = head_rot[..., :, 1]
     h = f * np.array([1.0, 0.0, 1.0])
     ok = np.linalg.norm(h, axis=-1) >= HEADING_EPS
-    sign = -np.where(f[..., 1] >= 0, 1.0, -1.0)[..., None]
+    sign = -np.where(f[..., 1] > 0, 1.0, -1.0)[..., None]
     h2 = sign * u * np.array([1.0, 0.0, 1.0])
     h = np.where(ok[..., None], h, h2)
     ok = np.linalg.norm(h, axis=-1) >= HEADING_EPS
@@ -121,13 +121,19 @@ def heading(head_rot: np.ndarray, previous: np.ndarray | None = None) -> np.ndar
 
 
 def avatar_frame(tracker_pos: np.ndarray, tracker_rot: np.ndarray, previous_heading=None):
-    """Origin a (T, 3) on the floor and M (T, 3, 3) with rows x_a, y_a, z_a (Eqs. 1-7)."""
-    c = 0.5 * (tracker_pos.min(axis=-2) + tracker_pos.max(axis=-2))
-    a = c * np.array([1.0, 0.0, 1.0])
+    """Origin a (T, 3) on the floor and M (T, 3, 3) with rows x_a, y_a, z_a (Eqs. 1-7).
+
+    The bounding box of step 1 is taken in the heading-aligned axes (x_a, z_a), not in the world
+    axes: a world-axis box moves relative to the body as the user turns (up to ~2.5 cm on real
+    clips), which breaks the yaw invariance GeoPose rests on (tests/test_features.py)."""
     z = heading(tracker_rot[..., 0, :, :], previous_heading)
     y = np.broadcast_to(UP, z.shape)
     x = np.cross(y, z)
     m = np.stack([x, y, z], axis=-2)
+    local = np.einsum("...ij,...sj->...si", m, tracker_pos)
+    c = 0.5 * (local.min(axis=-2) + local.max(axis=-2))
+    c[..., 1] = 0.0                                   # onto the floor (Eq. 4)
+    a = np.einsum("...ji,...j->...i", m, c)
     return a, m
 
 
