@@ -1,0 +1,160 @@
+using System;
+using System.Collections.Generic;
+using System.IO;
+using NUnit.Framework;
+
+namespace GeoPose.Core.Tests
+{
+    /// <summary>
+    /// Parity with the Python side (Training~, `make golden`): avatar frame, X, 6D and decode + FK
+    /// from Tests/Data~/golden-frame.json, within 1e-5. Ignored, with a message, when the file is absent.
+    /// </summary>
+    public class GoldenFrameTests
+    {
+        const double Tol = 1e-5;
+        static Dictionary<string, object> _root;
+
+        static Dictionary<string, object> Root()
+        {
+            if (_root != null) return _root;
+            string path = TestData.Find("golden-frame.json");
+            if (path == null) Assert.Ignore("Tests/Data~/golden-frame.json not found (run `make golden`); parity with Python is not checked");
+            _root = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "golden-frame.json");
+            return _root;
+        }
+
+        static List<object> Cases(string key) => MiniJson.Arr(MiniJson.Get(Root(), key), key);
+
+        static Vec3 V(object o, string what) { double[] a = MiniJson.Numbers(o, what); return new Vec3((float)a[0], (float)a[1], (float)a[2]); }
+
+        static Mat3 Rows(object o, string what)
+        {
+            List<object> r = MiniJson.Arr(o, what);
+            return Mat3.FromRows(V(r[0], what), V(r[1], what), V(r[2], what));
+        }
+
+        static TrackerSample Tracker(Dictionary<string, object> c, string name)
+        {
+            var t = MiniJson.Obj(MiniJson.Get(c, name), name);
+            double[] q = MiniJson.Numbers(MiniJson.Get(t, "q"), name + ".q");
+            return new TrackerSample(V(MiniJson.Get(t, "p"), name + ".p"), new Quat((float)q[0], (float)q[1], (float)q[2], (float)q[3]));
+        }
+
+        static Skeleton GoldenSkeleton()
+        {
+            var s = MiniJson.Obj(MiniJson.Get(Root(), "skeleton"), "skeleton");
+            List<object> names = MiniJson.Arr(MiniJson.Get(s, "points"), "points");
+            double[] parents = MiniJson.Numbers(MiniJson.Get(s, "parents"), "parents");
+            List<object> offs = MiniJson.Arr(MiniJson.Get(s, "offsets"), "offsets");
+            var n = new string[names.Count]; var p = new int[names.Count]; var o = new Vec3[names.Count];
+            for (int i = 0; i < n.Length; i++) { n[i] = (string)names[i]; p[i] = (int)parents[i]; o[i] = V(offs[i], "offsets"); }
+            return new Skeleton(n, p, o, CanonicalSkeleton.RotationJointCount);
+        }
+
+        static void Near(double actual, double expected, string what)
+        {
+            Assert.That(Math.Abs(actual - expected), Is.LessThanOrEqualTo(Tol), what + ": " + actual + " vs " + expected);
+        }
+
+        [Test]
+        public void Skeleton_MatchesTheCanonicalOrder()
+        {
+            Skeleton s = GoldenSkeleton();
+            for (int i = 0; i < s.PointCount; i++)
+            {
+                Assert.That(s.Name(i), Is.EqualTo(CanonicalSkeleton.Names[i]));
+                Assert.That(s.Parent(i), Is.EqualTo(CanonicalSkeleton.Parents[i]));
+            }
+        }
+
+        [Test]
+        public void FrameCases_OriginRotationAndX()
+        {
+            int n = 0;
+            foreach (object o in Cases("frame_cases"))
+            {
+                var c = MiniJson.Obj(o, "frame case");
+                string name = (string)MiniJson.Get(c, "name");
+                var f = new TrackerFrame(0, Tracker(c, "head"), Tracker(c, "left"), Tracker(c, "right"));
+                AvatarFrame a = AvatarFrame.Solve(f, V(MiniJson.Get(c, "previous_heading"), "previous_heading"));
+                Vec3 origin = V(MiniJson.Get(c, "origin"), "origin");
+                Mat3 m = Rows(MiniJson.Get(c, "m_rows"), "m_rows");
+                for (int k = 0; k < 3; k++) Near(a.Origin[k], origin[k], name + " origin[" + k + "]");
+                Assert.That(Mat3.MaxAbsDiff(a.M, m), Is.LessThanOrEqualTo(Tol), name + " M");
+                double[] x = MiniJson.Numbers(MiniJson.Get(c, "x"), "x");
+                var mine = new float[27];
+                Features.Compute(f, a, mine);
+                for (int k = 0; k < 27; k++) Near(mine[k], x[k], name + " x[" + k + "]");
+                n++;
+            }
+            TestContext.WriteLine(n + " frame cases within " + Tol);
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
+        [Test]
+        public void SixDCases_EncodeAndDecode()
+        {
+            var s = MiniJson.Obj(MiniJson.Get(Root(), "sixd_cases"), "sixd_cases");
+            var d = new float[6];
+            int n = 0;
+            foreach (object o in MiniJson.Arr(MiniJson.Get(s, "encode"), "encode"))
+            {
+                var c = MiniJson.Obj(o, "encode case");
+                SixD.Encode(Rows(MiniJson.Get(c, "matrix_rows"), "matrix_rows"), d);
+                double[] e = MiniJson.Numbers(MiniJson.Get(c, "sixd"), "sixd");
+                for (int k = 0; k < 6; k++) Near(d[k], e[k], "encode " + n + " [" + k + "]");
+                n++;
+            }
+            foreach (object o in MiniJson.Arr(MiniJson.Get(s, "decode"), "decode"))
+            {
+                var c = MiniJson.Obj(o, "decode case");
+                double[] e = MiniJson.Numbers(MiniJson.Get(c, "sixd"), "sixd");
+                for (int k = 0; k < 6; k++) d[k] = (float)e[k];
+                Assert.That(Mat3.MaxAbsDiff(SixD.Decode(d), Rows(MiniJson.Get(c, "matrix_rows"), "matrix_rows")), Is.LessThanOrEqualTo(Tol), "decode " + n);
+                n++;
+            }
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
+        [Test]
+        public void DecodeCases_PositionsAndGlobalRotations()
+        {
+            Skeleton sk = GoldenSkeleton();
+            var locals = new Mat3[18]; var g = new Mat3[18]; var pos = new Vec3[22];
+            int n = 0;
+            foreach (object o in Cases("decode_cases"))
+            {
+                var c = MiniJson.Obj(o, "decode case");
+                string name = (string)MiniJson.Get(c, "name");
+                double[] yd = MiniJson.Numbers(MiniJson.Get(c, "y"), "y");
+                var y = new float[yd.Length];
+                for (int k = 0; k < y.Length; k++) y[k] = (float)yd[k];
+                var frame = new AvatarFrame(V(MiniJson.Get(c, "origin"), "origin"), Rows(MiniJson.Get(c, "m_rows"), "m_rows"));
+                PoseDecoder.Decode(y, frame, sk, locals, g, pos);
+                List<object> ep = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
+                for (int j = 0; j < 22; j++)
+                {
+                    Vec3 e = V(ep[j], "positions");
+                    for (int k = 0; k < 3; k++) Near(pos[j][k], e[k], name + " point " + j + "[" + k + "]");
+                }
+                List<object> er = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
+                for (int j = 0; j < 18; j++)
+                {
+                    double[] q = MiniJson.Numbers(er[j], "rotations");
+                    Mat3 e = new Quat((float)q[0], (float)q[1], (float)q[2], (float)q[3]).ToMat3();
+                    Assert.That(Mat3.MaxAbsDiff(g[j], e), Is.LessThanOrEqualTo(Tol), name + " rotation " + j);
+                }
+                n++;
+            }
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
+        [Test]
+        public void TestData_IsFoundFromTheTestDirectory()
+        {
+            string p = TestData.Find("golden-frame.json");
+            if (p == null) Assert.Ignore("golden-frame.json not present");
+            Assert.That(p.Replace('\\', '/'), Does.Contain("Tests/Data~/golden-frame.json"));
+        }
+    }
+}
