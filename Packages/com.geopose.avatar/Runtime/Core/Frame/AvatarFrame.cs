@@ -4,7 +4,8 @@ namespace GeoPose.Core
 {
     /// <summary>
     /// The avatar frame of one tracker frame (method.md section 4, conventions.md): an origin a on
-    /// the floor under the centre of the trackers' bounding box and a heading-only rotation M (rows
+    /// the floor under the centre of the trackers' bounding box taken in the heading axes, and a
+    /// heading-only rotation M (rows
     /// x_a, y_a, z_a). p_a = M (p_w - a), R_a = M R_w; back: p_w = M^T p_a + a, R_w = M^T R_a.
     /// </summary>
     [Serializable]
@@ -58,21 +59,18 @@ namespace GeoPose.Core
             }
             Vec3 y = Vec3.UnitY;
             Vec3 x = Vec3.Cross(y, z);
-            // The bounding box is taken in the heading-aligned axes, not the world's: a world-axis
-            // box shifts relative to the body as the user turns and breaks yaw invariance
-            // (conventions.md, "Avatar frame").
-            float hx = Vec3.Dot(head, x), lx = Vec3.Dot(left, x), rx = Vec3.Dot(right, x);
-            float hz = Vec3.Dot(head, z), lz = Vec3.Dot(left, z), rz = Vec3.Dot(right, z);
-            float cx = 0.5f * (Math.Min(hx, Math.Min(lx, rx)) + Math.Max(hx, Math.Max(lx, rx)));
-            float cz = 0.5f * (Math.Min(hz, Math.Min(lz, rz)) + Math.Max(hz, Math.Max(lz, rz)));
-            Vec3 origin = x * cx + z * cz;
-            if (!origin.IsFinite) origin = Vec3.Zero;
-            return new AvatarFrame(origin, Mat3.FromRows(x, y, z));
-        }
+            Mat3 m = Mat3.FromRows(x, y, z);
 
-        /// <summary>Solves the frame of a tracker frame; see the overload.</summary>
-        public static AvatarFrame Solve(in TrackerFrame frame, Vec3 previousForward) =>
-            Solve(frame.Head.Position, frame.Head.Rotation, frame.Left.Position, frame.Right.Position, previousForward);
+            // The box is taken in the heading axes, not the world's: a world-axis box moves against
+            // the body as the user turns, which would break X's yaw invariance (conventions.md).
+            Vec3 ph = m * head, pl = m * left, pr = m * right;
+            float minX = Math.Min(ph.X, Math.Min(pl.X, pr.X)), maxX = Math.Max(ph.X, Math.Max(pl.X, pr.X));
+            float minZ = Math.Min(ph.Z, Math.Min(pl.Z, pr.Z)), maxZ = Math.Max(ph.Z, Math.Max(pl.Z, pr.Z));
+            Vec3 c = m.TransposeMultiply(new Vec3(0.5f * (minX + maxX), 0f, 0.5f * (minZ + maxZ)));
+            Vec3 origin = new Vec3(c.X, 0f, c.Z);
+            if (!origin.IsFinite) origin = Vec3.Zero;
+            return new AvatarFrame(origin, m);
+        }
 
         static bool TryUnitHorizontal(Vec3 h, out Vec3 unit)
         {
@@ -85,6 +83,10 @@ namespace GeoPose.Core
             unit = Vec3.UnitZ;
             return false;
         }
+
+        /// <summary>Solves the frame of a tracker frame; see the overload.</summary>
+        public static AvatarFrame Solve(in TrackerFrame frame, Vec3 previousForward) =>
+            Solve(frame.Head.Position, frame.Head.Rotation, frame.Left.Position, frame.Right.Position, previousForward);
 
         /// <summary>World (tracking-space) point to avatar frame: M (p - a).</summary>
         public Vec3 PointToAvatar(Vec3 pw) => M * (pw - Origin);

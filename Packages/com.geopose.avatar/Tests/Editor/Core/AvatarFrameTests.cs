@@ -26,6 +26,16 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void Origin_IsTheBoxCentreInTheHeadingAxes()
+        {
+            // Facing +X (yaw 90): heading axes x_a = -Z, z_a = +X. Trackers at world (0,1.6,0),
+            // (1,1,1), (0.5,1,-1): in heading coords (x_a = -z, z_a = x): (0,0), (-1,1), (1,0.5);
+            // box centre (0, 0.5) -> world x = 0.5 z_a + 0 x_a = (0.5, 0, 0).
+            AvatarFrame f = AvatarFrame.Solve(Head, TestMath.Yaw(90f), new Vec3(1f, 1f, 1f), new Vec3(0.5f, 1f, -1f), Vec3.UnitZ);
+            Assert.That(TestMath.MaxAbsDiff(f.Origin, new Vec3(0.5f, 0f, 0f)), Is.LessThan(1e-6f));
+        }
+
+        [Test]
         public void HeadYawed90_FacesPlusX_RightIsMinusZ()
         {
             AvatarFrame f = AvatarFrame.Solve(Head, TestMath.Yaw(90f), Left, Right, Vec3.UnitZ);

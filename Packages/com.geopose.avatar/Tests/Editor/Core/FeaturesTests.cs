@@ -30,11 +30,10 @@ namespace GeoPose.Core.Tests
             for (int i = 0; i < x.Length; i++) Assert.That(x[i], Is.EqualTo(expected[i]).Within(1e-6f), "x[" + i + "]");
         }
 
-        // The origin is the centre of the trackers' axis-aligned box in tracking-space axes (method.md
-        // section 4), so X is invariant under any floor translation but only under yaws that map the
-        // axes onto themselves (multiples of 90 deg); the next test measures the general case.
+        // The box is taken in the heading axes (conventions.md), so X is invariant under any yaw and
+        // floor translation of all trackers; with the paper's world-axis box it would not be.
         [Test]
-        public void X_IsInvariantUnderQuarterTurnYawAndFloorTranslationOfAllTrackers()
+        public void X_IsInvariantUnderYawAndFloorTranslationOfAllTrackers()
         {
             var rng = new Random(6);
             var x0 = new float[27]; var x1 = new float[27];
@@ -42,7 +41,7 @@ namespace GeoPose.Core.Tests
             for (int i = 0; i < 300; i++)
             {
                 TrackerFrame f = RandomFrame(rng);
-                Quat yaw = TestMath.Yaw(90f * rng.Next(-2, 3));
+                Quat yaw = TestMath.Yaw((float)rng.NextDouble() * 360f - 180f);
                 Vec3 shift = new Vec3((float)rng.NextDouble() * 6f - 3f, 0f, (float)rng.NextDouble() * 6f - 3f);
                 TrackerFrame g = f;
                 for (int s = 0; s < 3; s++)
@@ -58,31 +57,5 @@ namespace GeoPose.Core.Tests
         }
     
 
-        [Test]
-        public void X_UnderArbitraryYaw_OnlyTheOriginMoves_Measured()
-        {
-            // With an arbitrary yaw the avatar rotation is still exact; what changes is where the
-            // box centre lands. Measure that and check rotations stay invariant.
-            var rng = new Random(7);
-            var x0 = new float[27]; var x1 = new float[27];
-            float worstPos = 0f, worstRot = 0f;
-            for (int i = 0; i < 300; i++)
-            {
-                TrackerFrame f = RandomFrame(rng);
-                Quat yaw = TestMath.Yaw((float)rng.NextDouble() * 360f - 180f);
-                TrackerFrame g = f;
-                for (int s = 0; s < 3; s++) { TrackerSample t = f[s]; g[s] = new TrackerSample(yaw * t.Position, yaw * t.Rotation); }
-                Features.Compute(f, AvatarFrame.Solve(f, Vec3.UnitZ), x0);
-                Features.Compute(g, AvatarFrame.Solve(g, Vec3.UnitZ), x1);
-                for (int s = 0; s < 3; s++)
-                {
-                    for (int k = 0; k < 3; k++) worstPos = Math.Max(worstPos, Math.Abs(x0[s * 9 + k] - x1[s * 9 + k]));
-                    for (int k = 3; k < 9; k++) worstRot = Math.Max(worstRot, Math.Abs(x0[s * 9 + k] - x1[s * 9 + k]));
-                }
-            }
-            TestContext.WriteLine("X under arbitrary yaw: worst position shift " + (worstPos * 100f).ToString("F2") + " cm (box centre), worst 6D change " + worstRot.ToString("E2"));
-            Assert.That(worstRot, Is.LessThan(1e-5f));
-            Assert.That(worstPos, Is.LessThan(0.5f));
-        }
     }
 }
