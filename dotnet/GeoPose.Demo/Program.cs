@@ -1,0 +1,183 @@
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using System.Text.Json;
+using GeoPose.Core;
+using GeoPose.Replay;
+
+namespace GeoPose.Demo
+{
+    /// <summary>
+    /// `make demo`: the bundled recording (Tests/Data~/replay.csv, a held-out clip's imaginary
+    /// trackers) through the C# runtime with the shipped models, streaming and windowed: timing,
+    /// accuracy against the clip's ground truth beside Python's numbers, a BVH per mode and a PNG strip
+    /// of predicted vs true skeletons. `replay &lt;trackers.csv&gt; --out &lt;dir&gt;` does the same for any
+    /// tracker CSV (no ground truth: a summary JSON of plausibility statistics instead).
+    /// </summary>
+    static class Program
+    {
+        const string Usage =
+            "usage:\n" +
+            "  GeoPose.Demo [--out DIR] [--recording replay.csv] [--truth replay-truth.json] [--models DIR] [--smoothing]\n" +
+            "      the bundled recording (default Packages/com.geopose.avatar/Tests/Data~/replay.csv) vs its ground truth\n" +
+            "  GeoPose.Demo replay TRACKERS.csv --out DIR [--truth TRUTH.json] [--models DIR] [--smoothing]\n" +
+            "      any tracker CSV (docs: Documentation~/tracker-csv.md); writes BVH, PNG and summary.json per mode";
+
+        static int Main(string[] args)
+        {
+            CultureInfo.DefaultThreadCurrentCulture = CultureInfo.InvariantCulture;
+            CultureInfo.CurrentCulture = CultureInfo.InvariantCulture;
+            try { return Run(args); }
+            catch (Exception e) when (e is FileNotFoundException || e is InvalidDataException || e is ArgumentException || e is TrackerCsvException || e is DirectoryNotFoundException)
+            {
+                Console.Error.WriteLine("error: " + e.Message);
+                return 2;
+            }
+        }
+
+        static int Run(string[] args)
+        {
+            string outDir = null, recording = null, truthPath = null, models = null;
+            bool smoothing = false, replayVerb = false;
+            for (int i = 0; i < args.Length; i++)
+            {
+                string a = args[i];
+                string Value() { if (i + 1 >= args.Length) throw new ArgumentException(a + " needs a value\n" + Usage); return args[++i]; }
+                switch (a)
+                {
+                    case "replay" when i == 0: replayVerb = true; recording = Value(); break;
+                    case "--out": outDir = Value(); break;
+                    case "--recording": recording = Value(); break;
+                    case "--truth": truthPath = Value(); break;
+                    case "--models": models = Value(); break;
+                    case "--smoothing": smoothing = true; break;
+                    case "-h": case "--help": Console.WriteLine(Usage); return 0;
+                    default: throw new ArgumentException("unknown argument '" + a + "'\n" + Usage);
+                }
+            }
+            if (replayVerb && outDir == null) throw new ArgumentException("replay needs --out DIR\n" + Usage);
+            outDir = Path.GetFullPath(outDir ?? Path.Combine(RepoPaths.Root, "build", "demo"));
+            if (!replayVerb)
+            {
+                recording = recording ?? RepoPaths.ReplayCsv;
+                truthPath = truthPath ?? RepoPaths.ReplayTruth;
+                if (!File.Exists(recording))
+                    throw new FileNotFoundException("the bundled recording is missing: " + recording +
+                        "\n  it is derived from a held-out mocap clip by `python3 -m geopose recording --file <clip> --out Tests/Data~ --rate 60`" +
+                        " (run inside Training~); or replay any tracker CSV with: GeoPose.Demo replay <trackers.csv> --out <dir>", recording);
+                if (!File.Exists(truthPath)) throw new FileNotFoundException("ground truth of the bundled recording is missing: " + truthPath, truthPath);
+            }
+            string modelDir = models ?? RepoPaths.Models;
+            foreach (var k in new[] { PoseModelKind.Streaming, PoseModelKind.Windowed })
+            {
+                string m = ModelPath(modelDir, k);
+                if (!File.Exists(m)) throw new FileNotFoundException("model missing: " + m + " (the shipped models live in Packages/com.geopose.avatar/Runtime/Models)", m);
+            }
+            Directory.CreateDirectory(outDir);
+
+            var errors = new List<TrackerCsvError>();
+            var frames = ReplayRunner.ReadCsv(Path.GetFullPath(recording), errors);
+            if (frames.Count == 0) throw new InvalidDataException(recording + ": no frames");
+            foreach (var e in errors) Console.WriteLine("warning: " + e + " (row replayed as lost tracking)");
+            ReplayTruth truth = truthPath != null ? ReplayTruth.Load(Path.GetFullPath(truthPath)) : null;
+            if (truth != null && truth.Frames != frames.Count)
+                Console.WriteLine("warning: " + truthPath + " has " + truth.Frames + " frames, the recording " + frames.Count + "; accuracy uses the first " + Math.Min(truth.Frames, frames.Count));
+            Skeleton skeleton = truth != null ? Skeleton.CanonicalWithOffsets(truth.Offsets) : Skeleton.Canonical();
+            var settings = smoothing ? new PipelineSettings() : ReplayRunner.PassThrough();
+
+            Console.WriteLine("GeoPose demo: " + Path.GetFullPath(recording) + " (" + frames.Count + " frames, " +
+                (frames[frames.Count - 1].Time - frames[0].Time).ToString("F2") + " s)" + (truth != null ? ", ground truth " + truth.Source : ", no ground truth") +
+                ", skeleton " + (truth != null ? "from the truth file" : "default adult") + ", smoothing " + (smoothing ? "on" : "off"));
+            Console.WriteLine("one thread, ONNX Runtime CPU (intra-op 1); time per frame = Submit + Update: guard, resample, avatar frame, features, inference, decode, FK");
+            Console.WriteLine();
+            Console.WriteLine("| mode | ms/frame mean | p50 | p99 | MPJPE cm (C#) | MPJPE cm (Python) | root PE cm (C#) | root PE cm (Python) | held | NaN |");
+            Console.WriteLine("|---|---|---|---|---|---|---|---|---|---|");
+
+            using var summary = new MemoryStream();
+            using (var json = new Utf8JsonWriter(summary, new JsonWriterOptions { Indented = true }))
+            {
+                json.WriteStartObject();
+                json.WriteString("recording", Path.GetFullPath(recording));
+                json.WriteNumber("frames", frames.Count);
+                json.WriteNumber("bad_rows", errors.Count);
+                json.WriteBoolean("smoothing", smoothing);
+                foreach (var kind in new[] { PoseModelKind.Streaming, PoseModelKind.Windowed })
+                {
+                    string name = kind.ToString().ToLowerInvariant();
+                    string model = ModelPath(modelDir, kind);
+                    // warm-up pass: ORT's first calls (allocation, kernel selection) are not per-frame cost
+                    ReplayRunner.Run(kind, skeleton, frames.GetRange(0, Math.Min(60, frames.Count)), model, settings);
+                    ReplayResult r = ReplayRunner.Run(kind, skeleton, frames, model, settings);
+                    double mean = 0; foreach (double s in r.FrameSeconds) mean += s; mean = mean / r.Frames * 1000;
+                    double p50 = ReplayRunner.Percentile(r.FrameSeconds, 50) * 1000, p99 = ReplayRunner.Percentile(r.FrameSeconds, 99) * 1000;
+                    string cMp = "-", pMp = "-", cRp = "-", pRp = "-";
+                    double mpjpe = double.NaN, rootPe = double.NaN;
+                    if (truth != null)
+                    {
+                        (mpjpe, rootPe) = PoseMetrics.Mean(r.Positions, truth.Positions, Math.Min(truth.Frames, r.Frames));
+                        cMp = mpjpe.ToString("F3"); cRp = rootPe.ToString("F3");
+                        if (truth.TryExpected(kind, out var ex)) { pMp = ex.MpjpeCm.ToString("F3"); pRp = ex.RootPeCm.ToString("F3"); }
+                    }
+                    Console.WriteLine("| " + name + " | " + mean.ToString("F4") + " | " + p50.ToString("F4") + " | " + p99.ToString("F4") + " | " +
+                        cMp + " | " + pMp + " | " + cRp + " | " + pRp + " | " + r.HeldFrames + " | " + r.NonFiniteFrames + " |");
+
+                    string bvh = Path.Combine(outDir, "geopose-" + name + ".bvh");
+                    BvhWriter.Write(bvh, skeleton, r.Positions, r.Rotations);
+                    string png = Path.Combine(outDir, "skeletons-" + name + ".png");
+                    SkeletonStrip.Save(png, skeleton, r.Positions, truth?.Positions, StripFrames(Math.Min(r.Frames, truth?.Frames ?? r.Frames), 6));
+
+                    json.WriteStartObject(name);
+                    json.WriteString("model", model);
+                    json.WriteNumber("nan_frames", r.NonFiniteFrames);
+                    json.WriteNumber("held_frames", r.HeldFrames);
+                    json.WriteNumber("model_calls", r.Stats.ModelCalls);
+                    json.WriteNumber("discontinuities", r.Stats.Discontinuities);
+                    json.WriteNumber("frames_with_lost_trackers", r.Stats.FramesWithLostTrackers);
+                    json.WriteNumber("ms_per_frame_mean", Math.Round(mean, 5));
+                    json.WriteNumber("ms_per_frame_p50", Math.Round(p50, 5));
+                    json.WriteNumber("ms_per_frame_p99", Math.Round(p99, 5));
+                    var ph = MotionStats.PelvisHeight(r.Positions);
+                    json.WriteNumber("pelvis_height_mean_m", Math.Round(ph.mean, 4));
+                    json.WriteNumber("pelvis_height_min_m", Math.Round(ph.min, 4));
+                    json.WriteNumber("pelvis_height_max_m", Math.Round(ph.max, 4));
+                    var ft = MotionStats.Feet(skeleton, r.Positions);
+                    json.WriteNumber("lowest_foot_point_mean_m", Math.Round(ft.meanLowest, 4));
+                    json.WriteNumber("floor_penetration_max_m", Math.Round(ft.maxPenetration, 4));
+                    json.WriteNumber("foot_contact_fraction", Math.Round(ft.contactFraction, 4));
+                    json.WriteNumber("jitter_m_per_s3", Math.Round(MotionStats.Jitter(r.Positions), 2));
+                    if (truth != null)
+                    {
+                        json.WriteNumber("mpjpe_cm", Math.Round(mpjpe, 4));
+                        json.WriteNumber("root_pe_cm", Math.Round(rootPe, 4));
+                        if (truth.TryExpected(kind, out var ex))
+                        {
+                            json.WriteNumber("python_mpjpe_cm", Math.Round(ex.MpjpeCm, 4));
+                            json.WriteNumber("python_root_pe_cm", Math.Round(ex.RootPeCm, 4));
+                        }
+                    }
+                    json.WriteString("bvh", bvh);
+                    json.WriteString("png", png);
+                    json.WriteEndObject();
+                }
+                json.WriteEndObject();
+            }
+            string summaryPath = Path.Combine(outDir, "summary.json");
+            File.WriteAllBytes(summaryPath, summary.ToArray());
+            Console.WriteLine();
+            Console.WriteLine("wrote " + outDir + ": geopose-{streaming,windowed}.bvh (Blender: File > Import > Motion Capture (.bvh), Y up; right-handed, z negated from Unity),");
+            Console.WriteLine("      skeletons-{streaming,windowed}.png (top: front view, bottom: side view; orange = predicted" + (truth != null ? ", blue = truth" : "") + "), summary.json");
+            return 0;
+        }
+
+        static string ModelPath(string dir, PoseModelKind k) => Path.Combine(dir, k == PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx");
+
+        static int[] StripFrames(int frames, int count)
+        {
+            count = Math.Min(count, frames);
+            var r = new int[count];
+            for (int i = 0; i < count; i++) r[i] = (int)((i + 0.5) * frames / count);
+            return r;
+        }
+    }
+}
