@@ -28,30 +28,18 @@ namespace Unity.InferenceEngine
         CPU = 0 | DeviceType.CPU,
     }
 
-    public enum DataType
-    {
-        Float = 0,
-        Int = 1,
-    }
-
     public class ModelAsset : ScriptableObject { }
-
-    public struct DynamicTensorShape { }
 
     public class Model
     {
         public struct Input
         {
             public string name;
-            public int index;
-            public DataType dataType;
-            public DynamicTensorShape shape;
         }
 
         public struct Output
         {
             public string name;
-            public int index;
         }
 
         public List<Input> inputs = new List<Input>();
@@ -61,17 +49,12 @@ namespace Unity.InferenceEngine
     public static class ModelLoader
     {
         public static Model Load(ModelAsset modelAsset) => throw F.X();
-        public static Model Load(string path) => throw F.X();
-        public static Model Load(System.IO.Stream stream) => throw F.X();
     }
 
     public struct TensorShape
     {
-        public TensorShape(int d0) => throw F.X();
         public TensorShape(int d0, int d1) => throw F.X();
         public TensorShape(int d0, int d1, int d2) => throw F.X();
-        public TensorShape(int d0, int d1, int d2, int d3) => throw F.X();
-        public int length => throw F.X();
     }
 
     public interface ITensorData : IDisposable
@@ -81,11 +64,7 @@ namespace Unity.InferenceEngine
 
     public abstract class Tensor : IDisposable
     {
-        public DataType dataType => throw F.X();
-        public TensorShape shape => throw F.X();
         public ITensorData dataOnBackend => throw F.X();
-        public bool IsReadbackRequestDone() => throw F.X();
-        public void ReadbackRequest() => throw F.X();
         public void CompleteAllPendingOperations() => throw F.X();
         public Tensor ReadbackAndClone() => throw F.X();
         public void Dispose() => throw F.X();
@@ -93,29 +72,18 @@ namespace Unity.InferenceEngine
 
     public class Tensor<T> : Tensor where T : unmanaged
     {
-        public Tensor(TensorShape shape, T[] srcData, int dataStartIndex = 0) => throw F.X();
         public Tensor(TensorShape shape, bool clearOnInit = true) => throw F.X();
         public void Upload(T[] srcData) => throw F.X();
         public new Tensor<T> ReadbackAndClone() => throw F.X();
-        public T[] DownloadToArray() => throw F.X();
         public ReadOnlySpan<T> AsReadOnlySpan() => throw F.X();
-        public T this[int d0] { get => throw F.X(); set => throw F.X(); }
-        public T this[int d1, int d0] { get => throw F.X(); set => throw F.X(); }
     }
 
     public class Worker : IDisposable
     {
         public Worker(Model model, BackendType backendType) => throw F.X();
-        public Worker(Model model, DeviceType deviceType) => throw F.X();
-        public void SetInput(int index, Tensor input) => throw F.X();
         public void SetInput(string name, Tensor input) => throw F.X();
         public void Schedule() => throw F.X();
-        public void Schedule(params Tensor[] inputs) => throw F.X();
-        public Tensor PeekOutput() => throw F.X();
-        public Tensor PeekOutput(int index) => throw F.X();
         public Tensor PeekOutput(string name) => throw F.X();
-        public void CopyOutput(int index, ref Tensor tensor) => throw F.X();
-        public void CopyOutput(string name, ref Tensor tensor) => throw F.X();
         public void Dispose() => throw F.X();
     }
 }

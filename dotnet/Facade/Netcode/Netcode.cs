@@ -1,5 +1,4 @@
 using System;
-using System.Collections.Generic;
 using Unity.Collections;
 using UnityEngine;
 
@@ -54,6 +53,5 @@ namespace Unity.Netcode
         public bool IsListening => throw F.X();
         public bool IsServer => throw F.X();
         public CustomMessagingManager CustomMessagingManager => throw F.X();
-        public IReadOnlyList<ulong> ConnectedClientsIds => throw F.X();
     }
 }

@@ -28,7 +28,6 @@ namespace UnityEditor
         public Object target { get => throw F.X(); set => throw F.X(); }
         public virtual void OnInspectorGUI() => throw F.X();
         public bool DrawDefaultInspector() => throw F.X();
-        public void Repaint() => throw F.X();
     }
 
     public enum MessageType

@@ -33,7 +33,6 @@ namespace UnityEngine
         public bool isHuman => throw F.X();
         public bool applyRootMotion { get => throw F.X(); set => throw F.X(); }
         public Transform GetBoneTransform(HumanBodyBones humanBoneId) => throw F.X();
-        public void Rebind() => throw F.X();
     }
 
     public struct SkeletonBone

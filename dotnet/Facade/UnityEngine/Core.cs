@@ -14,7 +14,6 @@ namespace UnityEngine
         public static void Destroy(Object obj) => throw F.X();
         public static void DestroyImmediate(Object obj) => throw F.X();
         public static T FindAnyObjectByType<T>() where T : Object => throw F.X();
-        public static T Instantiate<T>(T original) where T : Object => throw F.X();
         public static bool operator ==(Object x, Object y) => throw F.X();
         public static bool operator !=(Object x, Object y) => throw F.X();
         public static implicit operator bool(Object exists) => throw F.X();
@@ -31,23 +30,19 @@ namespace UnityEngine
         public GameObject gameObject => throw F.X();
         public T GetComponent<T>() => throw F.X();
         public T GetComponentInChildren<T>() => throw F.X();
-        public T GetComponentInParent<T>() => throw F.X();
     }
 
     public class Behaviour : Component
     {
         public bool enabled { get => throw F.X(); set => throw F.X(); }
-        public bool isActiveAndEnabled => throw F.X();
     }
 
     public class MonoBehaviour : Behaviour { }
 
     public sealed class GameObject : Object
     {
-        public GameObject() => throw F.X();
         public GameObject(string name) => throw F.X();
         public Transform transform => throw F.X();
-        public bool activeSelf => throw F.X();
         public bool activeInHierarchy => throw F.X();
         public void SetActive(bool value) => throw F.X();
         public T AddComponent<T>() where T : Component => throw F.X();
@@ -63,7 +58,7 @@ namespace UnityEngine
 
     public class Collider : Component { }
 
-    public class Transform : Component, System.Collections.IEnumerable
+    public class Transform : Component
     {
         protected Transform() => throw F.X();
         public Vector3 position { get => throw F.X(); set => throw F.X(); }
@@ -76,9 +71,7 @@ namespace UnityEngine
         public int childCount => throw F.X();
         public void SetParent(Transform parent, bool worldPositionStays) => throw F.X();
         public Transform GetChild(int index) => throw F.X();
-        public Transform Find(string n) => throw F.X();
         public Vector3 InverseTransformPoint(Vector3 position) => throw F.X();
-        public System.Collections.IEnumerator GetEnumerator() => throw F.X();
     }
 
     public struct Vector3
@@ -133,11 +126,9 @@ namespace UnityEngine
 
     public static class Debug
     {
-        public static void Log(object message) => throw F.X();
         public static void Log(object message, Object context) => throw F.X();
         public static void LogWarning(object message) => throw F.X();
         public static void LogWarning(object message, Object context) => throw F.X();
-        public static void LogError(object message) => throw F.X();
         public static void LogError(object message, Object context) => throw F.X();
         public static void LogException(Exception exception, Object context) => throw F.X();
     }
@@ -148,9 +139,6 @@ namespace UnityEngine
         public static event Action quitting;
         public static string persistentDataPath => throw F.X();
     }
-
-    [AttributeUsage(AttributeTargets.Field, Inherited = true, AllowMultiple = false)]
-    public sealed class SerializeField : Attribute { }
 
     public abstract class PropertyAttribute : Attribute { }
 
@@ -166,12 +154,6 @@ namespace UnityEngine
         public RangeAttribute(float min, float max) => throw F.X();
     }
 
-    [AttributeUsage(AttributeTargets.Field, Inherited = true, AllowMultiple = true)]
-    public class HeaderAttribute : PropertyAttribute
-    {
-        public HeaderAttribute(string header) => throw F.X();
-    }
-
     [AttributeUsage(AttributeTargets.Class, AllowMultiple = false)]
     public sealed class AddComponentMenu : Attribute
     {
@@ -185,12 +167,6 @@ namespace UnityEngine
     public class DefaultExecutionOrder : Attribute
     {
         public DefaultExecutionOrder(int order) => throw F.X();
-    }
-
-    [AttributeUsage(AttributeTargets.Class, AllowMultiple = true)]
-    public sealed class RequireComponent : Attribute
-    {
-        public RequireComponent(Type requiredComponent) => throw F.X();
     }
 
     [AttributeUsage(AttributeTargets.Class, AllowMultiple = false)]
@@ -214,15 +190,7 @@ namespace UnityEngine
     public class GUILayout
     {
         public static bool Button(string text, params GUILayoutOption[] options) => throw Internal.Facade.F.X();
-        public static void Label(string text, params GUILayoutOption[] options) => throw Internal.Facade.F.X();
     }
-
-    public class WaitForEndOfFrame : YieldInstruction
-    {
-        public WaitForEndOfFrame() => throw Internal.Facade.F.X();
-    }
-
-    public class YieldInstruction { }
 }
 
 namespace Unity.Collections

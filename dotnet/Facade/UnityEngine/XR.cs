@@ -28,7 +28,6 @@ namespace UnityEngine.XR
     public struct InputDevice : IEquatable<InputDevice>
     {
         public bool isValid => throw F.X();
-        public string name => throw F.X();
         public bool TryGetFeatureValue(InputFeatureUsage<bool> usage, out bool value) => throw F.X();
         public bool TryGetFeatureValue(InputFeatureUsage<Vector3> usage, out Vector3 value) => throw F.X();
         public bool TryGetFeatureValue(InputFeatureUsage<Quaternion> usage, out Quaternion value) => throw F.X();
