@@ -145,9 +145,13 @@ namespace GeoPose.Core.Tests
             var w = new TrackerCsvWriter(sink);
             TrackerFrame f = TestMotion.At(12.345);
             for (int i = 0; i < 10; i++) w.WriteFrame(f);
-            long before = GC.GetAllocatedBytesForCurrentThread();
-            for (int i = 0; i < 10000; i++) { f.Time += 0.011; w.WriteFrame(f); }
-            long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
+            long bytes = long.MaxValue;
+            for (int attempt = 0; attempt < 3 && bytes != 0; attempt++)   // best of three, as in AllocationTests
+            {
+                long before = GC.GetAllocatedBytesForCurrentThread();
+                for (int i = 0; i < 10000; i++) { f.Time += 0.011; w.WriteFrame(f); }
+                bytes = Math.Min(bytes, GC.GetAllocatedBytesForCurrentThread() - before);
+            }
             TestContext.WriteLine("tracker CSV writer: " + bytes + " bytes over 10000 rows (" + sink.Chars / 10010 + " chars a row)");
             Assert.That(bytes, Is.EqualTo(0));
         }

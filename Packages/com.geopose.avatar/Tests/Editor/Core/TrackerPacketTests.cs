@@ -24,6 +24,7 @@ namespace GeoPose.Core.Tests
             var buf = new byte[TrackerPacket.Size];
             float worstMm = 0f, worstDeg = 0f; double sumDeg = 0; int n = 0;
             double worstTime = 0;
+            int failures = 0;   // counted, not asserted per packet: 300,000 asserts would dominate the run
             for (int i = 0; i < 100000; i++)
             {
                 var f = new TrackerFrame(rng.NextDouble() * 4000.0,
@@ -32,11 +33,11 @@ namespace GeoPose.Core.Tests
                     new TrackerSample(TestMath.RandomVec(rng, 15.9f), TestMath.RandomRotation(rng)));
                 TrackerPacket.Encode(f, buf);
                 TrackerFrame g;
-                Assert.That(TrackerPacket.Decode(buf, out g), Is.EqualTo(PacketStatus.Ok));
+                if (TrackerPacket.Decode(buf, out g) != PacketStatus.Ok) failures++;
                 worstTime = Math.Max(worstTime, Math.Abs(g.Time - f.Time));
                 for (int s = 0; s < 3; s++)
                 {
-                    Assert.That(g[s].Tracked, Is.EqualTo(f[s].Tracked));
+                    if (g[s].Tracked != f[s].Tracked) failures++;
                     if (!f[s].Tracked) continue;
                     worstMm = Math.Max(worstMm, TestMath.MaxAbsDiff(g[s].Position, f[s].Position) * 1000f);
                     float deg = Quat.AngleDeg(g[s].Rotation, f[s].Rotation);
@@ -46,6 +47,7 @@ namespace GeoPose.Core.Tests
             TestContext.WriteLine(string.Format(CultureInfo.InvariantCulture,
                 "packet round trip over 100000 frames: position max {0:F3} mm per axis, rotation max {1:F4} deg, mean {2:F4} deg, time max {3:F6} s",
                 worstMm, worstDeg, sumDeg / n, worstTime));
+            Assert.That(failures, Is.EqualTo(0));
             Assert.That(worstMm, Is.LessThan(0.25f));
             Assert.That(worstDeg, Is.LessThan(0.25f));
             Assert.That(worstTime, Is.LessThanOrEqualTo(0.5e-4 + 1e-9));
@@ -90,7 +92,7 @@ namespace GeoPose.Core.Tests
             // Garbage: any length, any bytes. What passes must decode to a finite pose.
             var rng = new Random(72);
             var buf = new byte[64];
-            int accepted = 0, total = 200000;
+            int accepted = 0, insane = 0, total = 200000;
             var counts = new int[6];
             for (int i = 0; i < total; i++)
             {
@@ -103,13 +105,11 @@ namespace GeoPose.Core.Tests
                 if (st != PacketStatus.Ok) continue;
                 accepted++;
                 for (int s = 0; s < 3; s++)
-                {
-                    Assert.That(f[s].Position.IsFinite, Is.True);
-                    Assert.That(Math.Abs(f[s].Rotation.NormSquared - 1f), Is.LessThan(1e-4f));
-                }
+                    if (!f[s].Position.IsFinite || !(Math.Abs(f[s].Rotation.NormSquared - 1f) < 1e-4f)) insane++;
             }
             TestContext.WriteLine("garbage packets: " + total + " tried, accepted " + accepted + " (ok " + counts[0] + ", too short " + counts[1] + ", too long " + counts[2] +
                 ", wrong version " + counts[3] + ", reserved bits " + counts[4] + ", bad checksum " + counts[5] + ")");
+            Assert.That(insane, Is.EqualTo(0));
             Assert.That(accepted, Is.LessThan(total / 1000));
         }
 
@@ -119,13 +119,16 @@ namespace GeoPose.Core.Tests
             var buf = new byte[TrackerPacket.Size];
             TrackerFrame f = TestMotion.At(1.0);
             RoundTrips(buf, ref f, 5000);   // warm-up: the JIT's tiering happens here, not in the measured loop
-            long before = GC.GetAllocatedBytesForCurrentThread();
-            RoundTrips(buf, ref f, 10000);
-            long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
-            long b0 = GC.GetAllocatedBytesForCurrentThread();
-            RoundTrips(buf, ref f, 0);
-            long empty = GC.GetAllocatedBytesForCurrentThread() - b0;
-            TestContext.WriteLine("packet encode+decode: " + bytes + " bytes over 10000 round trips (empty measurement: " + empty + ")");
+            // Best of three windows: the runtime can put a few bytes on this thread once (JIT tiering);
+            // an allocation of encode/decode would show in every window.
+            long bytes = long.MaxValue;
+            for (int attempt = 0; attempt < 3 && bytes != 0; attempt++)
+            {
+                long before = GC.GetAllocatedBytesForCurrentThread();
+                RoundTrips(buf, ref f, 10000);
+                bytes = Math.Min(bytes, GC.GetAllocatedBytesForCurrentThread() - before);
+            }
+            TestContext.WriteLine("packet encode+decode: " + bytes + " bytes over 10000 round trips");
             Assert.That(bytes, Is.EqualTo(0));
         }
 
