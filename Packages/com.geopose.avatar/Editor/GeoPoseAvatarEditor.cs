@@ -39,7 +39,7 @@ namespace GeoPose.Avatar.Editor
             if (avatar.resources == null)
             {
                 EditorGUILayout.HelpBox("No GeoPose resource set (models) assigned.", MessageType.Error);
-                if (GUILayout.Button("Find a GeoPose Resource Set"))
+                if (GUILayout.Button("Find or create a GeoPose Resource Set"))
                 {
                     var set = GeoPoseSetup.FindResourceSet();
                     if (set != null)
@@ -48,7 +48,7 @@ namespace GeoPose.Avatar.Editor
                         avatar.resources = set;
                         EditorUtility.SetDirty(avatar);
                     }
-                    else Debug.LogWarning("GeoPose: no GeoPoseResourceSet asset found. Create one with Assets > Create > GeoPose > Resource Set and assign the models from Packages/GeoPose Avatar/Runtime/Models.");
+                    else Debug.LogWarning("GeoPose: no GeoPoseResourceSet and no models in " + GeoPoseSetup.ModelsFolder + ". Create one with Assets > Create > GeoPose > Resource Set.");
                 }
             }
             else if (avatar.resources.ModelFor(avatar.mode) == null)

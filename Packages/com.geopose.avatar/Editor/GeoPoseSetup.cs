@@ -1,6 +1,11 @@
 #if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
 using UnityEditor;
 using UnityEngine;
+#if GEOPOSE_INFERENCE_ENGINE
+using Unity.InferenceEngine;
+#elif GEOPOSE_SENTIS
+using Unity.Sentis;
+#endif
 
 namespace GeoPose.Avatar.Editor
 {
@@ -31,15 +36,34 @@ namespace GeoPose.Avatar.Editor
         [MenuItem(AddMenu, true)]
         public static bool CanAddToSelectedRig() => Selection.activeGameObject != null;
 
-        /// <summary>The first GeoPoseResourceSet in the project or packages (null if none).</summary>
+        /// <summary>Where the package's models are imported (as ModelAssets, by the inference package's ONNX importer).</summary>
+        public const string ModelsFolder = "Packages/com.geopose.avatar/Runtime/Models/";
+
+        /// <summary>Where <see cref="FindResourceSet"/> creates a resource set when the project has none.</summary>
+        public const string DefaultResourceSetPath = "Assets/GeoPose Resources.asset";
+
+        /// <summary>
+        /// The first GeoPoseResourceSet in the project; when there is none, creates one at
+        /// <see cref="DefaultResourceSetPath"/> pointing at the package's two models (an installed
+        /// package is read-only, so the asset lives in the project). Null when the models are missing.
+        /// </summary>
         public static GeoPoseResourceSet FindResourceSet()
         {
             foreach (string guid in AssetDatabase.FindAssets("t:GeoPoseResourceSet"))
             {
-                var set = AssetDatabase.LoadAssetAtPath<GeoPoseResourceSet>(AssetDatabase.GUIDToAssetPath(guid));
-                if (set != null) return set;
+                var found = AssetDatabase.LoadAssetAtPath<GeoPoseResourceSet>(AssetDatabase.GUIDToAssetPath(guid));
+                if (found != null) return found;
             }
-            return null;
+            var windowed = AssetDatabase.LoadAssetAtPath<ModelAsset>(ModelsFolder + "geopose-windowed.onnx");
+            var streaming = AssetDatabase.LoadAssetAtPath<ModelAsset>(ModelsFolder + "geopose-streaming.onnx");
+            if (windowed == null && streaming == null) return null;
+            var set = ScriptableObject.CreateInstance<GeoPoseResourceSet>();
+            set.windowedModel = windowed;
+            set.streamingModel = streaming;
+            AssetDatabase.CreateAsset(set, DefaultResourceSetPath);
+            AssetDatabase.SaveAssets();
+            Debug.Log("GeoPose: created " + DefaultResourceSetPath + " with the package's models.", set);
+            return set;
         }
 
         /// <summary>Adds a TransformTrackerSource beside the avatar, auto-finds the XR trackers and assigns it.</summary>

@@ -63,6 +63,8 @@ namespace UnityEditor
         public static string[] FindAssets(string filter) => throw F.X();
         public static string GUIDToAssetPath(string guid) => throw F.X();
         public static T LoadAssetAtPath<T>(string assetPath) where T : Object => throw F.X();
+        public static void CreateAsset(Object asset, string path) => throw F.X();
+        public static void SaveAssets() => throw F.X();
     }
 
     public sealed class EditorApplication

@@ -46,7 +46,7 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         /// <summary>Bytes sent by the simulated players.</summary>
         public long BytesSent { get; private set; }
 
-        /// <summary>One simulated player per recording, ids 1.. (recordings loop).</summary>
+        /// <summary>One simulated player per recording (the same recording may be given several times), ids 1.., looping.</summary>
         public LoopbackTransport(TrackerFrame[][] recordings, int seed = 1)
         {
             if (recordings == null || recordings.Length == 0) throw new ArgumentException("at least one recording");
@@ -54,7 +54,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             for (int i = 0; i < recordings.Length; i++)
             {
                 if (recordings[i] == null || recordings[i].Length < 2) throw new ArgumentException("recording " + i + " has fewer than 2 frames");
-                _players[i] = new Player { Frames = recordings[i], Id = (ulong)(i + 1), Start = double.NaN };
+                // Staggered starts: players replaying the same recording do not move in lockstep.
+                int stagger = (int)((long)i * recordings[i].Length / recordings.Length);
+                _players[i] = new Player { Frames = recordings[i], Id = (ulong)(i + 1), Start = double.NaN, Next = stagger };
             }
             _flight = new InFlight[1024];
             _flightData = new byte[_flight.Length][];
@@ -74,10 +76,10 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         {
             foreach (var p in _players)
             {
-                if (double.IsNaN(p.Start)) p.Start = now - p.Frames[0].Time;
+                if (double.IsNaN(p.Start)) p.Start = now - p.Frames[p.Next].Time;
                 double span = p.Frames[p.Frames.Length - 1].Time - p.Frames[0].Time;
                 // send every frame whose time has come (the recordings loop; time keeps increasing)
-                while (true)
+                for (int burst = 0; burst < 64; burst++) // bounded: a long hitch does not flood the queue
                 {
                     int lap = p.Next / p.Frames.Length;
                     TrackerFrame f = p.Frames[p.Next % p.Frames.Length];
