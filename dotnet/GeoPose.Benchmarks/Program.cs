@@ -1,0 +1,95 @@
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using BenchmarkDotNet.Columns;
+using BenchmarkDotNet.Configs;
+using BenchmarkDotNet.Diagnosers;
+using BenchmarkDotNet.Exporters;
+using BenchmarkDotNet.Jobs;
+using BenchmarkDotNet.Loggers;
+using BenchmarkDotNet.Reports;
+using BenchmarkDotNet.Running;
+using BenchmarkDotNet.Toolchains.InProcess.Emit;
+using Perfolizer.Horology;
+using GeoPose.Replay;
+
+namespace GeoPose.Benchmarks
+{
+    /// <summary>
+    /// `dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- [--quick] [--summary FILE] [--artifacts DIR]`.
+    /// All benchmarks run in this one process (in-process toolchain), so the ratios in the summary
+    /// compare numbers measured side by side under the same machine load.
+    /// </summary>
+    static class Program
+    {
+        static int Main(string[] args)
+        {
+            CultureInfo.CurrentCulture = CultureInfo.InvariantCulture;
+            bool quick = false;
+            string summaryPath = null, artifacts = null;
+            for (int i = 0; i < args.Length; i++)
+            {
+                switch (args[i])
+                {
+                    case "--quick": quick = true; break;
+                    case "--summary": summaryPath = args[++i]; break;
+                    case "--artifacts": artifacts = args[++i]; break;
+                    default:
+                        Console.Error.WriteLine("unknown argument '" + args[i] + "'\nusage: GeoPose.Benchmarks [--quick] [--summary FILE.md] [--artifacts DIR]");
+                        return 2;
+                }
+            }
+            string root = RepoPaths.Root;
+            artifacts = Path.GetFullPath(artifacts ?? Path.Combine(root, "build", "bench", "artifacts"));
+            summaryPath = Path.GetFullPath(summaryPath ?? Path.Combine(root, "build", "bench", "summary.md"));
+
+            Job job = quick
+                ? Job.ShortRun.WithWarmupCount(2).WithIterationCount(5).WithIterationTime(TimeInterval.FromMilliseconds(80))
+                : Job.Default.WithWarmupCount(6).WithIterationCount(20).WithIterationTime(TimeInterval.FromMilliseconds(250));
+            job = job.WithLaunchCount(1).WithToolchain(InProcessEmitToolchain.Instance).WithId(quick ? "quick" : "full");
+            var config = ManualConfig.CreateEmpty()
+                .AddJob(job)
+                .AddLogger(ConsoleLogger.Default)
+                .AddColumnProvider(DefaultColumnProviders.Instance)
+                .AddDiagnoser(MemoryDiagnoser.Default)
+                .AddExporter(MarkdownExporter.GitHub)
+                .WithArtifactsPath(artifacts)
+                .WithOptions(ConfigOptions.JoinSummary);
+
+            var started = DateTime.UtcNow;
+            Summary[] summaries = BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(BatchBenchmarks) }, config);
+            var results = new List<Row>();
+            foreach (var s in summaries)
+                foreach (BenchmarkReport r in s.Reports)
+                {
+                    if (r.ResultStatistics == null) continue;
+                    var p = r.BenchmarkCase.Parameters;
+                    results.Add(new Row
+                    {
+                        Method = r.BenchmarkCase.Descriptor.WorkloadMethodDisplayInfo,
+                        Kind = p["Kind"].ToString(),
+                        Avatars = p.Items.Count > 1 && p["Avatars"] != null ? (int)p["Avatars"] : 1,
+                        MeanNs = r.ResultStatistics.Median,
+                        ErrorNs = r.ResultStatistics.StandardError,
+                        AllocBytes = r.GcStats.GetBytesAllocatedPerOperation(r.BenchmarkCase) ?? -1,
+                    });
+                }
+            Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
+            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started);
+            File.WriteAllText(summaryPath, md);
+            Console.WriteLine();
+            Console.WriteLine(md);
+            Console.WriteLine("summary written to " + summaryPath + "; BenchmarkDotNet artifacts in " + artifacts);
+            return results.Count == 0 ? 1 : 0;
+        }
+    }
+
+    sealed class Row
+    {
+        public string Method, Kind;
+        public int Avatars;
+        public double MeanNs, ErrorNs;
+        public long AllocBytes;
+    }
+}

@@ -1,0 +1,46 @@
+"""Trivial ONNX graphs with exactly the I/O of the GeoPose models (names, float32, dynamic batch), for
+the benchmark's ONNX Runtime overhead floor: one call that moves the same tensors and does no math.
+
+    /usr/bin/python3 dotnet/GeoPose.Benchmarks/TrivialGraphs/make_trivial_graphs.py
+
+windowed:  x [B, 35, 27] -> y = Flatten(x)[:, :111]
+streaming: x [B, 27], h, c [9, B, 100] -> y = Concat(x x5)[:, :111], h_out = Identity(h), c_out = Identity(c)
+"""
+from pathlib import Path
+
+import numpy as np
+import onnx
+from onnx import TensorProto, helper, numpy_helper
+
+HERE = Path(__file__).resolve().parent
+
+
+def const(name, values):
+    return numpy_helper.from_array(np.array(values, dtype=np.int64), name)
+
+
+def save(graph, name):
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)], producer_name="geopose-bench")
+    model.ir_version = 7
+    onnx.checker.check_model(model)
+    onnx.save(model, str(HERE / name))
+
+
+inits = [const("starts", [0]), const("ends", [111]), const("axes", [1])]
+x_w = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", 35, 27])
+y = helper.make_tensor_value_info("y", TensorProto.FLOAT, ["B", 111])
+save(helper.make_graph([
+    helper.make_node("Flatten", ["x"], ["flat"], axis=1),
+    helper.make_node("Slice", ["flat", "starts", "ends", "axes"], ["y"]),
+], "trivial_windowed", [x_w], [y], inits), "trivial-windowed.onnx")
+
+x_s = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", 27])
+state = lambda n: helper.make_tensor_value_info(n, TensorProto.FLOAT, [9, "B", 100])
+save(helper.make_graph([
+    helper.make_node("Concat", ["x"] * 5, ["wide"], axis=1),
+    helper.make_node("Slice", ["wide", "starts", "ends", "axes"], ["y"]),
+    helper.make_node("Identity", ["h"], ["h_out"]),
+    helper.make_node("Identity", ["c"], ["c_out"]),
+], "trivial_streaming", [x_s, state("h"), state("c")], [y, state("h_out"), state("c_out")], inits),
+    "trivial-streaming.onnx")
+print("wrote", HERE / "trivial-windowed.onnx", HERE / "trivial-streaming.onnx")
