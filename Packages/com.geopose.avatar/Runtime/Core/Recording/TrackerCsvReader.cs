@@ -79,7 +79,7 @@ namespace GeoPose.Core
 
             bool bad = false;
             int lostMask = 0;
-            bool[] tracked = { true, true, true };
+            int untrackedMask = 0;   // trackers whose flag column says 0/false
             int field = 0, start = 0;
             float[] v = _values;
             double t = double.NaN;
@@ -115,7 +115,7 @@ namespace GeoPose.Core
                             if (!bad) error = Error(field + 1, TrackerCsvErrorKind.BadTrackedFlag, text.ToString());
                             bad = true; lostMask |= 1 << s;
                         }
-                        else tracked[s] = flag;
+                        else if (!flag) untrackedMask |= 1 << s;
                     }
                 }
                 field++;
@@ -132,7 +132,7 @@ namespace GeoPose.Core
             {
                 int o = s * 7;
                 var sample = new TrackerSample(new Vec3(v[o], v[o + 1], v[o + 2]), new Quat(v[o + 3], v[o + 4], v[o + 5], v[o + 6]),
-                    tracked[s] && (lostMask & (1 << s)) == 0);
+                    ((untrackedMask | lostMask) & (1 << s)) == 0);
                 if ((lostMask & (1 << s)) != 0) sample = new TrackerSample(Vec3.Zero, Quat.Identity, false);
                 frame[s] = sample;
             }
