@@ -26,7 +26,7 @@ namespace GeoPose.Benchmarks
         static int Main(string[] args)
         {
             CultureInfo.CurrentCulture = CultureInfo.InvariantCulture;
-            bool quick = false;
+            bool quick = false, profileOnly = false;
             string summaryPath = null, artifacts = null;
             for (int i = 0; i < args.Length; i++)
             {
@@ -35,8 +35,9 @@ namespace GeoPose.Benchmarks
                     case "--quick": quick = true; break;
                     case "--summary": summaryPath = args[++i]; break;
                     case "--artifacts": artifacts = args[++i]; break;
+                    case "--profile-only": profileOnly = true; break;
                     default:
-                        Console.Error.WriteLine("unknown argument '" + args[i] + "'\nusage: GeoPose.Benchmarks [--quick] [--summary FILE.md] [--artifacts DIR]");
+                        Console.Error.WriteLine("unknown argument '" + args[i] + "'\nusage: GeoPose.Benchmarks [--quick] [--summary FILE.md] [--artifacts DIR] [--profile-only]");
                         return 2;
                 }
             }
@@ -44,6 +45,11 @@ namespace GeoPose.Benchmarks
             artifacts = Path.GetFullPath(artifacts ?? Path.Combine(root, "build", "bench", "artifacts"));
             summaryPath = Path.GetFullPath(summaryPath ?? Path.Combine(root, "build", "bench", "summary.md"));
 
+            if (profileOnly)
+            {
+                Console.WriteLine(OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile")));
+                return 0;
+            }
             Job job = quick
                 ? Job.ShortRun.WithWarmupCount(2).WithIterationCount(5).WithIterationTime(TimeInterval.FromMilliseconds(80))
                 : Job.Default.WithWarmupCount(6).WithIterationCount(20).WithIterationTime(TimeInterval.FromMilliseconds(250));
@@ -76,7 +82,8 @@ namespace GeoPose.Benchmarks
                     });
                 }
             Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
-            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started);
+            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started) + Environment.NewLine +
+                OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
             File.WriteAllText(summaryPath, md);
             Console.WriteLine();
             Console.WriteLine(md);

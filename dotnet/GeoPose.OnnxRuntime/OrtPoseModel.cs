@@ -92,6 +92,7 @@ namespace GeoPose.OnnxRuntime
                 GraphOptimizationLevel = GraphOptimizationLevel.ORT_ENABLE_ALL,
             };
             so.AddSessionConfigEntry("session.intra_op.allow_spinning", options.AllowSpinning ? "1" : "0");
+            if (!string.IsNullOrEmpty(options.ProfilePrefix)) { so.EnableProfiling = true; so.ProfileOutputPathPrefix = options.ProfilePrefix; }
             InferenceSession session;
             try { session = new InferenceSession(full, so); }
             catch (OnnxRuntimeException e)
@@ -221,6 +222,9 @@ namespace GeoPose.OnnxRuntime
             new ReadOnlySpan<float>(_hOut, 0, ns).CopyTo(hOut);
             new ReadOnlySpan<float>(_cOut, 0, ns).CopyTo(cOut);
         }
+
+        /// <summary>Stops ORT's profiler (see <see cref="OrtPoseModelOptions.ProfilePrefix"/>) and returns the JSON file it wrote.</summary>
+        public string EndProfiling() => _session.EndProfiling();
 
         /// <summary>Releases the session, the bindings and the tensors.</summary>
         public void Dispose()

@@ -26,5 +26,11 @@ namespace GeoPose.OnnxRuntime
         public bool AllowSpinning = false;
         /// <summary>How each call reaches ORT.</summary>
         public OrtRunPath RunPath = OrtRunPath.IoBinding;
+        /// <summary>
+        /// When set, ORT's profiler records every run to a JSON file starting with this prefix
+        /// (<see cref="OrtPoseModel.EndProfiling"/> returns it): per-node kernel times for the benchmark's
+        /// breakdown. Off by default; it costs time and allocates.
+        /// </summary>
+        public string ProfilePrefix;
     }
 }
