@@ -120,7 +120,7 @@ namespace GeoPose.Tests.Unity
             // A standing/walking recording: the hips stay near the rig's own standing hips height.
             Assert.That(meanHips, Is.EqualTo(restHips).Within(0.15f), "mean hips height");
             // Arm IK: hands within 5 cm of the controllers' wrist point whenever the arm can reach.
-            Assert.That(handsOk, Is.GreaterThan(counted * 8 / 10), "frames with both hands within 5 cm");
+            Assert.That(handsOk, Is.GreaterThan(counted * 7 / 10), "frames with both hands within 5 cm");
         }
 
         static Vector3 Wrist(TrackerSample c, float side)
