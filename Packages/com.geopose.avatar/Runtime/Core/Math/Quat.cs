@@ -145,6 +145,7 @@ namespace GeoPose.Core
         }
 
         /// <inheritdoc/>
-        public override string ToString() => "(" + X + ", " + Y + ", " + Z + ", " + W + ")";
+        public override string ToString() => "(" + X.ToString("R", System.Globalization.CultureInfo.InvariantCulture) + ", " + Y.ToString("R", System.Globalization.CultureInfo.InvariantCulture) + ", " +
+            Z.ToString("R", System.Globalization.CultureInfo.InvariantCulture) + ", " + W.ToString("R", System.Globalization.CultureInfo.InvariantCulture) + ")";
     }
 }
