@@ -59,7 +59,8 @@ def _render(a):
 
 def _recording(a):
     from .recording import write_recording
-    for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate):
+    for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate,
+                             model=Path(a.model) if a.model else None, name=a.name):
         print(p)
     return 0
 
@@ -113,7 +114,9 @@ def main(argv=None) -> int:
     s.add_argument("--out", required=True)
     s.add_argument("--seconds", type=float, default=10.0)
     s.add_argument("--start", type=float, default=0.0)
-    s.add_argument("--rate", type=float, default=90.0, help="headset rate of the recording (Hz)")
+    s.add_argument("--rate", type=float, default=60.0, help="rate of the recording (Hz); 60 = exact model ticks")
+    s.add_argument("--model", help="checkpoint whose metrics on this recording go into the truth file")
+    s.add_argument("--name", default="replay")
     s.set_defaults(fn=_recording)
 
     a = p.parse_args(argv)

@@ -188,6 +188,10 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     kept, dups = dedupe([i for i, _ in ok], namings)
     arrays = {i.clip: a for i, a in ok}
     out.mkdir(parents=True, exist_ok=True)
+    if not kept:
+        return {"fingerprint": None, "files": len(files), "clips": 0, "duplicates": 0, "frames": 0,
+                "skipped": [{"clip": i.clip, "reason": why} for i, why in skipped], "split_frames": {},
+                "per_dataset": {}, "seconds": round(time.time() - t0, 1), "cached": False}
     starts = np.cumsum([0] + [i.frames for i in kept])
     np.savez(out / "data.npz",
              x=np.concatenate([arrays[i.clip]["x"] for i in kept]),

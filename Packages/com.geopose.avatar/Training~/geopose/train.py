@@ -156,6 +156,9 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     mean_x, std_x = model.x_mean.to(device), model.x_std.to(device)
     mean_y, std_y = model.y_mean.to(device), model.y_std.to(device)
     recent = []
+    if rank == 0 and step == 0:
+        history.append({"step": 0, "train": float("nan"), "lr": cfg.lr, "it_per_s": 0.0,
+                        "val": validate(model, x_all, y_all, val_starts, cfg.window, device, w)})
     # Truncated BPTT with persistent cursors: each batch row walks through a sequence of
     # `chunks` windows, carrying its LSTM state from one iteration to the next, then restarts
     # at a random place with a zero state. chunks=1 is the windowed mode (always a zero state);

@@ -15,3 +15,31 @@ def mocap_dir() -> Path:
     if not (d / "MANIFEST.tsv").is_file():
         pytest.skip(f"mocap data not found at {d} (set GEOPOSE_DATA)")
     return d
+
+
+SMALL_FILES = ["cmu/asf-amc/08/08_01.amc.gz", "cmu/asf-amc/08/08.asf", "cmu/bvh-cgspeed/08/08_01.bvh.gz",
+               "cmu/bvh-daz/08_01.bvh.gz", "cmu/asf-amc/08/08_02.amc.gz", "cmu/bvh-cgspeed/02/02_01.bvh.gz",
+               "hdm05/asf/HDM_bd.asf", "hdm05/amc/HDM_bd_depositFloorR_001_120.amc.gz"]
+
+
+@pytest.fixture(scope="session")
+def small_mocap(mocap_dir, tmp_path_factory) -> Path:
+    """A few real clips (one trial in three formats) plus one broken file, in a temporary folder."""
+    import gzip
+    import shutil
+    root = tmp_path_factory.mktemp("mocap")
+    for f in SMALL_FILES:
+        (root / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(mocap_dir / f, root / f)
+    shutil.copy(mocap_dir / "MANIFEST.tsv", root / "MANIFEST.tsv")
+    text = gzip.open(mocap_dir / "cmu/bvh-cgspeed/02/02_02.bvh.gz", "rt").read()
+    (root / "cmu/bvh-cgspeed/02/02_02.bvh").write_text(text[: len(text) // 2] + "\n1.0 2.0 abc\n")
+    return root
+
+
+@pytest.fixture(scope="session")
+def small_dataset(small_mocap, tmp_path_factory):
+    """(folder, summary) of `prepare` over small_mocap."""
+    from geopose.dataset import prepare
+    out = tmp_path_factory.mktemp("dataset")
+    return out, prepare(small_mocap, out, workers=1, progress=False)
