@@ -50,8 +50,8 @@ namespace GeoPose.Integration.Tests
             Assert.That(result.HeldFrames, Is.EqualTo(0), "held poses");
             var (mpjpe, rootPe) = PoseMetrics.Mean(result.Positions, truth.Positions, truth.Frames);
             TestContext.WriteLine(kind + " on " + truth.Source + " (" + truth.Frames + " frames): MPJPE C# " + mpjpe.ToString("F4") +
-                " cm vs Python " + expected.MpjpeCm.ToString("F4") + " cm (diff " + (mpjpe - expected.MpjpeCm).ToString("+0.0000;-0.0000") +
-                "); root PE C# " + rootPe.ToString("F4") + " vs " + expected.RootPeCm.ToString("F4") + " cm");
+                " cm vs Python " + expected.MpjpeCm.ToString("F4") + " cm (diff " + (mpjpe - expected.MpjpeCm).ToString("+0.0E+0;-0.0E+0") +
+                "); root PE C# " + rootPe.ToString("F4") + " vs " + expected.RootPeCm.ToString("F4") + " cm (diff " + (rootPe - expected.RootPeCm).ToString("+0.0E+0;-0.0E+0") + ")");
             Assert.That(mpjpe, Is.EqualTo(expected.MpjpeCm).Within(ToleranceCm), "MPJPE (cm)");
             Assert.That(rootPe, Is.EqualTo(expected.RootPeCm).Within(ToleranceCm), "root PE (cm)");
         }

@@ -128,7 +128,8 @@ namespace GeoPose.Replay
             return new Vec3((float)(x * d), (float)(y * d), (float)(z * d));
         }
 
-        static string F(double v) => v.ToString("0.######", CultureInfo.InvariantCulture);
+        // values below the printed precision are written as 0, never "-0"
+        static string F(double v) => (Math.Abs(v) < 5e-7 ? 0.0 : v).ToString("0.######", CultureInfo.InvariantCulture);
     }
 
     /// <summary>
