@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train evaluate export bench golden
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden
 
 setup: setup-python setup-dotnet
 
@@ -42,14 +42,36 @@ prepare: setup-python
 demo: setup prepare
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
+# The shipped models: train (configs/paper.json), export both graphs + golden pairs, the replay recording.
+# Resumes from build/train/paper/checkpoint.pt after a stop. About 30-60 min on 2 cores.
+TRAINED = $(ABS_BUILD)/train
+SHIP_CKPT = $(abspath $(TRAIN_DIR))/checkpoints
 train: setup-python prepare
-	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(ABS_BUILD)/train" --ship "$(abspath $(PKG))"
+	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/paper" --config configs/paper.json
+	$(MAKE) ship
 
+ship: setup-python
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper/checkpoint.pt" --out "$(SHIP_CKPT)/paper.pt"
+	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
+	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Tests/Data~"
+
+# The comparison networks of the evaluation: baseline (b) and the held-out-trial models.
+train-baselines: setup-python prepare
+	for n in paper-head-world heldout heldout-head-world; do \
+	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/$$n" --config configs/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/checkpoint.pt" --out "$(SHIP_CKPT)/$$n.pt" || exit 1; done
+
+# The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
+REPORT = $(abspath $(PKG))/Documentation~/evaluation
 evaluate: setup-python prepare
-	$(GEOPOSE) evaluate --data "$(ABS_DATA)" --dataset "$(ABS_BUILD)/dataset" --model "$(abspath $(PKG))/Runtime/Models" --split paper --report "$(abspath $(PKG))/Documentation~/evaluation"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --head-world "$(SHIP_CKPT)/heldout-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate"
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"
 
 bench: setup-dotnet
-	dotnet run --project dotnet/GeoPose.Benchmarks -c Release
+	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --summary "$(abspath $(PKG))/Documentation~/benchmarks.md" --artifacts "$(ABS_BUILD)/bench"
+
+bench-quick: setup-dotnet
+	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"

@@ -1,4 +1,4 @@
-"""`python3 -m geopose <command>`: prepare, train, evaluate, export, golden, render, recording."""
+"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, export, golden, render, recording."""
 from __future__ import annotations
 
 import argparse
@@ -41,6 +41,12 @@ def _export(a):
     paths = export_models(Path(a.checkpoint), Path(a.out), golden=Path(a.golden) if a.golden else None)
     for p in paths:
         print(p)
+    return 0
+
+
+def _ship(a):
+    from .train import strip_checkpoint
+    print(strip_checkpoint(Path(a.checkpoint), Path(a.out)))
     return 0
 
 
@@ -98,6 +104,11 @@ def main(argv=None) -> int:
     s.add_argument("--out", required=True)
     s.add_argument("--golden", help="folder for golden-model.json")
     s.set_defaults(fn=_export)
+
+    s = sub.add_parser("ship", help="checkpoint -> model-only checkpoint (no optimizer) for committing")
+    s.add_argument("--checkpoint", required=True)
+    s.add_argument("--out", required=True)
+    s.set_defaults(fn=_ship)
 
     s = sub.add_parser("golden", help="write golden-frame.json for the C# tests")
     s.add_argument("--out", required=True)

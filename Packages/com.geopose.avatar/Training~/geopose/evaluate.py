@@ -115,7 +115,6 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         r = {"all": MX.summarize(ser)}
         r["per_dataset"] = {d: MX.summarize(ser, ds_arr == d) for d in sorted(set(ds_arr))}
         r["per_category"] = {cat: MX.summarize(ser, cat_arr == cat) for cat in sorted(set(cat_arr))}
-        per_joint = None
         result["methods"][k] = r
     result["_series"] = joined
     result["_meta"] = meta
@@ -140,9 +139,9 @@ def per_joint_errors(ds: Dataset, model_path: Path, split: str):
         tp, _ = F.decode_y(ds.y[sl][frames], o, mm, ds.offsets[c])
         pp, _ = F.decode_y(stream[i][frames], o, mm, ds.offsets[c])
         errs.append(np.linalg.norm((pp - pp[:, :1]) - (tp - tp[:, :1]), axis=-1) * 100)
-    e = np.concatenate(errs)
-    e[:, 0] = np.nan
-    return np.nanmean(e, axis=0)
+    e = np.concatenate(errs).mean(axis=0)
+    e[0] = np.nan              # root-aligned: the pelvis error is zero by construction
+    return e
 
 
 def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_path: Path, plot_clip=None):

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import sys
 import time
 from dataclasses import asdict, dataclass, field, fields
@@ -40,6 +41,7 @@ class TrainConfig:
     threads: int = 0              # 0: all cores
     init: str = ""                # checkpoint to start from (e.g. streaming fine-tuned from windowed)
     max_clips: int = 0            # >0: only the first N clips (smoke runs)
+    snapshots: list = field(default_factory=list)   # steps at which a copy checkpoint-STEP.pt is kept
 
     def __post_init__(self):
         if self.mode not in ("windowed", "streaming"):
@@ -199,8 +201,10 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
             recent = []
             log(f"step {step}: train {history[-1]['train']:.5f} val {val:.5f} lr {history[-1]['lr']:.2e} "
                 f"({its:.2f} it/s)")
-        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations):
+        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots):
             save_checkpoint(ckpt, model, opt, step, cfg, history)
+            if step in cfg.snapshots:
+                shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
     bar.close()
     if world > 1:
         import torch.distributed as dist
@@ -260,6 +264,16 @@ def load_checkpoint(path: Path) -> dict:
         if k not in state:
             raise SystemExit(f"checkpoint {path} lacks '{k}': not a GeoPose checkpoint")
     return state
+
+
+def strip_checkpoint(src: Path, dst: Path) -> Path:
+    """A model-only copy (no optimizer state) of a finished run, small enough to commit; it still
+    holds step, config and the loss history, and loads with model_from_checkpoint."""
+    state = load_checkpoint(src)
+    state.pop("optimizer", None)
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    torch.save(state, dst)
+    return dst
 
 
 def model_from_checkpoint(path: Path) -> GeoPoseNet:

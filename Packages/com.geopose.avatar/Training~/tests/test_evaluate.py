@@ -1,0 +1,35 @@
+"""evaluate: the report holds both modes, both baselines, per-dataset and per-category rows."""
+import json
+
+import numpy as np
+import pytest
+
+from geopose.__main__ import main
+from geopose.train import TrainConfig, train
+
+
+@pytest.fixture(scope="module")
+def tiny_model(small_dataset, tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny")
+    cfg = TrainConfig(mode="streaming", chunks=2, iterations=6, batch=16, val_every=3, ckpt_every=3, threads=1,
+                      split="heldout")
+    train(small_dataset[0], out, cfg, progress=False, log=lambda *_: None)
+    return out / "checkpoint.pt"
+
+
+def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_model, tmp_path):
+    rc = main(["evaluate", "--data", str(small_mocap), "--dataset", str(small_dataset[0]), "--model", str(tiny_model),
+               "--head-world", str(tiny_model), "--split", "all", "--report", str(tmp_path)])
+    assert rc == 0
+    r = json.loads((tmp_path / "report-all.json").read_text())
+    assert set(r["methods"]) == {"geopose-streaming", "geopose-windowed", "baseline-head-world-streaming",
+                                 "baseline-head-world-windowed", "baseline-hung-pelvis"}
+    for m in r["methods"].values():
+        assert set(m["per_dataset"]) == {"CMU", "HDM05"}
+        assert "walk" in m["per_category"]
+        assert all(np.isfinite(m["all"][k]) for k in ("mpjpe", "mpjre", "root_pe", "root_re"))
+    md = (tmp_path / "report-all.md").read_text()
+    assert "baseline-hung-pelvis" in md and "Per category" in md
+    assert (tmp_path / "per-joint-all.png").stat().st_size > 1000
+    # the hung-pelvis baseline has its legs in the rest pose: its rotation error is large
+    assert r["methods"]["baseline-hung-pelvis"]["all"]["mpjre"] > 10
