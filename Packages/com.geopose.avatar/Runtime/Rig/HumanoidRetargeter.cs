@@ -125,7 +125,7 @@ namespace GeoPose.Avatar
             _bones[Pelvis].position = UnityConvert.ToUnity(hipsWorld);
 
             TrackerFrame t = input.Trackers;
-            // 3. Head: rotation to the HMD, hips shifted (bounded) so the eyes meet it.
+            // 3. Head: rotation to the HMD, hips shifted (bounded) so the eyes meet it (heights at rig scale).
             if (t.Head.Tracked && t.Head.Position.IsFinite && t.Head.Rotation.IsFinite)
             {
                 Quat headWorld = toWorld * t.Head.Rotation;
@@ -134,7 +134,10 @@ namespace GeoPose.Avatar
                 if (_options.headPositionMaxShift > 0f)
                 {
                     Vec3 eye = UnityConvert.ToCore(_bones[HeadJoint].position) + headWorld * (EyeOffset * rig);
-                    Vec3 target = toWorld * t.Head.Position + spacePos;
+                    // Heights on the rig's scale, like the hips: a rig taller or shorter than the
+                    // user keeps its own standing eye height instead of being pulled to the HMD's.
+                    Vec3 hmd = t.Head.Position;
+                    Vec3 target = toWorld * new Vec3(hmd.X, hmd.Y * (rig / user), hmd.Z) + spacePos;
                     Vec3 shift = SolverMath.ClampLength(target - eye, _options.headPositionMaxShift);
                     _bones[Pelvis].position = UnityConvert.ToUnity(UnityConvert.ToCore(_bones[Pelvis].position) + shift);
                 }

@@ -84,48 +84,86 @@ namespace GeoPose.Tests.Unity
         }
 
         [UnityTest]
-        public IEnumerator ReplayedRecordingPutsHipsAtStandingHeightAndHandsOnTheControllers()
+        public IEnumerator ReplayedRecordingPutsHipsAtTheTrueHeightAndHandsOnTheControllers()
         {
             string path = FindRecording();
             if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
             TrackerFrame[] frames = TrackerCsvFile.ReadFrames(path);
             Assert.That(frames.Length, Is.GreaterThan(60), path);
+            // Ground truth of the same clip (replay-truth.json: positions[frame][point][xyz], point 0 = pelvis).
+            string truthPath = Path.Combine(Path.GetDirectoryName(path), "replay-truth.json");
+            float[] truthPelvisY = File.Exists(truthPath) ? TruthPelvisHeights(File.ReadAllText(truthPath), frames.Length) : null;
 
             var source = new PlaybackSource(frames, _space.transform);
             var avatar = AddAvatar(source);
-            avatar.updateTiming = UpdateTiming.LateUpdate;
+            // The subject's standing eye height: the highest HMD sample of the recording.
+            float userEye = 0f;
+            foreach (var f in frames) if (f.Head.Tracked && f.Head.Position.Y > userEye) userEye = f.Head.Position.Y;
+            Assert.That(avatar.CalibrateHeight(userEye), Is.True, "eye height " + userEye);
+            var humanoid = (HumanoidRetargeter)avatar.Retargeter;
+            float toRig = humanoid.RigEyeHeight / userEye; // the subject's heights on the rig
             float restHips = _rig.GetBoneTransform(HumanBodyBones.Hips).position.y;
             Transform leftHand = _rig.GetBoneTransform(HumanBodyBones.LeftHand);
             Transform rightHand = _rig.GetBoneTransform(HumanBodyBones.RightHand);
 
             int counted = 0, handsOk = 0;
-            double hipsSum = 0;
+            double hipsError = 0, hipsSum = 0;
             while (!source.Done)
             {
                 yield return null; // LateUpdate steps one recorded frame
-                if (source.Index < 60) continue; // the window fills, filters settle
+                int i = source.Index;
+                if (i < 35) continue; // the window fills
                 TrackerFrame f = source.Current;
-                Transform hips = _rig.GetBoneTransform(HumanBodyBones.Hips);
-                hipsSum += hips.position.y;
+                float hips = _rig.GetBoneTransform(HumanBodyBones.Hips).position.y;
+                hipsSum += hips;
+                if (truthPelvisY != null) hipsError += System.Math.Abs(hips - truthPelvisY[i] * toRig);
                 counted++;
                 if (f.Left.Tracked && f.Right.Tracked)
                 {
-                    float el = Vector3.Distance(leftHand.position, Wrist(f.Left, -1f));
-                    float er = Vector3.Distance(rightHand.position, Wrist(f.Right, 1f));
+                    float el = Vector3.Distance(leftHand.position, Wrist(f.Left, -1f, 1f / avatar.Height.InputScale));
+                    float er = Vector3.Distance(rightHand.position, Wrist(f.Right, 1f, 1f / avatar.Height.InputScale));
                     if (el < 0.05f && er < 0.05f) handsOk++;
                 }
             }
             Assert.That(counted, Is.GreaterThan(0));
-            float meanHips = (float)(hipsSum / counted);
-            // A standing/walking recording: the hips stay near the rig's own standing hips height.
-            Assert.That(meanHips, Is.EqualTo(restHips).Within(0.15f), "mean hips height");
+            if (truthPelvisY != null)
+            {
+                // The shipped model's root error on this clip is ~9 cm (replay-truth.json "expected"); on the rig's scale, a margin.
+                Assert.That(hipsError / counted, Is.LessThan(0.15), "mean |hips height - true pelvis height on the rig's scale|, m");
+            }
+            else
+            {
+                Assert.That(hipsSum / counted, Is.EqualTo(restHips).Within(0.25), "mean hips height");
+            }
             // Arm IK: hands within 5 cm of the controllers' wrist point whenever the arm can reach.
             Assert.That(handsOk, Is.GreaterThan(counted * 7 / 10), "frames with both hands within 5 cm");
         }
 
-        static Vector3 Wrist(TrackerSample c, float side)
+        /// <summary>Pelvis heights from replay-truth.json without a JSON library: the numbers after "positions", 66 per frame.</summary>
+        static float[] TruthPelvisHeights(string json, int frames)
         {
-            Vec3 w = c.Position - c.Rotation * new Vec3(side * 0.08f, 0f, 0f);
+            int at = json.IndexOf("\"positions\"", System.StringComparison.Ordinal);
+            if (at < 0) return null;
+            at = json.IndexOf('[', at);
+            var y = new float[frames];
+            int number = 0, n = frames * 66;
+            for (int i = at; i < json.Length && number < n; i++)
+            {
+                char c = json[i];
+                if (c != '-' && (c < '0' || c > '9')) continue;
+                int j = i;
+                while (j < json.Length && "+-.eE0123456789".IndexOf(json[j]) >= 0) j++;
+                float v = float.Parse(json.Substring(i, j - i), System.Globalization.CultureInfo.InvariantCulture);
+                if (number % 66 == 1) y[number / 66] = v;
+                number++;
+                i = j - 1;
+            }
+            return number == n ? y : null;
+        }
+
+        static Vector3 Wrist(TrackerSample c, float side, float userScale)
+        {
+            Vec3 w = c.Position - c.Rotation * new Vec3(side * 0.08f * userScale, 0f, 0f);
             return UnityConvert.ToUnity(w);
         }
 
