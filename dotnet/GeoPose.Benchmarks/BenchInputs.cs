@@ -37,9 +37,9 @@ namespace GeoPose.Benchmarks
         public static OrtPoseModel Load(PoseModelKind kind, int batch) => OrtPoseModel.Load(RepoPaths.ModelFor(kind), batch);
 
         /// <summary>The trivial graph of the same I/O (TrivialGraphs/make_trivial_graphs.py), loaded through the same backend.</summary>
-        public static OrtPoseModel LoadTrivial(PoseModelKind kind, int batch)
+        public static OrtPoseModel LoadTrivial(PoseModelKind kind, int batch, bool nodes = false)
         {
-            string name = kind == PoseModelKind.Windowed ? "trivial-windowed.onnx" : "trivial-streaming.onnx";
+            string name = (kind == PoseModelKind.Windowed ? "trivial-windowed" : "trivial-streaming") + (nodes ? "-nodes" : "") + ".onnx";
             string path = Path.Combine(AppContext.BaseDirectory, "TrivialGraphs", name);
             return OrtPoseModel.Load(path, batch);
         }

@@ -12,7 +12,8 @@ namespace GeoPose.Benchmarks
     /// ONNX Runtime, decode, smoothing, FK). The other methods are its parts, measured alone:
     /// FrameMath (avatar frame + features), Inference (the ORT call through OrtPoseModel, copies
     /// included), OrtFloor (the same call on a graph of the same I/O that does no math: ONNX Runtime's
-    /// own per-call overhead), DecodeFk (Y -> pelvis, 6D decode of 18 rotations, FK of 22 points).
+    /// own per-call overhead), OrtNodeFloor (the same with as many near-empty kernels as the real graph
+    /// runs: ORT's per-node dispatch floor), DecodeFk (Y -> pelvis, 6D decode of 18 rotations, FK of 22 points).
     /// </summary>
     [MemoryDiagnoser]
     public class FrameBenchmarks
@@ -20,7 +21,7 @@ namespace GeoPose.Benchmarks
         [Params(PoseModelKind.Streaming, PoseModelKind.Windowed)]
         public PoseModelKind Kind;
 
-        OrtPoseModel _model, _trivial;
+        OrtPoseModel _model, _trivial, _trivialNodes;
         PosePipeline _pipeline;
         FrameSource _source;
         TrackerFrame _frame;
@@ -37,6 +38,7 @@ namespace GeoPose.Benchmarks
             _skeleton = Skeleton.Canonical();
             _model = Models.Load(Kind, 1);
             _trivial = Models.LoadTrivial(Kind, 1);
+            _trivialNodes = Models.LoadTrivial(Kind, 1, nodes: true);
             _pipeline = new PosePipeline(_model, _skeleton, 1, new PipelineSettings());
             _source = new FrameSource();
             for (int i = 0; i < 120; i++) { _pipeline.Submit(0, _source.Next()); _pipeline.Update(); }
@@ -65,7 +67,7 @@ namespace GeoPose.Benchmarks
         }
 
         [GlobalCleanup]
-        public void Cleanup() { _pipeline.Dispose(); _model.Dispose(); _trivial.Dispose(); }
+        public void Cleanup() { _pipeline.Dispose(); _model.Dispose(); _trivial.Dispose(); _trivialNodes.Dispose(); }
 
         [Benchmark(Description = "EndToEnd")]
         public long EndToEnd()
@@ -96,6 +98,14 @@ namespace GeoPose.Benchmarks
         {
             if (Kind == PoseModelKind.Windowed) _trivial.RunWindowed(1, _x, _y);
             else _trivial.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
+            return _y[0];
+        }
+
+        [Benchmark(Description = "OrtNodeFloor")]
+        public float OrtNodeFloor()
+        {
+            if (Kind == PoseModelKind.Windowed) _trivialNodes.RunWindowed(1, _x, _y);
+            else _trivialNodes.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
             return _y[0];
         }
 

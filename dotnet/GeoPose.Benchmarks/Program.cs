@@ -47,6 +47,7 @@ namespace GeoPose.Benchmarks
 
             if (profileOnly)
             {
+                Console.WriteLine(Interleaved.Markdown(quick ? 15 : 40, 5.0));
                 Console.WriteLine(OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile")));
                 return 0;
             }
@@ -83,6 +84,7 @@ namespace GeoPose.Benchmarks
                 }
             Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
             string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started) + Environment.NewLine +
+                Interleaved.Markdown(quick ? 15 : 40, 5.0) +
                 OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
             File.WriteAllText(summaryPath, md);
             Console.WriteLine();

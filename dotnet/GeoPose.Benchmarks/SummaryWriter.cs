@@ -37,6 +37,7 @@ namespace GeoPose.Benchmarks
                 ("FrameMath", "avatar frame + features"),
                 ("Inference", "ORT inference (OrtPoseModel call, copies included)"),
                 ("OrtFloor", "ORT floor: same I/O, trivial graph (per-call overhead)"),
+                ("OrtNodeFloor", "ORT node floor: same I/O, 104 near-empty kernels (per-node dispatch)"),
                 ("DecodeFk", "decode (6D, 18 joints) + FK (22 points)"),
             };
             foreach (var (m, label) in parts)
@@ -48,8 +49,7 @@ namespace GeoPose.Benchmarks
             sb.AppendLine("| model math = inference - floor | " + F(sInf - sFloor) + " | " + F(wInf - wFloor) + " | " + R((sInf - sFloor) / (wInf - wFloor)) + " | |");
             sb.AppendLine();
             double sE = Get("EndToEnd", "Streaming"), wE = Get("EndToEnd", "Windowed");
-            sb.AppendLine("Share of the streaming frame: ORT floor " + P(sFloor / sE) + ", model math " + P((sInf - sFloor) / sE) +
-                ", frame math " + P(Get("FrameMath", "Streaming") / sE) + ", decode + FK " + P(Get("DecodeFk", "Streaming") / sE) + ".");
+            sb.AppendLine("These rows run one after another; on a machine whose load drifts, compare shares in the interleaved table below.");
             sb.AppendLine();
             sb.AppendLine("## Against the paper's " + PaperMs + " ms per frame");
             sb.AppendLine();

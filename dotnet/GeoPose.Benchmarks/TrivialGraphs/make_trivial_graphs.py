@@ -5,6 +5,9 @@ the benchmark's ONNX Runtime overhead floor: one call that moves the same tensor
 
 windowed:  x [B, 35, 27] -> y = Flatten(x)[:, :111]
 streaming: x [B, 27], h, c [9, B, 100] -> y = Concat(x x5)[:, :111], h_out = Identity(h), c_out = Identity(c)
+*-nodes:   the same, with a chain of NODES Relu nodes on x first: as many kernel launches as ORT runs
+           for the real graph after its optimisations (its profiler counts 104 for both), each doing
+           almost nothing -- the per-node dispatch floor.
 """
 from pathlib import Path
 
@@ -43,4 +46,28 @@ save(helper.make_graph([
     helper.make_node("Identity", ["c"], ["c_out"]),
 ], "trivial_streaming", [x_s, state("h"), state("c")], [y, state("h_out"), state("c_out")], inits),
     "trivial-streaming.onnx")
+NODES = 104
+
+
+def relu_chain(first, n):
+    nodes, prev = [], first
+    for i in range(n):
+        nodes.append(helper.make_node("Relu", [prev], [f"r{i}"]))
+        prev = f"r{i}"
+    return nodes, prev
+
+
+chain, last = relu_chain("x", NODES - 2)
+save(helper.make_graph(chain + [
+    helper.make_node("Flatten", [last], ["flat"], axis=1),
+    helper.make_node("Slice", ["flat", "starts", "ends", "axes"], ["y"]),
+], "trivial_windowed_nodes", [x_w], [y], inits), "trivial-windowed-nodes.onnx")
+chain, last = relu_chain("x", NODES - 4)
+save(helper.make_graph(chain + [
+    helper.make_node("Concat", [last] * 5, ["wide"], axis=1),
+    helper.make_node("Slice", ["wide", "starts", "ends", "axes"], ["y"]),
+    helper.make_node("Identity", ["h"], ["h_out"]),
+    helper.make_node("Identity", ["c"], ["c_out"]),
+], "trivial_streaming_nodes", [x_s, state("h"), state("c")], [y, state("h_out"), state("c_out")], inits),
+    "trivial-streaming-nodes.onnx")
 print("wrote", HERE / "trivial-windowed.onnx", HERE / "trivial-streaming.onnx")
