@@ -21,6 +21,7 @@ import numpy as np
 
 from . import features as F
 from .errors import MocapError
+from .progress import bar as progress_bar
 
 FORMAT_VERSION = 1
 MOTION_SUFFIXES = (".bvh", ".bvh.gz", ".amc", ".amc.gz")
@@ -171,7 +172,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     workers = workers or min(os.cpu_count() or 1, 4)
     results = []
     jobs = list(zip(files, infos))
-    bar = _bar(len(jobs), "reading clips", progress)
+    bar = progress_bar(len(jobs), "reading clips", "clip", progress)
     if workers > 1:
         with ProcessPoolExecutor(workers) as ex:
             for r in ex.map(_load, jobs, chunksize=4):
@@ -238,21 +239,6 @@ def print_summary(s: dict, out=sys.stdout) -> None:
         print(f"  skipped {len(s['skipped'])} clips:", file=out)
         for r in s["skipped"]:
             print(f"    {r['reason']}", file=out)
-
-
-class _NoBar:
-    def update(self, n): pass
-    def close(self): pass
-
-
-def _bar(total, desc, enabled):
-    if not enabled:
-        return _NoBar()
-    try:
-        from tqdm import tqdm
-        return tqdm(total=total, desc=desc, unit="clip", file=sys.stderr)
-    except ImportError:
-        return _NoBar()
 
 
 @dataclass

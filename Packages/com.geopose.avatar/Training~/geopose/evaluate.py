@@ -74,7 +74,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
     xs = [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips]
     stream = run_streaming(net, xs)
     if net_b is not None:
-        xb, yb_dummy, ob, mb = [], [], [], []
+        xb, ob, mb = [], [], []
         for c in clips:
             sl = slice(ds.starts[c], ds.starts[c + 1])
             tp, _ = F.decode_trackers(ds.x[sl], ds.origin[sl], ds.m[sl])
@@ -151,7 +151,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     (folder / f"report-{result['split']}.json").write_text(json.dumps(result, indent=1))
     plots = _plots(result, series, meta, folder, ds, model_path, plot_clip)
     md = [f"# GeoPose evaluation — split `{result['split']}`", "",
-          f"Produced by:", "", "```", command, "```", "",
+          "Produced by:", "", "```", command, "```", "",
           f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Metrics as in "
           "`Documentation~/conventions.md` and method.md section 8: MPJPE root-aligned over 22 points, "
           "MPJRE over the 18 rotation joints' global rotations, rootPE/rootRE of the pelvis in the world.", ""]

@@ -29,15 +29,19 @@ def run_windowed(net, x: np.ndarray, frames: np.ndarray | None = None, batch: in
 
 
 @torch.no_grad()
-def run_streaming(net, clips: list) -> list:
-    """Several clips (each (T_i, 27)) stepped together, one sequence per batch row."""
-    if not clips:
-        return []
-    t_max = max(len(c) for c in clips)
-    xb = np.zeros((len(clips), t_max, clips[0].shape[1]), dtype=np.float32)
-    for i, c in enumerate(clips):
-        xb[i, :len(c)] = c
-        xb[i, len(c):] = c[-1]
-    y, _ = net(torch.from_numpy(xb), None)     # the same as stepping frame by frame (LSTM)
-    y = y.numpy()
-    return [y[i, :len(c)] for i, c in enumerate(clips)]
+def run_streaming(net, clips: list, group: int = 16) -> list:
+    """Several clips (each (T_i, 27)), each stepped from a zero state. Clips of similar length share
+    a batch (padded at the end, which cannot affect earlier outputs of a causal LSTM)."""
+    out = [None] * len(clips)
+    order = sorted(range(len(clips)), key=lambda i: len(clips[i]))
+    for k in range(0, len(order), group):
+        idx = order[k:k + group]
+        t_max = max(len(clips[i]) for i in idx)
+        xb = np.zeros((len(idx), t_max, clips[idx[0]].shape[1]), dtype=np.float32)
+        for r, i in enumerate(idx):
+            xb[r, :len(clips[i])] = clips[i]
+            xb[r, len(clips[i]):] = clips[i][-1]
+        y, _ = net(torch.from_numpy(xb), None)     # the same as stepping frame by frame (LSTM)
+        for r, i in enumerate(idx):
+            out[i] = y[r, :len(clips[i])].numpy()
+    return out

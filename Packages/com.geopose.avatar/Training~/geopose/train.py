@@ -5,10 +5,8 @@ config; a run resumes from its checkpoint after a stop."""
 from __future__ import annotations
 
 import json
-import math
 import os
 import shutil
-import sys
 import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
@@ -20,6 +18,7 @@ from .dataset import Dataset
 from .features import reframe
 from .loss import LossWeights, geopose_loss
 from .model import GeoPoseNet, ModelConfig
+from .progress import bar as progress_bar
 
 
 @dataclass
@@ -153,7 +152,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     xt, yt = torch.from_numpy(x_all), torch.from_numpy(y_all)
     offs = torch.arange(cfg.window)
     w = LossWeights()
-    bar = _bar(cfg.iterations, step, progress and rank == 0)
+    bar = progress_bar(cfg.iterations, "training", "it", progress and rank == 0, initial=step)
     t0, it0 = time.time(), step
     mean_x, std_x = model.x_mean.to(device), model.x_std.to(device)
     mean_y, std_y = model.y_mean.to(device), model.y_std.to(device)
@@ -306,15 +305,3 @@ def plot_curves(history, path: Path, title: str):
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
-
-
-class _NoBar:
-    def update(self, n): pass
-    def close(self): pass
-
-
-def _bar(total, initial, enabled):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-    return tqdm(total=total, initial=initial, desc="training", unit="it", file=sys.stderr, mininterval=2)

@@ -10,7 +10,7 @@ import pytest
 import torch
 
 from geopose import skeleton as sk
-from geopose.export import Streaming, Windowed, export_models
+from geopose.export import export_models
 from geopose.model import GeoPoseNet, cue_sources
 from geopose.train import TrainConfig, model_from_checkpoint, train
 

@@ -64,7 +64,6 @@ def parse_asf(path) -> Skeleton:
     sk = Skeleton()
     section = None
     bone: Optional[_Bone] = None
-    in_hier = False
 
     def floats(tokens, ln, n):
         if len(tokens) < n:
