@@ -39,6 +39,8 @@ def add_arguments(s):
     s.add_argument("--report", required=True, help="folder for report.json, report.md and plots")
     s.add_argument("--plot-clip", help="clip (manifest name) for the error-over-time plot")
     s.add_argument("--command", help="the command line to print in the report (default: this one)")
+    s.add_argument("--tag", default="", help="suffix of the report's file names (report-<split>-<tag>.md)")
+    s.add_argument("--note", default="", help="a paragraph printed under the report's title")
 
 
 def hung_pelvis_ratio(ds: Dataset, segs) -> float:
@@ -144,13 +146,15 @@ def per_joint_errors(ds: Dataset, model_path: Path, split: str):
     return e
 
 
-def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_path: Path, plot_clip=None):
+def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_path: Path, plot_clip=None,
+                 tag: str = "", note: str = ""):
     folder.mkdir(parents=True, exist_ok=True)
+    name = result["split"] + (f"-{tag}" if tag else "")
     series, meta = result.pop("_series"), result.pop("_meta")
     result["command"] = command
-    (folder / f"report-{result['split']}.json").write_text(json.dumps(result, indent=1))
-    plots = _plots(result, series, meta, folder, ds, model_path, plot_clip)
-    md = [f"# GeoPose evaluation — split `{result['split']}`", "",
+    (folder / f"report-{name}.json").write_text(json.dumps(result, indent=1))
+    plots = _plots(result, series, meta, folder, ds, model_path, plot_clip, name)
+    md = [f"# GeoPose evaluation — split `{result['split']}`" + (f" ({tag})" if tag else ""), "", note, "",
           "Produced by:", "", "```", command, "```", "",
           f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Metrics as in "
           "`Documentation~/conventions.md` and method.md section 8: MPJPE root-aligned over 22 points, "
@@ -175,11 +179,11 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     for cat, v in result["methods"][main]["per_category"].items():
         md.append(f"| {cat} | {int((cats == cat).sum())} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
     md += ["", "## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots]
-    (folder / f"report-{result['split']}.md").write_text("\n".join(md) + "\n")
-    return folder / f"report-{result['split']}.md"
+    (folder / f"report-{name}.md").write_text("\n".join(md) + "\n")
+    return folder / f"report-{name}.md"
 
 
-def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip):
+def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip, name):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -193,23 +197,23 @@ def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip):
     ax.set_ylabel("root-aligned error (cm)")
     ax.set_title(f"GeoPose streaming: error per joint ({split} split)", fontsize=9)
     fig.tight_layout()
-    p = folder / f"per-joint-{split}.png"
+    p = folder / f"per-joint-{name}.png"
     fig.savefig(p)
     plt.close(fig)
     out.append(p)
     clips = np.array(meta["clip"])
-    name = plot_clip if plot_clip in set(clips) else max(set(clips), key=lambda c: (clips == c).sum())
-    sel = clips == name
+    clip_name = plot_clip if plot_clip in set(clips) else max(set(clips), key=lambda c: (clips == c).sum())
+    sel = clips == clip_name
     fig, ax = plt.subplots(figsize=(8, 3.2), dpi=110)
     for k in ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming", "baseline-hung-pelvis"):
         if k in series:
             ax.plot(series[k]["mpjpe"][sel], label=k, lw=1)
     ax.set_xlabel("test frame of the clip (60 Hz)")
     ax.set_ylabel("MPJPE (cm)")
-    ax.set_title(f"Error over time: {name}", fontsize=9)
+    ax.set_title(f"Error over time: {clip_name}", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    p = folder / f"over-time-{split}.png"
+    p = folder / f"over-time-{name}.png"
     fig.savefig(p)
     plt.close(fig)
     out.append(p)
@@ -228,7 +232,7 @@ def main(a) -> int:
     ds = Dataset.load(dataset)
     res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None)
     cmd = a.command or "python3 -m geopose " + " ".join(sys.argv[1:])
-    path = write_report(res, report, cmd, ds, Path(a.model), a.plot_clip)
+    path = write_report(res, report, cmd, ds, Path(a.model), a.plot_clip, a.tag, a.note)
     for k, r in res["methods"].items():
         print(f"{k:32s} " + "  ".join(f"{m} {r['all'][m]:.2f}" for m in HEADLINE))
     print(path)
