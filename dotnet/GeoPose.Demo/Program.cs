@@ -22,7 +22,7 @@ namespace GeoPose.Demo
             "  GeoPose.Demo [--out DIR] [--recording replay.csv] [--truth replay-truth.json] [--models DIR] [--smoothing]\n" +
             "      the bundled recording (default Packages/com.geopose.avatar/Tests/Data~/replay.csv) vs its ground truth\n" +
             "  GeoPose.Demo replay TRACKERS.csv --out DIR [--truth TRUTH.json] [--models DIR] [--smoothing]\n" +
-            "      any tracker CSV (docs: Documentation~/tracker-csv.md); writes BVH, PNG and summary.json per mode";
+            "      any tracker CSV (docs: Documentation~/tracker-formats.md); writes BVH, PNG and summary.json per mode";
 
         static int Main(string[] args)
         {

@@ -41,16 +41,16 @@ namespace GeoPose.Avatar
         public Animator animator;
 
         /// <summary>The models and their constants.</summary>
-        [Tooltip("The models and their constants (GeoPose Default Resources).")]
+        [Tooltip("The models and their constants: a GeoPose Resource Set asset (the inspector creates 'Assets/GeoPose Resources.asset' from the package's models).")]
         public GeoPoseResourceSet resources;
 
         /// <summary>Where the HMD and controller poses come from.</summary>
         [Tooltip("Where the HMD and controller poses come from.")]
         public GeoPoseTrackerSource trackerSource;
 
-        /// <summary>Windowed (as trained: 35 frames rerun every tick) or streaming (one LSTM step per tick).</summary>
-        [Tooltip("Windowed (as trained) or streaming (cheaper, state carried).")]
-        public PoseModelKind mode = PoseModelKind.Windowed;
+        /// <summary>Streaming (default: one LSTM step per tick, state carried) or windowed (35 frames rerun every tick from a zero state); the shipped network is trained for both (truncated BPTT).</summary>
+        [Tooltip("Streaming: one LSTM step per 60 Hz tick, state carried (default, about 1/35 of the compute). Windowed: the last 35 frames rerun from a zero state every tick. One network, trained for both.")]
+        public PoseModelKind mode = PoseModelKind.Streaming;
 
         /// <summary>Inference backend. Never GPUPixel (no LSTM there).</summary>
         [Tooltip("CPU (default, allocation-free) or GPUCompute.")]

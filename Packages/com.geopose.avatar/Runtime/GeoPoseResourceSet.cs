@@ -11,7 +11,7 @@ namespace GeoPose.Avatar
 {
     /// <summary>
     /// The model files and the constants they were trained with (keijiro-style resource set).
-    /// The package ships one, "GeoPose Default Resources", pointing at Runtime/Models/.
+    /// The inspector creates one, "Assets/GeoPose Resources.asset", pointing at Runtime/Models/.
     /// </summary>
     [CreateAssetMenu(fileName = "GeoPoseResourceSet", menuName = "GeoPose/Resource Set")]
     public sealed class GeoPoseResourceSet : ScriptableObject
@@ -35,9 +35,10 @@ namespace GeoPose.Avatar
         /// <summary>
         /// Standing HMD (eye) height of the training skeletons, metres: tracker inputs are scaled by
         /// trainingEyeHeight / userEyeHeight so a tall or short user looks like the training data.
+        /// 1.555 m is printed by `make prepare` ("standing HMD height") for the shipped training set.
         /// </summary>
         [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it).")]
-        public float trainingEyeHeight = 1.60f;
+        public float trainingEyeHeight = 1.555f;
 
         /// <summary>The model asset for a mode (null when not assigned).</summary>
         public ModelAsset ModelFor(PoseModelKind kind) => kind == PoseModelKind.Streaming ? streamingModel : windowedModel;

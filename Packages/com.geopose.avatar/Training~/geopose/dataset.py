@@ -218,7 +218,12 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     (out / "splits.json").write_text(json.dumps(splits))
     frames = {name: {side: int(sum(e - s for _, s, e in segs)) for side, segs in sp.items()}
               for name, sp in splits.items() if isinstance(sp, dict)}
+    # The standing HMD height of the training subjects: the runtime's height calibration scales a
+    # user to it (GeoPoseResourceSet.trainingEyeHeight).
+    walk = [np.percentile(arrays[i.clip]["x"][:, 1], 95) for i in kept if i.category == "walk"]
+    hmd = float(np.median(walk)) if walk else float(np.median([np.percentile(arrays[i.clip]["x"][:, 1], 95) for i in kept]))
     summary = {"fingerprint": fp, "files": len(files), "clips": len(kept), "duplicates": len(dups),
+               "standing_hmd_height": round(hmd, 3),
                "skipped": [{"clip": i.clip, "reason": why} for i, why in skipped],
                "frames": int(starts[-1]), "split_frames": frames, "seconds": round(time.time() - t0, 1),
                "per_dataset": {ds: int(sum(i.frames for i in kept if i.dataset == ds))
@@ -231,6 +236,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
 def print_summary(s: dict, out=sys.stdout) -> None:
     print(f"{s['files']} files -> {s['clips']} clips ({s['duplicates']} duplicate trials counted once), "
           f"{s['frames']} frames at 60 Hz" + (" [cached]" if s.get("cached") else f" in {s['seconds']} s"), file=out)
+    print(f"  standing HMD height (median over walking clips of the 95th percentile): {s['standing_hmd_height']} m", file=out)
     for ds, n in s["per_dataset"].items():
         print(f"  {ds}: {n} frames", file=out)
     for name, sides in s["split_frames"].items():
