@@ -39,7 +39,7 @@ test-dotnet:
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
 
-demo: setup prepare
+demo: setup
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
 # The shipped models: train (configs/paper.json), export both graphs + golden pairs, the replay recording.
