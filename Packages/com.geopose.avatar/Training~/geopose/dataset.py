@@ -236,7 +236,9 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
 def print_summary(s: dict, out=sys.stdout) -> None:
     print(f"{s['files']} files -> {s['clips']} clips ({s['duplicates']} duplicate trials counted once), "
           f"{s['frames']} frames at 60 Hz" + (" [cached]" if s.get("cached") else f" in {s['seconds']} s"), file=out)
-    print(f"  standing HMD height (median over walking clips of the 95th percentile): {s['standing_hmd_height']} m", file=out)
+    if s.get("standing_hmd_height"):
+        print(f"  standing HMD height (median over walking clips of the 95th percentile): {s['standing_hmd_height']} m",
+              file=out)
     for ds, n in s["per_dataset"].items():
         print(f"  {ds}: {n} frames", file=out)
     for name, sides in s["split_frames"].items():
