@@ -65,6 +65,10 @@ namespace GeoPose.Benchmarks
                 .WithOptions(ConfigOptions.JoinSummary);
 
             var started = DateTime.UtcNow;
+            // Interleaved and profiler tables first: they also take the process's first ORT sessions
+            // (which measured several times slower inside BenchmarkDotNet when they came first).
+            string interleaved = Interleaved.Markdown(quick ? 15 : 40, 5.0);
+            string profile = OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
             Summary[] summaries = BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(BatchBenchmarks) }, config);
             var results = new List<Row>();
             foreach (var s in summaries)
@@ -83,9 +87,7 @@ namespace GeoPose.Benchmarks
                     });
                 }
             Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
-            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started) + Environment.NewLine +
-                Interleaved.Markdown(quick ? 15 : 40, 5.0) +
-                OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
+            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started) + Environment.NewLine + interleaved + profile;
             File.WriteAllText(summaryPath, md);
             Console.WriteLine();
             Console.WriteLine(md);

@@ -92,6 +92,7 @@ namespace GeoPose.OnnxRuntime
                 GraphOptimizationLevel = GraphOptimizationLevel.ORT_ENABLE_ALL,
             };
             so.AddSessionConfigEntry("session.intra_op.allow_spinning", options.AllowSpinning ? "1" : "0");
+            if (options.DenormalAsZero) so.AddSessionConfigEntry("session.set_denormal_as_zero", "1");
             if (!string.IsNullOrEmpty(options.ProfilePrefix)) { so.EnableProfiling = true; so.ProfileOutputPathPrefix = options.ProfilePrefix; }
             InferenceSession session;
             try { session = new InferenceSession(full, so); }

@@ -24,6 +24,8 @@ namespace GeoPose.OnnxRuntime
         public int InterOpThreads = 1;
         /// <summary>Let ORT's intra-op threads spin while waiting (off: they would burn a core for nothing at 1 thread).</summary>
         public bool AllowSpinning = false;
+        /// <summary>ORT's session.set_denormal_as_zero (off: measured to change no timing here).</summary>
+        public bool DenormalAsZero = false;
         /// <summary>How each call reaches ORT.</summary>
         public OrtRunPath RunPath = OrtRunPath.IoBinding;
         /// <summary>
