@@ -49,7 +49,7 @@ namespace GeoPose.Benchmarks
             sb.AppendLine("| model math = inference - floor | " + F(sInf - sFloor) + " | " + F(wInf - wFloor) + " | " + R((sInf - sFloor) / (wInf - wFloor)) + " | |");
             sb.AppendLine();
             double sE = Get("EndToEnd", "Streaming"), wE = Get("EndToEnd", "Windowed");
-            sb.AppendLine("These rows run one after another; on a machine whose load drifts, compare shares in the interleaved table below.");
+            sb.AppendLine("These rows run one after another, the interleaved table below side by side; on a machine whose load drifts, a row on which the two tables disagree was hit by a load change: rerun.");
             sb.AppendLine();
             sb.AppendLine("## Against the paper's " + PaperMs + " ms per frame");
             sb.AppendLine();
