@@ -52,6 +52,7 @@ train: setup-python prepare
 
 ship: setup-python
 	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper/checkpoint.pt" --out "$(SHIP_CKPT)/paper.pt"
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper/checkpoint-600.pt" --out "$(SHIP_CKPT)/paper-600.pt"
 	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
 	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Tests/Data~"
 
@@ -63,9 +64,13 @@ train-baselines: setup-python prepare
 
 # The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
 REPORT = $(abspath $(PKG))/Documentation~/evaluation
+NOTE_PAPER = The shipped network (checkpoints/paper.pt: 2000 iterations of batch 128, truncated BPTT over 4 x 35 frames) on the paper protocol: a random 90/10 split of 2-second chunks (seed 0). Baseline (b) is the same network and recipe fed head-relative world inputs, trained 600 iterations; the equal-budget comparison is report-paper-600.md.
+NOTE_600 = Equal budget: the GeoPose network and baseline (b) both after 600 iterations of the same recipe (the shipped run's 600-step snapshot, checkpoints/paper-600.pt, against checkpoints/paper-head-world.pt).
+NOTE_HELDOUT = Held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training. Both networks trained 600 iterations of the shipped recipe on the train side (checkpoints/heldout.pt, checkpoints/heldout-head-world.pt).
 evaluate: setup-python prepare
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate"
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --head-world "$(SHIP_CKPT)/heldout-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-600.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --tag 600 --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_600)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --head-world "$(SHIP_CKPT)/heldout-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"

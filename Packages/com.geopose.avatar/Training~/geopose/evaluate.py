@@ -167,6 +167,12 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
         for k, rows in PAPER.items():
             for d, v in rows.items():
                 md.append(f"| {k} | {d} | " + " | ".join(f"{x:.2f}" for x in v) + " |")
+    if result["split"] == "paper" and "CMU" in result["methods"]["geopose-streaming"]["per_dataset"]:
+        ours = result["methods"]["geopose-streaming"]["per_dataset"]["CMU"]
+        md += ["", "## Targets (issue: the paper's own CMU numbers)", "",
+               "| metric | target | geopose-streaming, CMU test | met |", "|---|---|---|---|"]
+        for m, t in zip(HEADLINE, PAPER["GeoPose (paper)"]["CMU"]):
+            md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} |")
     md += ["", "## All metrics (all test frames)", "",
            "| method | " + " | ".join(f"{m} ({MX.UNITS[m]})" for m in MX.UNITS) + " |",
            "|---|" + "---|" * len(MX.UNITS)]
