@@ -76,7 +76,7 @@ golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"
 
 bench: setup-dotnet
-	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --summary "$(abspath $(PKG))/Documentation~/benchmarks.md" --artifacts "$(ABS_BUILD)/bench"
+	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --summary "$(PKG)/Documentation~/benchmarks.md" --artifacts "$(BUILD)/bench"
 
 bench-quick: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"
