@@ -124,7 +124,9 @@ namespace GeoPose.Avatar
                 Debug.LogWarning("GeoPoseAvatar on '" + name + "' is not running: " + Problem, this);
                 return;
             }
-            if (updateTiming == UpdateTiming.BeforeRender) { Application.onBeforeRender += OnBeforeRender; _subscribed = true; }
+            // Always subscribed, so switching updateTiming in Play mode takes effect at once.
+            Application.onBeforeRender += OnBeforeRender;
+            _subscribed = true;
         }
 
         void OnDisable()
@@ -172,16 +174,20 @@ namespace GeoPose.Avatar
             if (updateTiming == UpdateTiming.LateUpdate) Step();
         }
 
-        void OnBeforeRender() => Step();
+        void OnBeforeRender()
+        {
+            if (updateTiming == UpdateTiming.BeforeRender) Step();
+        }
 
         /// <summary>Processes one frame now (called by the chosen update timing; public for tests and custom loops).</summary>
         public void Step()
         {
             if (!IsRunning) return;
             var source = Source;
-            if (source == null || !source.TryGetFrame(ref _frame)) return;
+            if (source == null) return;
             try
             {
+                if (!source.TryGetFrame(ref _frame)) return; // a user's source may throw too
                 if (source.ReportsDevicePoses) deviceOffsets.Apply(ref _frame);
                 float dt = double.IsNaN(_lastTime) ? 0f : (float)(_frame.Time - _lastTime);
                 _lastTime = _frame.Time;

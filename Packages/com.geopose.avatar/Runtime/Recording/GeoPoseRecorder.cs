@@ -70,10 +70,20 @@ namespace GeoPose.Avatar
             _lastTime = f.Time;
             if (double.IsNaN(_startTime)) _startTime = f.Time;
             f.Time -= _startTime; // files start at t = 0
-            _writer.WriteFrame(in f);
-            Rows++;
-            double now = Time.timeAsDouble;
-            if (now >= _nextFlush) { _writer.Flush(); _nextFlush = now + flushSeconds; }
+            try
+            {
+                _writer.WriteFrame(in f);
+                Rows++;
+                double now = Time.timeAsDouble;
+                if (now >= _nextFlush) { _writer.Flush(); _nextFlush = now + flushSeconds; }
+            }
+            catch (Exception e)
+            {
+                // A full disk or a removed card must not throw every frame: stop recording once.
+                Debug.LogException(e, this);
+                Close();
+                enabled = false;
+            }
         }
 
         void OnApplicationPause(bool paused)

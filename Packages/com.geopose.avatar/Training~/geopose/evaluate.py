@@ -101,9 +101,13 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         if net_b is not None:
             preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
             preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
+        # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
+        # separated by training frames, and velocity, jerk and sliding must not difference across them.
+        bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
         for k, (yp, oo, mmm) in preds.items():
             pp, pr = F.decode_y(yp, oo, mmm, off)
-            series[k].append(MX.per_frame(pp, pr, true_p, true_r))
+            for a, b in zip(bounds[:-1], bounds[1:]):
+                series[k].append(MX.per_frame(pp[a:b], pr[a:b], true_p[a:b], true_r[a:b]))
         info = ds.clips[c]
         meta["dataset"] += [info["dataset"]] * len(frames)
         meta["category"] += [info["category"]] * len(frames)

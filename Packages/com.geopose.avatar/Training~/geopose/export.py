@@ -33,13 +33,34 @@ class Windowed(nn.Module):
 
 
 class Streaming(nn.Module):
+    """One 60 Hz step. Written in 2-D with sequence-first LSTM copies so the graph has no
+    batch-first Transposes and its FC layers become single Gemm nodes: fewer, cheaper nodes for a
+    batch-1 call (the runtime's per-node cost dominates at this size). Same weights, same maths
+    (tests/test_model.py compares it with the network's own forward)."""
+
     def __init__(self, net):
         super().__init__()
         self.net = net
+        self.cells = nn.ModuleList()
+        for unit in net.units:
+            lstm = nn.LSTM(unit.lstm.input_size, unit.lstm.hidden_size)   # sequence-first copy
+            lstm.load_state_dict(unit.lstm.state_dict())
+            self.cells.append(lstm)
 
     def forward(self, x, h, c):
-        y, (h2, c2) = self.net(x.unsqueeze(1), (h, c))
-        return y[:, 0], h2, c2
+        from .model import cue_sources
+        net = self.net
+        xn = (x - net.x_mean) / net.x_std
+        outs, hs, cs = [], [], []
+        h_in, c_in = h.split(1, 0), c.split(1, 0)          # one Split node each
+        for k, (unit, lstm) in enumerate(zip(net.units, self.cells)):
+            inp = torch.cat([xn] + [outs[j] for j in cue_sources(k)], dim=-1)
+            _, (h2, c2) = lstm(inp.unsqueeze(0), (h_in[k], c_in[k]))
+            outs.append(unit.fc(h2[0]))
+            hs.append(h2)
+            cs.append(c2)
+        y = net.final(torch.cat([xn] + outs, dim=-1)) * net.y_std + net.y_mean
+        return y, torch.cat(hs, 0), torch.cat(cs, 0)
 
 
 def metadata(mode: str) -> dict:
@@ -98,9 +119,9 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
     seq = torch.from_numpy(inputs[:2])          # batch of 2 sequences, stepped one frame at a time
     h = torch.zeros(net.n_units, 2, net.cfg.lstm_hidden)
     c = torch.zeros_like(h)
-    ys = []
+    ys, step = [], Streaming(net).eval()
     for t in range(seq.shape[1]):
-        y, h, c = Streaming(net)(seq[:, t], h, c)
+        y, h, c = step(seq[:, t], h, c)
         ys.append(y.numpy())
     stream = {"batch": 2, "frames": int(seq.shape[1]), "x": _r(seq.numpy()), "y": _r(np.stack(ys, 1)),
               "h_final": _r(h.numpy()), "c_final": _r(c.numpy())}

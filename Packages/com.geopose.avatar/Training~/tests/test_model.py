@@ -45,6 +45,27 @@ def test_streaming_steps_equal_one_sequence_call():
     torch.testing.assert_close(state[0], h_seq, rtol=1e-5, atol=1e-5)
 
 
+def test_streaming_export_module_is_the_network_stepped():
+    from geopose.export import Streaming, Windowed
+    torch.manual_seed(1)
+    net = GeoPoseNet().eval()
+    with torch.no_grad():
+        net.x_mean.uniform_(-1, 1)
+        net.x_std.uniform_(0.5, 2)
+        net.y_mean.uniform_(-1, 1)
+        net.y_std.uniform_(0.5, 2)
+        x = torch.randn(2, 12, 27)
+        y_seq, (h_seq, c_seq) = net(x)
+        step = Streaming(net).eval()
+        h = torch.zeros(9, 2, 100)
+        c = torch.zeros(9, 2, 100)
+        for t in range(12):
+            y, h, c = step(x[:, t], h, c)
+            torch.testing.assert_close(y, y_seq[:, t], rtol=1e-5, atol=1e-5)
+        torch.testing.assert_close(h, h_seq, rtol=1e-5, atol=1e-5)
+        torch.testing.assert_close(Windowed(net)(x), y_seq[:, -1], rtol=1e-5, atol=1e-5)
+
+
 def test_config_rejects_unknown_or_bad_fields():
     with pytest.raises(ValueError, match="unknown fields"):
         TrainConfig.from_dict({"iterations": 3, "itterations": 4})
