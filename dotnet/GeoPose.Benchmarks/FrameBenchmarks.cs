@@ -88,24 +88,26 @@ namespace GeoPose.Benchmarks
         [Benchmark(Description = "Inference")]
         public float Inference()
         {
-            if (Kind == PoseModelKind.Windowed) _model.RunWindowed(1, _x, _y);
-            else _model.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
-            return _y[0];
+            return RunOnce(_model);
         }
 
         [Benchmark(Description = "OrtFloor")]
         public float OrtFloor()
         {
-            if (Kind == PoseModelKind.Windowed) _trivial.RunWindowed(1, _x, _y);
-            else _trivial.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
-            return _y[0];
+            return RunOnce(_trivial);
         }
 
         [Benchmark(Description = "OrtNodeFloor")]
         public float OrtNodeFloor()
         {
-            if (Kind == PoseModelKind.Windowed) _trivialNodes.RunWindowed(1, _x, _y);
-            else _trivialNodes.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
+            return RunOnce(_trivialNodes);
+        }
+
+        /// <summary>One batch-1 call of a model of either kind with the prepared inputs.</summary>
+        float RunOnce(OrtPoseModel model)
+        {
+            if (Kind == PoseModelKind.Windowed) model.RunWindowed(1, _x, _y);
+            else model.RunStreaming(1, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
             return _y[0];
         }
 

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry import axis_angle
+
 
 @dataclass
 class SourceMotion:
@@ -24,21 +26,12 @@ class SourceMotion:
 
 # --- shared by the readers: rotations, the Unity conversion, the table lookup ----------------
 
-_AXIS = {"x": 0, "y": 1, "z": 2}
+_UNIT = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.array([0.0, 0.0, 1.0])}
 
 
 def axis_rotation(axis: str, radians: np.ndarray) -> np.ndarray:
     """(..., 3, 3) right-handed rotations about one axis ('x', 'y' or 'z')."""
-    c, s = np.cos(radians), np.sin(radians)
-    out = np.zeros(np.shape(radians) + (3, 3))
-    i = _AXIS[axis.lower()]
-    j, k = (i + 1) % 3, (i + 2) % 3
-    out[..., i, i] = 1.0
-    out[..., j, j] = c
-    out[..., k, k] = c
-    out[..., k, j] = s
-    out[..., j, k] = -s
-    return out
+    return axis_angle(_UNIT[axis.lower()], radians)
 
 
 def euler_matrix(axes: str, radians: np.ndarray) -> np.ndarray:
