@@ -1,4 +1,5 @@
-"""Checkpoint -> the two ONNX graphs Runtime/ loads (Documentation~/conventions.md, "ONNX models").
+"""Checkpoint -> the two ONNX graphs Runtime/ loads (and geopose-weights.bytes, the same network for the
+managed C# backend) (Documentation~/conventions.md, "ONNX models").
 
 windowed : x [B, 35, 27]                        -> y [B, 111]  (the last frame; zero initial state)
 streaming: x [B, 27], h [9, B, 100], c [9, B, 100] -> y [B, 111], h_out, c_out
@@ -15,6 +16,7 @@ from torch import nn
 
 from . import skeleton as sk
 from .train import model_from_checkpoint
+from .weights import write_weights
 
 OPSET = 15
 VERSION = "1"
@@ -98,6 +100,7 @@ def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed:
                 ["x", "h", "c"], ["y", "h_out", "c_out"],
                 {"x": {0: "batch"}, "h": {1: "batch"}, "c": {1: "batch"}, "y": {0: "batch"},
                  "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming"),
+        write_weights(net, out / "geopose-weights.bytes"),
     ]
     if golden is not None:
         paths.append(write_model_golden(net, golden, seed))

@@ -42,9 +42,12 @@ namespace GeoPose.Core.Tests
             return null;
         }
 
+        /// <summary>Full path of a file elsewhere in the package (e.g. "Runtime/Models/geopose-weights.bytes"), or null.</summary>
+        public static string FindInPackage(string packageRelativePath) => Find(Path.Combine("..", "..", packageRelativePath));
+
         static string Probe(string packageDir, string fileName)
         {
-            string p = Path.Combine(packageDir, "Tests", "Data~", fileName);
+            string p = Path.GetFullPath(Path.Combine(packageDir, "Tests", "Data~", fileName));
             return File.Exists(p) ? p : null;
         }
     }

@@ -1,0 +1,199 @@
+using System;
+using System.Numerics;
+using System.Runtime.CompilerServices;
+
+namespace GeoPose.Core
+{
+    /// <summary>
+    /// A dense layer y = W x + b with W packed for SIMD: output columns in panels of
+    /// <see cref="Vector{T}.Count"/> (8 floats with AVX2), each panel stored input-major
+    /// ([panel][in][lane]), so the kernel streams the weights once, in order, and multiplies a
+    /// broadcast input by a whole panel: no horizontal sums, no gathers. Rows (batch entries, time
+    /// steps) are processed four at a time so each weight load feeds four multiply-adds; a batch of
+    /// one is bound by how fast the weights stream from cache, larger batches by the multiply-adds.
+    /// Outputs are written in whole panels: an output row must hold <see cref="PaddedOut"/> floats
+    /// (the padding columns hold W = 0, b = 0, so they come out 0).
+    /// </summary>
+    public sealed class PackedLinear
+    {
+        /// <summary>Input size.</summary>
+        public int In { get; }
+        /// <summary>Output size.</summary>
+        public int Out { get; }
+        /// <summary>Output size rounded up to whole panels: the width an output row must have.</summary>
+        public int PaddedOut { get; }
+
+        readonly float[] _w;    // [panel][In][V]
+        readonly float[] _b;    // [PaddedOut]
+        readonly int _panels;
+
+        /// <summary>Packs a row-major [out, in] weight matrix and up to two biases (summed, as an LSTM's two biases are).</summary>
+        public PackedLinear(float[] weight, int outDim, int inDim, float[] bias = null, float[] bias2 = null)
+        {
+            if (weight == null || weight.Length != outDim * inDim) throw new ArgumentException($"weight must hold {outDim} x {inDim} floats");
+            int v = Vector<float>.Count;
+            In = inDim;
+            Out = outDim;
+            _panels = (outDim + v - 1) / v;
+            PaddedOut = _panels * v;
+            _w = new float[_panels * inDim * v];
+            _b = new float[PaddedOut];
+            for (int n = 0; n < outDim; n++)
+            {
+                int p = n / v, lane = n % v;
+                for (int k = 0; k < inDim; k++) _w[(p * inDim + k) * v + lane] = weight[n * inDim + k];
+                _b[n] = (bias != null ? bias[n] : 0f) + (bias2 != null ? bias2[n] : 0f);
+            }
+        }
+
+        /// <summary>
+        /// output[r] = (accumulate ? output[r] : b) + W input[r] for rows r = 0..rows-1, then ReLU when asked.
+        /// Rows are <paramref name="inStride"/> / <paramref name="outStride"/> floats apart, so a
+        /// strided view (one time step of every sequence) needs no copy.
+        /// </summary>
+        public unsafe void Forward(int rows, float* input, int inStride, float* output, int outStride, bool relu, bool accumulate = false)
+        {
+            int v = Vector<float>.Count;
+            int panelStride = In * v;
+            fixed (float* w = _w)
+            fixed (float* b = _b)
+            {
+                int r = 0;
+                for (; r + 4 <= rows; r += 4)
+                {
+                    float* a = input + r * inStride;
+                    float* c = output + r * outStride;
+                    int p = 0;
+                    for (; p + 2 <= _panels; p += 2)
+                        Kernel4x2(a, inStride, w + p * panelStride, panelStride, b + p * v, c + p * v, outStride, relu, accumulate);
+                    for (; p < _panels; p++)
+                        Kernel4x1(a, inStride, w + p * panelStride, b + p * v, c + p * v, outStride, relu, accumulate);
+                }
+                for (; r < rows; r++)
+                {
+                    float* a = input + r * inStride;
+                    float* c = output + r * outStride;
+                    int p = 0;
+                    for (; p + 4 <= _panels; p += 4)
+                        Kernel1x4(a, w + p * panelStride, panelStride, b + p * v, c + p * v, relu, accumulate);
+                    for (; p < _panels; p++)
+                        Kernel1x1(a, w + p * panelStride, b + p * v, c + p * v, relu, accumulate);
+                }
+            }
+        }
+
+        unsafe void Kernel4x2(float* a, int lda, float* w0, int panelStride, float* b, float* c, int ldc, bool relu, bool acc)
+        {
+            int v = Vector<float>.Count, k = In;
+            float* w1 = w0 + panelStride;
+            Vector<float> c00, c01, c10, c11, c20, c21, c30, c31;
+            if (acc)
+            {
+                c00 = Load(c); c01 = Load(c + v);
+                c10 = Load(c + ldc); c11 = Load(c + ldc + v);
+                c20 = Load(c + 2 * ldc); c21 = Load(c + 2 * ldc + v);
+                c30 = Load(c + 3 * ldc); c31 = Load(c + 3 * ldc + v);
+            }
+            else
+            {
+                c00 = c10 = c20 = c30 = Load(b);
+                c01 = c11 = c21 = c31 = Load(b + v);
+            }
+            float* a0 = a, a1 = a + lda, a2 = a + 2 * lda, a3 = a + 3 * lda;
+            for (int i = 0; i < k; i++)
+            {
+                var v0 = Load(w0 + i * v);
+                var v1 = Load(w1 + i * v);
+                var x = new Vector<float>(a0[i]);
+                c00 = Mad(v0, x, c00); c01 = Mad(v1, x, c01);
+                x = new Vector<float>(a1[i]);
+                c10 = Mad(v0, x, c10); c11 = Mad(v1, x, c11);
+                x = new Vector<float>(a2[i]);
+                c20 = Mad(v0, x, c20); c21 = Mad(v1, x, c21);
+                x = new Vector<float>(a3[i]);
+                c30 = Mad(v0, x, c30); c31 = Mad(v1, x, c31);
+            }
+            if (relu)
+            {
+                c00 = VectorMath.Relu(c00); c01 = VectorMath.Relu(c01); c10 = VectorMath.Relu(c10); c11 = VectorMath.Relu(c11);
+                c20 = VectorMath.Relu(c20); c21 = VectorMath.Relu(c21); c30 = VectorMath.Relu(c30); c31 = VectorMath.Relu(c31);
+            }
+            Store(c, c00); Store(c + v, c01);
+            Store(c + ldc, c10); Store(c + ldc + v, c11);
+            Store(c + 2 * ldc, c20); Store(c + 2 * ldc + v, c21);
+            Store(c + 3 * ldc, c30); Store(c + 3 * ldc + v, c31);
+        }
+
+        unsafe void Kernel4x1(float* a, int lda, float* w0, float* b, float* c, int ldc, bool relu, bool acc)
+        {
+            int v = Vector<float>.Count, k = In;
+            Vector<float> c0, c1, c2, c3;
+            if (acc) { c0 = Load(c); c1 = Load(c + ldc); c2 = Load(c + 2 * ldc); c3 = Load(c + 3 * ldc); }
+            else c0 = c1 = c2 = c3 = Load(b);
+            float* a0 = a, a1 = a + lda, a2 = a + 2 * lda, a3 = a + 3 * lda;
+            for (int i = 0; i < k; i++)
+            {
+                var v0 = Load(w0 + i * v);
+                c0 = Mad(v0, new Vector<float>(a0[i]), c0);
+                c1 = Mad(v0, new Vector<float>(a1[i]), c1);
+                c2 = Mad(v0, new Vector<float>(a2[i]), c2);
+                c3 = Mad(v0, new Vector<float>(a3[i]), c3);
+            }
+            if (relu)
+            {
+                c0 = VectorMath.Relu(c0); c1 = VectorMath.Relu(c1); c2 = VectorMath.Relu(c2); c3 = VectorMath.Relu(c3);
+            }
+            Store(c, c0); Store(c + ldc, c1); Store(c + 2 * ldc, c2); Store(c + 3 * ldc, c3);
+        }
+
+        unsafe void Kernel1x4(float* a, float* w0, int panelStride, float* b, float* c, bool relu, bool acc)
+        {
+            int v = Vector<float>.Count, k = In;
+            float* w1 = w0 + panelStride, w2 = w1 + panelStride, w3 = w2 + panelStride;
+            Vector<float> c0, c1, c2, c3;
+            if (acc) { c0 = Load(c); c1 = Load(c + v); c2 = Load(c + 2 * v); c3 = Load(c + 3 * v); }
+            else { c0 = Load(b); c1 = Load(b + v); c2 = Load(b + 2 * v); c3 = Load(b + 3 * v); }
+            for (int i = 0; i < k; i++)
+            {
+                var x = new Vector<float>(a[i]);
+                c0 = Mad(Load(w0 + i * v), x, c0);
+                c1 = Mad(Load(w1 + i * v), x, c1);
+                c2 = Mad(Load(w2 + i * v), x, c2);
+                c3 = Mad(Load(w3 + i * v), x, c3);
+            }
+            if (relu)
+            {
+                c0 = VectorMath.Relu(c0); c1 = VectorMath.Relu(c1); c2 = VectorMath.Relu(c2); c3 = VectorMath.Relu(c3);
+            }
+            Store(c, c0); Store(c + v, c1); Store(c + 2 * v, c2); Store(c + 3 * v, c3);
+        }
+
+        unsafe void Kernel1x1(float* a, float* w0, float* b, float* c, bool relu, bool acc)
+        {
+            int v = Vector<float>.Count, k = In;
+            var c0 = acc ? Load(c) : Load(b);
+            for (int i = 0; i < k; i++) c0 = Mad(Load(w0 + i * v), new Vector<float>(a[i]), c0);
+            if (relu) c0 = VectorMath.Relu(c0);
+            Store(c, c0);
+        }
+
+        /// <summary>
+        /// True when the multiply-adds are fused (one rounding, one instruction: x86 FMA3 or Arm64
+        /// NEON on .NET 9+); then the compute-bound kernels run about 1.6x faster on this project's
+        /// benchmark machine. Unity's runtimes take the portable multiply-then-add path. Set
+        /// DOTNET_EnableFMA=0 to force that path under .NET (make test runs both).
+        /// </summary>
+        public static readonly bool FusedMultiplyAdd =
+#if NET9_0_OR_GREATER
+            System.Runtime.Intrinsics.X86.Fma.IsSupported || System.Runtime.Intrinsics.Arm.AdvSimd.Arm64.IsSupported;
+#else
+            false;
+#endif
+
+        [MethodImpl(MethodImplOptions.AggressiveInlining)]
+        static Vector<float> Mad(Vector<float> a, Vector<float> b, Vector<float> c) => VectorMath.Mad(a, b, c);
+
+        static unsafe Vector<float> Load(float* p) => *(Vector<float>*)p;
+        static unsafe void Store(float* p, Vector<float> value) => *(Vector<float>*)p = value;
+    }
+}
