@@ -135,26 +135,29 @@ namespace GeoPose.Benchmarks
         [Params(PoseModelKind.Streaming, PoseModelKind.Windowed)]
         public PoseModelKind Kind;
 
-        OrtPoseModel _model;
+        [Params(Backend.OnnxRuntime, Backend.Managed)]
+        public Backend Backend;
+
+        IPoseModel _model;
         PosePipeline _pipeline;
         FrameSource[] _sources;
-        float[] _x, _y;
+        float[][] _windows;
+        int _w;
+        float[] _y;
         StreamingState _state;
 
         [GlobalSetup]
         public void Setup()
         {
-            _model = Models.Load(Kind, Avatars);
+            _model = Models.Load(Kind, Avatars, Backend);
             _pipeline = new PosePipeline(_model, Skeleton.Canonical(), Avatars, new PipelineSettings());
             _sources = new FrameSource[Avatars];
             for (int b = 0; b < Avatars; b++) _sources[b] = new FrameSource(phase: 0.37f * b);
             for (int i = 0; i < 60; i++) EndToEnd();
             bool w = Kind == PoseModelKind.Windowed;
-            _x = new float[Avatars * (w ? ModelShape.Window : 1) * ModelShape.FeatureSize];
-            var rng = new Random(5);
-            for (int i = 0; i < _x.Length; i++) _x[i] = (float)(rng.NextDouble() - 0.5);
             _y = new float[Avatars * ModelShape.OutputSize];
             _state = new StreamingState(Avatars);
+            _windows = Windows.Sliding(Avatars, w ? ModelShape.Window : 1);
         }
 
         [GlobalCleanup]
@@ -167,11 +170,17 @@ namespace GeoPose.Benchmarks
             return _pipeline.Update();
         }
 
+        /// <summary>
+        /// The batched call alone. Windowed inputs slide by one frame per call, as the pipeline's
+        /// do, so a backend that reuses overlapping windows (the managed one) is measured doing so.
+        /// </summary>
         [Benchmark(Description = "BatchInference")]
         public float Inference()
         {
-            if (Kind == PoseModelKind.Windowed) _model.RunWindowed(Avatars, _x, _y);
-            else _model.RunStreaming(Avatars, _x, _state.H, _state.C, _y, _state.HOut, _state.COut);
+            float[] x = _windows[_w];
+            if (++_w == _windows.Length) _w = 0;
+            if (Kind == PoseModelKind.Windowed) _model.RunWindowed(Avatars, x, _y);
+            else _model.RunStreaming(Avatars, x, _state.H, _state.C, _y, _state.HOut, _state.COut);
             return _y[0];
         }
     }

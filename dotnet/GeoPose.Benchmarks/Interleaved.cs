@@ -22,6 +22,8 @@ namespace GeoPose.Benchmarks
             {
                 ("end to end (PosePipeline Submit + Update, default settings)", "EndToEnd"),
                 ("ORT inference (OrtPoseModel call)", "Inference"),
+                ("managed end to end (same pipeline, ManagedPoseModel)", "ManagedEndToEnd"),
+                ("managed inference (ManagedPoseModel call)", "ManagedInference"),
                 ("ORT floor: trivial graph, same I/O", "OrtFloor"),
                 ("ORT node floor: same I/O, 104 near-empty kernels", "OrtNodeFloor"),
                 ("avatar frame + features", "FrameMath"),
@@ -32,9 +34,12 @@ namespace GeoPose.Benchmarks
             {
                 var b = new FrameBenchmarks { Kind = kind };
                 b.Setup();
+                var m = new ManagedFrameBenchmarks { Kind = kind };
+                m.Setup();
                 var fns = new Func<double>[]
                 {
-                    () => b.EndToEnd(), () => b.Inference(), () => b.OrtFloor(), () => b.OrtNodeFloor(), () => b.FrameMath(), () => b.DecodeFk(),
+                    () => b.EndToEnd(), () => b.Inference(), () => m.EndToEnd(), () => m.Inference(),
+                    () => b.OrtFloor(), () => b.OrtNodeFloor(), () => b.FrameMath(), () => b.DecodeFk(),
                 };
                 var ops = new int[fns.Length];
                 for (int i = 0; i < fns.Length; i++) ops[i] = Calibrate(fns[i], sliceMs);
@@ -48,6 +53,7 @@ namespace GeoPose.Benchmarks
                     }
                 for (int i = 0; i < fns.Length; i++) medians[(kind, parts[i].key)] = Median(samples[i]);
                 b.Cleanup();
+                m.Cleanup();
             }
             double M(PoseModelKind k, string key) => medians[(k, key)];
             var sb = new StringBuilder();
@@ -65,8 +71,10 @@ namespace GeoPose.Benchmarks
             double wm = M(PoseModelKind.Windowed, "Inference") - M(PoseModelKind.Windowed, "OrtNodeFloor");
             sb.AppendLine("| model math beyond the node floor (inference - node floor) | " + F(sm) + " | " + P(sm / se) + " | " + F(wm) + " | " + P(wm / we) + " | " + (sm / wm).ToString("F3") + " |");
             sb.AppendLine();
-            sb.AppendLine("Against the paper's " + PaperMs + " ms per frame: streaming " + (PaperMs / se).ToString("F1") + "x faster, windowed " +
-                (PaperMs / we).ToString("F1") + "x faster; streaming takes " + (se / we).ToString("F3") + " of the windowed frame.");
+            double mse = M(PoseModelKind.Streaming, "ManagedEndToEnd"), mwe = M(PoseModelKind.Windowed, "ManagedEndToEnd");
+            sb.AppendLine("Shares are of the ONNX Runtime end to end. Against the paper's " + PaperMs + " ms per frame: ONNX Runtime streaming " + (PaperMs / se).ToString("F1") + "x faster, windowed " +
+                (PaperMs / we).ToString("F1") + "x; managed streaming " + (PaperMs / mse).ToString("F1") + "x, windowed " + (PaperMs / mwe).ToString("F1") +
+                "x. Managed / ONNX Runtime end to end: streaming " + (mse / se).ToString("F2") + ", windowed " + (mwe / we).ToString("F2") + ".");
             sb.AppendLine();
             return sb.ToString();
         }

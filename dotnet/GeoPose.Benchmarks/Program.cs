@@ -47,6 +47,8 @@ namespace GeoPose.Benchmarks
 
             if (profileOnly)
             {
+                var rf = Roofline.Measure();
+                Console.WriteLine($"peak {rf.PeakGflops:F1} GFLOP/s, read {rf.ReadGBps:F1} GB/s over {rf.WeightBytes / 1e6:F2} MB; MACs streaming {rf.StreamingMacs:F0}, sliding {rf.SlidingMacs:F0}, scratch {rf.ScratchMacs:F0}");
                 Console.WriteLine(Interleaved.Markdown(quick ? 15 : 40, 5.0));
                 Console.WriteLine(OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile")));
                 return 0;
@@ -67,27 +69,31 @@ namespace GeoPose.Benchmarks
             var started = DateTime.UtcNow;
             // Interleaved and profiler tables first: they also take the process's first ORT sessions
             // (which measured several times slower inside BenchmarkDotNet when they came first).
+            Roofline.Result roof = Roofline.Measure();
             string interleaved = Interleaved.Markdown(quick ? 15 : 40, 5.0);
             string profile = OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
-            Summary[] summaries = BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(BatchBenchmarks) }, config);
+            Summary[] summaries = BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(ManagedFrameBenchmarks), typeof(BatchBenchmarks) }, config);
             var results = new List<Row>();
             foreach (var s in summaries)
                 foreach (BenchmarkReport r in s.Reports)
                 {
                     if (r.ResultStatistics == null) continue;
                     var p = r.BenchmarkCase.Parameters;
+                    bool batched = r.BenchmarkCase.Descriptor.Type == typeof(BatchBenchmarks);
                     results.Add(new Row
                     {
                         Method = r.BenchmarkCase.Descriptor.WorkloadMethodDisplayInfo,
                         Kind = p["Kind"].ToString(),
-                        Avatars = p.Items.Count > 1 && p["Avatars"] != null ? (int)p["Avatars"] : 1,
+                        Backend = batched ? p["Backend"].ToString()
+                            : r.BenchmarkCase.Descriptor.Type == typeof(ManagedFrameBenchmarks) ? nameof(Backend.Managed) : nameof(Backend.OnnxRuntime),
+                        Avatars = batched ? (int)p["Avatars"] : 1,
                         MeanNs = r.ResultStatistics.Median,
                         ErrorNs = r.ResultStatistics.StandardError,
                         AllocBytes = r.GcStats.GetBytesAllocatedPerOperation(r.BenchmarkCase) ?? -1,
                     });
                 }
             Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
-            string md = SummaryWriter.Markdown(results, quick, args, DateTime.UtcNow - started) + Environment.NewLine + interleaved + profile;
+            string md = SummaryWriter.Markdown(results, roof, quick, args, DateTime.UtcNow - started) + Environment.NewLine + interleaved + profile;
             File.WriteAllText(summaryPath, md);
             Console.WriteLine();
             Console.WriteLine(md);
@@ -98,7 +104,7 @@ namespace GeoPose.Benchmarks
 
     sealed class Row
     {
-        public string Method, Kind;
+        public string Method, Kind, Backend;
         public int Avatars;
         public double MeanNs, ErrorNs;
         public long AllocBytes;

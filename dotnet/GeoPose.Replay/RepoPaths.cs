@@ -31,6 +31,8 @@ namespace GeoPose.Replay
         public static string WindowedModel => Path.Combine(Models, "geopose-windowed.onnx");
         /// <summary>The shipped streaming model.</summary>
         public static string StreamingModel => Path.Combine(Models, "geopose-streaming.onnx");
+        /// <summary>The shipped weights for the managed C# backend (same network as the ONNX graphs).</summary>
+        public static string Weights => Path.Combine(Models, "geopose-weights.bytes");
         /// <summary>Tests/Data~.</summary>
         public static string TestData => Path.Combine(Package, "Tests", "Data~");
         /// <summary>golden-model.json (PyTorch input/output pairs).</summary>

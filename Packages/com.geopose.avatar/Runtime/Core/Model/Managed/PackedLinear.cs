@@ -6,11 +6,12 @@ namespace GeoPose.Core
 {
     /// <summary>
     /// A dense layer y = W x + b with W packed for SIMD: output columns in panels of
-    /// <see cref="Vector{T}.Count"/> (8 floats with AVX2), each panel stored input-major
-    /// ([panel][in][lane]), so the kernel streams the weights once, in order, and multiplies a
-    /// broadcast input by a whole panel: no horizontal sums, no gathers. Rows (batch entries, time
-    /// steps) are processed four at a time so each weight load feeds four multiply-adds; a batch of
-    /// one is bound by how fast the weights stream from cache, larger batches by the multiply-adds.
+    /// <see cref="Vector{T}.Count"/> (8 floats with AVX2), four panels to a group, each group
+    /// stored input-major ([group][in][4 panels][lane]). A broadcast input multiplies whole panels:
+    /// no horizontal sums, no gathers, and a single row (batch 1, bound by how fast the weights
+    /// stream from cache) reads the weights as one sequential stream. Rows (batch entries, time
+    /// steps) are processed four at a time so each weight load feeds four multiply-adds (larger
+    /// batches are bound by the multiply-adds).
     /// Outputs are written in whole panels: an output row must hold <see cref="PaddedOut"/> floats
     /// (the padding columns hold W = 0, b = 0, so they come out 0).
     /// </summary>
@@ -23,7 +24,8 @@ namespace GeoPose.Core
         /// <summary>Output size rounded up to whole panels: the width an output row must have.</summary>
         public int PaddedOut { get; }
 
-        readonly float[] _w;    // [panel][In][V]
+        const int Group = 4;    // panels per group
+        readonly float[] _w;    // [group][In][panels in the group][V]
         readonly float[] _b;    // [PaddedOut]
         readonly int _panels;
 
@@ -40,11 +42,13 @@ namespace GeoPose.Core
             _b = new float[PaddedOut];
             for (int n = 0; n < outDim; n++)
             {
-                int p = n / v, lane = n % v;
-                for (int k = 0; k < inDim; k++) _w[(p * inDim + k) * v + lane] = weight[n * inDim + k];
+                int p = n / v, lane = n % v, g = p / Group, j = p % Group, width = GroupWidth(g);
+                for (int k = 0; k < inDim; k++) _w[g * Group * inDim * v + (k * width + j) * v + lane] = weight[n * inDim + k];
                 _b[n] = (bias != null ? bias[n] : 0f) + (bias2 != null ? bias2[n] : 0f);
             }
         }
+
+        int GroupWidth(int g) => Math.Min(Group, _panels - g * Group);
 
         /// <summary>
         /// output[r] = (accumulate ? output[r] : b) + W input[r] for rows r = 0..rows-1, then ReLU when asked.
@@ -53,39 +57,40 @@ namespace GeoPose.Core
         /// </summary>
         public unsafe void Forward(int rows, float* input, int inStride, float* output, int outStride, bool relu, bool accumulate = false)
         {
-            int v = Vector<float>.Count;
-            int panelStride = In * v;
+            int v = Vector<float>.Count, groups = (_panels + Group - 1) / Group;
             fixed (float* w = _w)
             fixed (float* b = _b)
-            {
-                int r = 0;
-                for (; r + 4 <= rows; r += 4)
+                for (int g = 0; g < groups; g++)
                 {
-                    float* a = input + r * inStride;
-                    float* c = output + r * outStride;
-                    int p = 0;
-                    for (; p + 2 <= _panels; p += 2)
-                        Kernel4x2(a, inStride, w + p * panelStride, panelStride, b + p * v, c + p * v, outStride, relu, accumulate);
-                    for (; p < _panels; p++)
-                        Kernel4x1(a, inStride, w + p * panelStride, b + p * v, c + p * v, outStride, relu, accumulate);
+                    int width = GroupWidth(g), ks = width * v, col = g * Group * v;
+                    float* wg = w + g * Group * In * v;
+                    int r = 0;
+                    for (; r + 4 <= rows; r += 4)
+                    {
+                        float* a = input + r * inStride;
+                        float* c = output + r * outStride + col;
+                        int j = 0;
+                        for (; j + 2 <= width; j += 2)
+                            Kernel4x2(a, inStride, wg + j * v, ks, b + col + j * v, c + j * v, outStride, relu, accumulate);
+                        if (j < width)
+                            Kernel4x1(a, inStride, wg + j * v, ks, b + col + j * v, c + j * v, outStride, relu, accumulate);
+                    }
+                    for (; r < rows; r++)
+                    {
+                        float* a = input + r * inStride;
+                        float* c = output + r * outStride + col;
+                        if (width == Group) Kernel1x4(a, wg, ks, b + col, c, relu, accumulate);
+                        else
+                            for (int j = 0; j < width; j++)
+                                Kernel1x1(a, wg + j * v, ks, b + col + j * v, c + j * v, relu, accumulate);
+                    }
                 }
-                for (; r < rows; r++)
-                {
-                    float* a = input + r * inStride;
-                    float* c = output + r * outStride;
-                    int p = 0;
-                    for (; p + 4 <= _panels; p += 4)
-                        Kernel1x4(a, w + p * panelStride, panelStride, b + p * v, c + p * v, relu, accumulate);
-                    for (; p < _panels; p++)
-                        Kernel1x1(a, w + p * panelStride, b + p * v, c + p * v, relu, accumulate);
-                }
-            }
         }
 
-        unsafe void Kernel4x2(float* a, int lda, float* w0, int panelStride, float* b, float* c, int ldc, bool relu, bool acc)
+        // w0: the first panel's k = 0 lanes; k advances by ks floats; the second panel is the next vector.
+        unsafe void Kernel4x2(float* a, int lda, float* w0, int ks, float* b, float* c, int ldc, bool relu, bool acc)
         {
             int v = Vector<float>.Count, k = In;
-            float* w1 = w0 + panelStride;
             Vector<float> c00, c01, c10, c11, c20, c21, c30, c31;
             if (acc)
             {
@@ -102,8 +107,8 @@ namespace GeoPose.Core
             float* a0 = a, a1 = a + lda, a2 = a + 2 * lda, a3 = a + 3 * lda;
             for (int i = 0; i < k; i++)
             {
-                var v0 = Load(w0 + i * v);
-                var v1 = Load(w1 + i * v);
+                var v0 = Load(w0 + i * ks);
+                var v1 = Load(w0 + i * ks + v);
                 var x = new Vector<float>(a0[i]);
                 c00 = Mad(v0, x, c00); c01 = Mad(v1, x, c01);
                 x = new Vector<float>(a1[i]);
@@ -124,7 +129,7 @@ namespace GeoPose.Core
             Store(c + 3 * ldc, c30); Store(c + 3 * ldc + v, c31);
         }
 
-        unsafe void Kernel4x1(float* a, int lda, float* w0, float* b, float* c, int ldc, bool relu, bool acc)
+        unsafe void Kernel4x1(float* a, int lda, float* w0, int ks, float* b, float* c, int ldc, bool relu, bool acc)
         {
             int v = Vector<float>.Count, k = In;
             Vector<float> c0, c1, c2, c3;
@@ -133,7 +138,7 @@ namespace GeoPose.Core
             float* a0 = a, a1 = a + lda, a2 = a + 2 * lda, a3 = a + 3 * lda;
             for (int i = 0; i < k; i++)
             {
-                var v0 = Load(w0 + i * v);
+                var v0 = Load(w0 + i * ks);
                 c0 = Mad(v0, new Vector<float>(a0[i]), c0);
                 c1 = Mad(v0, new Vector<float>(a1[i]), c1);
                 c2 = Mad(v0, new Vector<float>(a2[i]), c2);
@@ -146,20 +151,35 @@ namespace GeoPose.Core
             Store(c, c0); Store(c + ldc, c1); Store(c + 2 * ldc, c2); Store(c + 3 * ldc, c3);
         }
 
-        unsafe void Kernel1x4(float* a, float* w0, int panelStride, float* b, float* c, bool relu, bool acc)
+        // A full group for one row: the group's weights are one contiguous stream.
+        unsafe void Kernel1x4(float* a, float* w0, int ks, float* b, float* c, bool relu, bool acc)
         {
             int v = Vector<float>.Count, k = In;
-            float* w1 = w0 + panelStride, w2 = w1 + panelStride, w3 = w2 + panelStride;
             Vector<float> c0, c1, c2, c3;
             if (acc) { c0 = Load(c); c1 = Load(c + v); c2 = Load(c + 2 * v); c3 = Load(c + 3 * v); }
             else { c0 = Load(b); c1 = Load(b + v); c2 = Load(b + 2 * v); c3 = Load(b + 3 * v); }
-            for (int i = 0; i < k; i++)
+            float* wi = w0;
+            int i = 0;
+            for (; i + 2 <= k; i += 2, wi += 2 * ks)      // two inputs per trip: half the loop overhead
             {
                 var x = new Vector<float>(a[i]);
-                c0 = Mad(Load(w0 + i * v), x, c0);
-                c1 = Mad(Load(w1 + i * v), x, c1);
-                c2 = Mad(Load(w2 + i * v), x, c2);
-                c3 = Mad(Load(w3 + i * v), x, c3);
+                c0 = Mad(Load(wi), x, c0);
+                c1 = Mad(Load(wi + v), x, c1);
+                c2 = Mad(Load(wi + 2 * v), x, c2);
+                c3 = Mad(Load(wi + 3 * v), x, c3);
+                x = new Vector<float>(a[i + 1]);
+                c0 = Mad(Load(wi + ks), x, c0);
+                c1 = Mad(Load(wi + ks + v), x, c1);
+                c2 = Mad(Load(wi + ks + 2 * v), x, c2);
+                c3 = Mad(Load(wi + ks + 3 * v), x, c3);
+            }
+            if (i < k)
+            {
+                var x = new Vector<float>(a[i]);
+                c0 = Mad(Load(wi), x, c0);
+                c1 = Mad(Load(wi + v), x, c1);
+                c2 = Mad(Load(wi + 2 * v), x, c2);
+                c3 = Mad(Load(wi + 3 * v), x, c3);
             }
             if (relu)
             {
@@ -168,11 +188,22 @@ namespace GeoPose.Core
             Store(c, c0); Store(c + v, c1); Store(c + 2 * v, c2); Store(c + 3 * v, c3);
         }
 
-        unsafe void Kernel1x1(float* a, float* w0, float* b, float* c, bool relu, bool acc)
+        // One panel for one row: four partial sums over alternating inputs, so the multiply-adds
+        // do not wait on each other (a single chain would run at the instruction's latency).
+        unsafe void Kernel1x1(float* a, float* w0, int ks, float* b, float* c, bool relu, bool acc)
         {
-            int v = Vector<float>.Count, k = In;
+            int k = In, i = 0;
             var c0 = acc ? Load(c) : Load(b);
-            for (int i = 0; i < k; i++) c0 = Mad(Load(w0 + i * v), new Vector<float>(a[i]), c0);
+            Vector<float> c1 = Vector<float>.Zero, c2 = Vector<float>.Zero, c3 = Vector<float>.Zero;
+            for (; i + 4 <= k; i += 4)
+            {
+                c0 = Mad(Load(w0 + i * ks), new Vector<float>(a[i]), c0);
+                c1 = Mad(Load(w0 + (i + 1) * ks), new Vector<float>(a[i + 1]), c1);
+                c2 = Mad(Load(w0 + (i + 2) * ks), new Vector<float>(a[i + 2]), c2);
+                c3 = Mad(Load(w0 + (i + 3) * ks), new Vector<float>(a[i + 3]), c3);
+            }
+            for (; i < k; i++) c0 = Mad(Load(w0 + i * ks), new Vector<float>(a[i]), c0);
+            c0 = (c0 + c1) + (c2 + c3);
             if (relu) c0 = VectorMath.Relu(c0);
             Store(c, c0);
         }
