@@ -1,4 +1,5 @@
 using System;
+using System.Diagnostics;
 using System.Collections.Generic;
 using System.Globalization;
 using System.IO;
@@ -19,10 +20,11 @@ namespace GeoPose.Demo
     {
         const string Usage =
             "usage:\n" +
-            "  GeoPose.Demo [--out DIR] [--recording replay.csv] [--truth replay-truth.json] [--models DIR] [--smoothing]\n" +
+            "  GeoPose.Demo [--out DIR] [--recording replay.csv] [--truth replay-truth.json] [--models DIR] [--backend managed|onnxruntime] [--smoothing]\n" +
             "      the bundled recording (default Packages/com.geopose.avatar/Tests/Data~/replay.csv) vs its ground truth\n" +
-            "  GeoPose.Demo replay TRACKERS.csv --out DIR [--truth TRUTH.json] [--models DIR] [--smoothing]\n" +
-            "      any tracker CSV (docs: Documentation~/tracker-formats.md); writes BVH, PNG and summary.json per mode";
+            "  GeoPose.Demo replay TRACKERS.csv --out DIR [--truth TRUTH.json] [--models DIR] [--backend managed|onnxruntime] [--smoothing]\n" +
+            "      any tracker CSV (docs: Documentation~/tracker-formats.md); writes BVH, PNG and summary.json per mode\n" +
+            "  --backend: which backend writes the files (default managed); the other is timed alongside for comparison";
 
         static int Main(string[] args)
         {
@@ -38,7 +40,7 @@ namespace GeoPose.Demo
 
         static int Run(string[] args)
         {
-            string outDir = null, recording = null, truthPath = null, models = null;
+            string outDir = null, recording = null, truthPath = null, models = null, backend = Backends.Managed;
             bool smoothing = false, replayVerb = false;
             for (int i = 0; i < args.Length; i++)
             {
@@ -51,6 +53,7 @@ namespace GeoPose.Demo
                     case "--recording": recording = Value(); break;
                     case "--truth": truthPath = Value(); break;
                     case "--models": models = Value(); break;
+                    case "--backend": backend = Value(); break;
                     case "--smoothing": smoothing = true; break;
                     case "-h": case "--help": Console.WriteLine(Usage); return 0;
                     default: throw new ArgumentException("unknown argument '" + a + "'\n" + Usage);
@@ -68,12 +71,12 @@ namespace GeoPose.Demo
                         " (run inside Training~); or replay any tracker CSV with: GeoPose.Demo replay <trackers.csv> --out <dir>", recording);
                 if (!File.Exists(truthPath)) throw new FileNotFoundException("ground truth of the bundled recording is missing: " + truthPath, truthPath);
             }
+            if (backend != Backends.Managed && backend != Backends.OnnxRuntime)
+                throw new ArgumentException("unknown backend '" + backend + "'\n" + Usage);
+            string other = backend == Backends.Managed ? Backends.OnnxRuntime : Backends.Managed;
             string modelDir = models ?? RepoPaths.Models;
-            foreach (var k in new[] { PoseModelKind.Streaming, PoseModelKind.Windowed })
-            {
-                string m = ModelPath(modelDir, k);
+            foreach (string m in new[] { ModelPath(modelDir, PoseModelKind.Streaming), ModelPath(modelDir, PoseModelKind.Windowed), Path.Combine(modelDir, "geopose-weights.bytes") })
                 if (!File.Exists(m)) throw new FileNotFoundException("model missing: " + m + " (the shipped models live in Packages/com.geopose.avatar/Runtime/Models)", m);
-            }
             Directory.CreateDirectory(outDir);
 
             var errors = new List<TrackerCsvError>();
@@ -89,10 +92,11 @@ namespace GeoPose.Demo
             Console.WriteLine("GeoPose demo: " + Path.GetFullPath(recording) + " (" + frames.Count + " frames, " +
                 (frames[frames.Count - 1].Time - frames[0].Time).ToString("F2") + " s)" + (truth != null ? ", ground truth " + truth.Source : ", no ground truth") +
                 ", skeleton " + (truth != null ? "from the truth file" : "default adult") + ", smoothing " + (smoothing ? "on" : "off"));
-            Console.WriteLine("one thread, ONNX Runtime CPU (intra-op 1); time per frame = Submit + Update: guard, resample, avatar frame, features, inference, decode, FK");
+            Console.WriteLine("one thread; backends: managed = ManagedPoseModel (plain C#, geopose-weights.bytes), onnxruntime = ONNX Runtime CPU (intra-op 1);" +
+                " time per frame = Submit + Update: guard, resample, avatar frame, features, inference, decode, FK. Files from " + backend + ".");
             Console.WriteLine();
-            Console.WriteLine("| mode | ms/frame mean | p50 | p99 | MPJPE cm (C#) | MPJPE cm (Python) | root PE cm (C#) | root PE cm (Python) | held | NaN |");
-            Console.WriteLine("|---|---|---|---|---|---|---|---|---|---|");
+            Console.WriteLine("| mode | backend | ms/frame mean | p50 | p99 | MPJPE cm (C#) | MPJPE cm (Python) | root PE cm (C#) | root PE cm (Python) | held | NaN |");
+            Console.WriteLine("|---|---|---|---|---|---|---|---|---|---|---|");
 
             using var summary = new MemoryStream();
             using (var json = new Utf8JsonWriter(summary, new JsonWriterOptions { Indented = true }))
@@ -102,25 +106,40 @@ namespace GeoPose.Demo
                 json.WriteNumber("frames", frames.Count);
                 json.WriteNumber("bad_rows", errors.Count);
                 json.WriteBoolean("smoothing", smoothing);
+                json.WriteString("backend", backend);
                 foreach (var kind in new[] { PoseModelKind.Streaming, PoseModelKind.Windowed })
                 {
                     string name = kind.ToString().ToLowerInvariant();
-                    string model = ModelPath(modelDir, kind);
-                    // warm-up pass: ORT's first calls (allocation, kernel selection) are not per-frame cost
-                    ReplayRunner.Run(kind, skeleton, frames.GetRange(0, Math.Min(60, frames.Count)), model, settings);
-                    ReplayResult r = ReplayRunner.Run(kind, skeleton, frames, model, settings);
-                    double mean = 0; foreach (double s in r.FrameSeconds) mean += s; mean = mean / r.Frames * 1000;
-                    double p50 = ReplayRunner.Percentile(r.FrameSeconds, 50) * 1000, p99 = ReplayRunner.Percentile(r.FrameSeconds, 99) * 1000;
-                    string cMp = "-", pMp = "-", cRp = "-", pRp = "-";
-                    double mpjpe = double.NaN, rootPe = double.NaN;
-                    if (truth != null)
+                    string model = backend == Backends.Managed ? Path.Combine(modelDir, "geopose-weights.bytes") : ModelPath(modelDir, kind);
+                    ReplayResult r = null, o = null;
+                    double mean = 0, p50 = 0, p99 = 0, mpjpe = double.NaN, rootPe = double.NaN, otherMean = 0;
+                    foreach (string b in new[] { backend, other })
                     {
-                        (mpjpe, rootPe) = PoseMetrics.Mean(r.Positions, truth.Positions, Math.Min(truth.Frames, r.Frames));
-                        cMp = mpjpe.ToString("F3"); cRp = rootPe.ToString("F3");
-                        if (truth.TryExpected(kind, out var ex)) { pMp = ex.MpjpeCm.ToString("F3"); pRp = ex.RootPeCm.ToString("F3"); }
+                        ReplayResult res;
+                        using (IPoseModel m = ReplayRunner.Open(b, kind, modelDir))
+                        {
+                            // warm-up: first calls (ORT's allocation and kernel selection, .NET's tiered JIT
+                            // promoting the managed kernels to optimised code) are not per-frame cost
+                            var warm = Stopwatch.StartNew();
+                            do ReplayRunner.Run(m, skeleton, frames.GetRange(0, Math.Min(120, frames.Count)), settings);
+                            while (warm.ElapsedMilliseconds < 600);
+                            res = ReplayRunner.Run(m, skeleton, frames, settings);
+                        }
+                        double bm = 0; foreach (double s in res.FrameSeconds) bm += s; bm = bm / res.Frames * 1000;
+                        double b50 = ReplayRunner.Percentile(res.FrameSeconds, 50) * 1000, b99 = ReplayRunner.Percentile(res.FrameSeconds, 99) * 1000;
+                        string cMp = "-", pMp = "-", cRp = "-", pRp = "-";
+                        double bMp = double.NaN, bRp = double.NaN;
+                        if (truth != null)
+                        {
+                            (bMp, bRp) = PoseMetrics.Mean(res.Positions, truth.Positions, Math.Min(truth.Frames, res.Frames));
+                            cMp = bMp.ToString("F3"); cRp = bRp.ToString("F3");
+                            if (truth.TryExpected(kind, out var ex)) { pMp = ex.MpjpeCm.ToString("F3"); pRp = ex.RootPeCm.ToString("F3"); }
+                        }
+                        Console.WriteLine("| " + name + " | " + b + " | " + bm.ToString("F4") + " | " + b50.ToString("F4") + " | " + b99.ToString("F4") + " | " +
+                            cMp + " | " + pMp + " | " + cRp + " | " + pRp + " | " + res.HeldFrames + " | " + res.NonFiniteFrames + " |");
+                        if (b == backend) { r = res; mean = bm; p50 = b50; p99 = b99; mpjpe = bMp; rootPe = bRp; }
+                        else { o = res; otherMean = bm; }
                     }
-                    Console.WriteLine("| " + name + " | " + mean.ToString("F4") + " | " + p50.ToString("F4") + " | " + p99.ToString("F4") + " | " +
-                        cMp + " | " + pMp + " | " + cRp + " | " + pRp + " | " + r.HeldFrames + " | " + r.NonFiniteFrames + " |");
 
                     string bvh = Path.Combine(outDir, "geopose-" + name + ".bvh");
                     BvhWriter.Write(bvh, skeleton, r.Positions, r.Rotations);
@@ -137,6 +156,8 @@ namespace GeoPose.Demo
                     json.WriteNumber("ms_per_frame_mean", Math.Round(mean, 5));
                     json.WriteNumber("ms_per_frame_p50", Math.Round(p50, 5));
                     json.WriteNumber("ms_per_frame_p99", Math.Round(p99, 5));
+                    json.WriteNumber(other + "_ms_per_frame_mean", Math.Round(otherMean, 5));
+                    json.WriteNumber(other + "_max_position_difference_m", Math.Round(MaxDifference(r, o), 7));
                     var ph = MotionStats.PelvisHeight(r.Positions);
                     json.WriteNumber("pelvis_height_mean_m", Math.Round(ph.mean, 4));
                     json.WriteNumber("pelvis_height_min_m", Math.Round(ph.min, 4));
@@ -168,6 +189,16 @@ namespace GeoPose.Demo
             Console.WriteLine("wrote " + outDir + ": geopose-{streaming,windowed}.bvh (Blender: File > Import > Motion Capture (.bvh), Y up; right-handed, z negated from Unity),");
             Console.WriteLine("      skeletons-{streaming,windowed}.png (top: front view, bottom: side view; orange = predicted" + (truth != null ? ", blue = truth" : "") + "), summary.json");
             return 0;
+        }
+
+        // Largest distance between the two backends' point positions over the replay.
+        static double MaxDifference(ReplayResult a, ReplayResult b)
+        {
+            double m = 0;
+            for (int f = 0; f < Math.Min(a.Frames, b.Frames); f++)
+                for (int i = 0; i < a.Positions[f].Length; i++)
+                    m = Math.Max(m, (a.Positions[f][i] - b.Positions[f][i]).Length);
+            return m;
         }
 
         static string ModelPath(string dir, PoseModelKind k) => Path.Combine(dir, k == PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx");

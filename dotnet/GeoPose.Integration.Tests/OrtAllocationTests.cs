@@ -7,8 +7,9 @@ using NUnit.Framework;
 namespace GeoPose.Integration.Tests
 {
     /// <summary>
-    /// Issue 4 section 6 with the real backend INSIDE the measurement: 10,000 frames of the full
-    /// pipeline (90 Hz jittered input -> resampler -> frame math -> ONNX Runtime -> decode -> FK) on
+    /// Issue 4 section 6 with the real backends INSIDE the measurement: 10,000 frames of the full
+    /// pipeline (90 Hz jittered input -> resampler -> frame math -> ONNX Runtime or the managed
+    /// backend -> decode -> FK) on
     /// GC.GetAllocatedBytesForCurrentThread. Core's own AllocationTests cover the pipeline with the
     /// fake backend. The collection-based Run path is measured too, to show what it costs.
     /// </summary>
@@ -25,6 +26,27 @@ namespace GeoPose.Integration.Tests
         {
             long bytes = Measure(kind, avatars, rateHz, Frames, OrtRunPath.IoBinding, out long calls);
             TestContext.WriteLine(kind + ", " + avatars + " avatar(s), " + rateHz + " Hz input, IOBinding: " + bytes + " bytes over " + Frames + " frames (" + calls + " ORT calls)");
+            Assert.That(bytes, Is.EqualTo(0));
+        }
+
+        // The managed backend inside the measurement: pipeline + ManagedPoseModel (windowed with its
+        // sliding-window memo, at 60 Hz so every call slides by one tick).
+        [TestCase(PoseModelKind.Streaming, 1, 90)]
+        [TestCase(PoseModelKind.Streaming, 8, 90)]
+        [TestCase(PoseModelKind.Windowed, 1, 60)]
+        public void FullPipeline_ManagedBackend_ZeroBytes(PoseModelKind kind, int avatars, int rateHz)
+        {
+            var input = SyntheticMotion.Stream(Warmup + Frames, rateHz, jitter: 0.002, seed: 7);
+            using var model = ManagedPoseModel.Load(RepoPaths.Weights, kind, avatars);
+            using var p = new PosePipeline(model, Skeleton.Canonical(), avatars, new PipelineSettings());
+            for (int i = 0; i < Warmup; i++) Step(p, input[i], avatars);
+            long calls0 = p.Stats.ModelCalls;
+            long before = GC.GetAllocatedBytesForCurrentThread();
+            for (int i = Warmup; i < Warmup + Frames; i++) Step(p, input[i], avatars);
+            long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
+            TestContext.WriteLine(kind + ", " + avatars + " avatar(s), " + rateHz + " Hz input, managed backend: " + bytes + " bytes over " + Frames +
+                " frames (" + (p.Stats.ModelCalls - calls0) + " model calls" + (kind == PoseModelKind.Windowed ? ", " + model.WindowsFromMemo + " windows from the sliding memo" : "") + ")");
+            Assert.That(p.Stats.ModelErrors, Is.EqualTo(0));
             Assert.That(bytes, Is.EqualTo(0));
         }
 

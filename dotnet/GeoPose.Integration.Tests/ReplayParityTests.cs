@@ -32,9 +32,11 @@ namespace GeoPose.Integration.Tests
             return (frames, truth);
         }
 
-        [TestCase(PoseModelKind.Windowed)]
-        [TestCase(PoseModelKind.Streaming)]
-        public void Replay_ReproducesPythonMetrics(PoseModelKind kind)
+        [TestCase(PoseModelKind.Windowed, Backends.OnnxRuntime)]
+        [TestCase(PoseModelKind.Streaming, Backends.OnnxRuntime)]
+        [TestCase(PoseModelKind.Windowed, Backends.Managed)]
+        [TestCase(PoseModelKind.Streaming, Backends.Managed)]
+        public void Replay_ReproducesPythonMetrics(PoseModelKind kind, string backend)
         {
             var (frames, truth) = LoadReplay();
             ExpectedMetrics expected;
@@ -44,12 +46,14 @@ namespace GeoPose.Integration.Tests
                 if (Environment.GetEnvironmentVariable("GEOPOSE_REPLAY_DIR") != null) Assert.Ignore(msg);
                 Assert.Fail(msg);
             }
-            var result = ReplayRunner.Run(kind, Skeleton.CanonicalWithOffsets(truth.Offsets), frames);
+            ReplayResult result;
+            using (var model = ReplayRunner.Open(backend, kind))
+                result = ReplayRunner.Run(model, Skeleton.CanonicalWithOffsets(truth.Offsets), frames);
             Assert.That(result.NonFiniteFrames, Is.EqualTo(0), "non-finite poses");
             Assert.That(result.Stats.Discontinuities, Is.EqualTo(0), "the clean recording must not trigger the guard");
             Assert.That(result.HeldFrames, Is.EqualTo(0), "held poses");
             var (mpjpe, rootPe) = PoseMetrics.Mean(result.Positions, truth.Positions, truth.Frames);
-            TestContext.WriteLine(kind + " on " + truth.Source + " (" + truth.Frames + " frames): MPJPE C# " + mpjpe.ToString("F4") +
+            TestContext.WriteLine(kind + " (" + backend + ") on " + truth.Source + " (" + truth.Frames + " frames): MPJPE C# " + mpjpe.ToString("F4") +
                 " cm vs Python " + expected.MpjpeCm.ToString("F4") + " cm (diff " + (mpjpe - expected.MpjpeCm).ToString("+0.0E+0;-0.0E+0") +
                 "); root PE C# " + rootPe.ToString("F4") + " vs " + expected.RootPeCm.ToString("F4") + " cm (diff " + (rootPe - expected.RootPeCm).ToString("+0.0E+0;-0.0E+0") + ")");
             Assert.That(mpjpe, Is.EqualTo(expected.MpjpeCm).Within(ToleranceCm), "MPJPE (cm)");

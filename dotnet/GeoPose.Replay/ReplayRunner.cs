@@ -31,7 +31,16 @@ namespace GeoPose.Replay
         public int Frames => Positions.Length;
     }
 
-    /// <summary>Replays tracker frames through Core's <see cref="PosePipeline"/> on the ONNX Runtime backend.</summary>
+    /// <summary>Backend names for the command line.</summary>
+    public static class Backends
+    {
+        /// <summary>ManagedPoseModel (Runtime/Core, plain C#).</summary>
+        public const string Managed = "managed";
+        /// <summary>OrtPoseModel (ONNX Runtime CPU).</summary>
+        public const string OnnxRuntime = "onnxruntime";
+    }
+
+    /// <summary>Replays tracker frames through Core's <see cref="PosePipeline"/> on either backend.</summary>
     public static class ReplayRunner
     {
         /// <summary>
@@ -74,12 +83,32 @@ namespace GeoPose.Replay
             return r;
         }
 
-        /// <summary>Loads the model of a kind from a folder (the shipped Runtime/Models by default) and replays.</summary>
+        /// <summary>Loads the ONNX model of a kind (the shipped Runtime/Models one by default) into ONNX Runtime and replays.</summary>
         public static ReplayResult Run(PoseModelKind kind, Skeleton skeleton, IReadOnlyList<TrackerFrame> frames, string modelPath = null, PipelineSettings settings = null)
         {
             using var model = OrtPoseModel.Load(modelPath ?? RepoPaths.ModelFor(kind));
             if (model.Kind != kind) throw new InvalidDataException(model.Path + " is a " + model.Kind + " model, expected " + kind);
             return Run(model, skeleton, frames, settings);
+        }
+
+        /// <summary>
+        /// Opens a backend by name: "managed" (ManagedPoseModel on geopose-weights.bytes in
+        /// <paramref name="modelDir"/>) or "onnxruntime" (OrtPoseModel on the kind's .onnx there).
+        /// </summary>
+        public static IPoseModel Open(string backend, PoseModelKind kind, string modelDir = null, int maxBatch = 1)
+        {
+            modelDir = modelDir ?? RepoPaths.Models;
+            switch (backend)
+            {
+                case Backends.Managed:
+                    return ManagedPoseModel.Load(System.IO.Path.Combine(modelDir, "geopose-weights.bytes"), kind, maxBatch);
+                case Backends.OnnxRuntime:
+                    var m = OrtPoseModel.Load(System.IO.Path.Combine(modelDir, kind == PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx"), maxBatch);
+                    if (m.Kind != kind) { m.Dispose(); throw new InvalidDataException(m.Path + " is a " + m.Kind + " model, expected " + kind); }
+                    return m;
+                default:
+                    throw new ArgumentException("unknown backend '" + backend + "': use " + Backends.Managed + " or " + Backends.OnnxRuntime);
+            }
         }
 
         /// <summary>Percentile (0..100) of a series, nearest rank.</summary>

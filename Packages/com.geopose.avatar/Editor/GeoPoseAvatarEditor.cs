@@ -51,10 +51,17 @@ namespace GeoPose.Avatar.Editor
                     else Debug.LogWarning("GeoPose: no GeoPoseResourceSet and no models in " + GeoPoseSetup.ModelsFolder + ". Create one with Assets > Create > GeoPose > Resource Set.");
                 }
             }
-            else if (avatar.resources.ModelFor(avatar.mode) == null)
+            else if (avatar.backend == PoseBackend.InferenceEngine && avatar.resources.ModelFor(avatar.mode) == null)
             {
                 EditorGUILayout.HelpBox("The resource set has no " + avatar.mode + " model.", MessageType.Error);
             }
+            else if (avatar.backend == PoseBackend.Managed && avatar.resources.managedWeights == null)
+            {
+                EditorGUILayout.HelpBox("The resource set has no managed weights: assign " + GeoPoseSetup.ModelsFolder + "geopose-weights.bytes.", MessageType.Error);
+            }
+            if (avatar.backend == PoseBackend.Managed)
+                EditorGUILayout.HelpBox("Managed backend: plain C# SIMD. It is fast where System.Numerics vectors are hardware-accelerated (.NET hosts); " +
+                    "Unity's Mono and IL2CPP run them without SIMD, so profile it in your player before shipping it there.", MessageType.Info);
 
             // Trackers
             if (avatar.trackerSource == null)

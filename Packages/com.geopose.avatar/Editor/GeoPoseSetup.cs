@@ -44,7 +44,7 @@ namespace GeoPose.Avatar.Editor
 
         /// <summary>
         /// The first GeoPoseResourceSet in the project; when there is none, creates one at
-        /// <see cref="DefaultResourceSetPath"/> pointing at the package's two models (an installed
+        /// <see cref="DefaultResourceSetPath"/> pointing at the package's two models and its managed weights (an installed
         /// package is read-only, so the asset lives in the project). Null when the models are missing.
         /// </summary>
         public static GeoPoseResourceSet FindResourceSet()
@@ -56,10 +56,12 @@ namespace GeoPose.Avatar.Editor
             }
             var windowed = AssetDatabase.LoadAssetAtPath<ModelAsset>(ModelsFolder + "geopose-windowed.onnx");
             var streaming = AssetDatabase.LoadAssetAtPath<ModelAsset>(ModelsFolder + "geopose-streaming.onnx");
-            if (windowed == null && streaming == null) return null;
+            var weights = AssetDatabase.LoadAssetAtPath<TextAsset>(ModelsFolder + "geopose-weights.bytes");
+            if (windowed == null && streaming == null && weights == null) return null;
             var set = ScriptableObject.CreateInstance<GeoPoseResourceSet>();
             set.windowedModel = windowed;
             set.streamingModel = streaming;
+            set.managedWeights = weights;
             AssetDatabase.CreateAsset(set, DefaultResourceSetPath);
             AssetDatabase.SaveAssets();
             Debug.Log("GeoPose: created " + DefaultResourceSetPath + " with the package's models.", set);

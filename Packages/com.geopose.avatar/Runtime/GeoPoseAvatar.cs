@@ -23,10 +23,28 @@ namespace GeoPose.Avatar
         BeforeRender,
     }
 
+    /// <summary>Which implementation runs the network.</summary>
+    public enum PoseBackend
+    {
+        /// <summary>
+        /// Unity's Inference Engine / Sentis on the .onnx graphs (default): Burst-compiled CPU
+        /// kernels or GPUCompute, in every player.
+        /// </summary>
+        InferenceEngine,
+        /// <summary>
+        /// Runtime/Core's ManagedPoseModel on geopose-weights.bytes: plain C#, no inference package
+        /// needed at run time. Fast where System.Numerics vectors are hardware-accelerated (a .NET /
+        /// CoreCLR host such as a dedicated server); Unity's Mono and IL2CPP run them as ordinary
+        /// structs, so measure it in your player before choosing it there.
+        /// </summary>
+        Managed,
+    }
+
     /// <summary>
     /// A full body for the user from the HMD and two controllers, on any Humanoid rig. This
     /// component only wires the life cycle: the tracker source gives poses in tracking space,
-    /// Runtime/Core's <see cref="PosePipeline"/> runs the model (<see cref="InferencePoseModel"/>),
+    /// Runtime/Core's <see cref="PosePipeline"/> runs the model (<see cref="InferencePoseModel"/>, or
+    /// <see cref="ManagedPoseModel"/> with <see cref="PoseBackend.Managed"/>),
     /// and an <see cref="IPoseRetargeter"/> (default <see cref="HumanoidRetargeter"/>) writes the bones.
     /// Put the rig in T-pose (facing its +Z) when the component first enables: that pose is the
     /// retargeting reference.
@@ -52,8 +70,12 @@ namespace GeoPose.Avatar
         [Tooltip("Streaming: one LSTM step per 60 Hz tick, state carried (default, about 1/35 of the compute). Windowed: the last 35 frames rerun from a zero state every tick. One network, trained for both.")]
         public PoseModelKind mode = PoseModelKind.Streaming;
 
-        /// <summary>Inference backend. Never GPUPixel (no LSTM there).</summary>
-        [Tooltip("CPU (default, allocation-free) or GPUCompute.")]
+        /// <summary>Which implementation runs the network (same network and results either way).</summary>
+        [Tooltip("Inference Engine (default): Unity's runtime on the .onnx models. Managed: plain C# on geopose-weights.bytes (fast on .NET hosts with SIMD; measure it under Mono/IL2CPP).")]
+        public PoseBackend backend = PoseBackend.InferenceEngine;
+
+        /// <summary>Inference Engine device. Never GPUPixel (no LSTM there).</summary>
+        [Tooltip("CPU (default, allocation-free) or GPUCompute. Inference Engine backend only.")]
         public InferenceDevice device = InferenceDevice.CPU;
 
         /// <summary>When the frame is processed.</summary>
@@ -142,7 +164,8 @@ namespace GeoPose.Avatar
             if (animator == null) return "no Animator";
             if (resources == null) return "no GeoPoseResourceSet assigned";
             var asset = resources.ModelFor(mode);
-            if (asset == null) return "the resource set has no " + mode + " model";
+            if (backend == PoseBackend.InferenceEngine && asset == null) return "the resource set has no " + mode + " model";
+            if (backend == PoseBackend.Managed && resources.managedWeights == null) return "the resource set has no managed weights (geopose-weights.bytes)";
             if (Source == null) return "no tracker source";
             if (_retargeter == null)
             {
@@ -158,7 +181,9 @@ namespace GeoPose.Avatar
             }
             try
             {
-                var model = new InferencePoseModel(asset, mode, device, 1, resources.window);
+                IPoseModel model = backend == PoseBackend.Managed
+                    ? new ManagedPoseModel(resources.ManagedWeights(), mode, 1)
+                    : new InferencePoseModel(asset, mode, device, 1, resources.window);
                 _pipeline = new PosePipeline(model, Skeleton.Canonical(), 1, pipeline, ownsModel: true);
             }
             catch (Exception e)

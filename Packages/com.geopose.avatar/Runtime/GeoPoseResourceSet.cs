@@ -24,6 +24,13 @@ namespace GeoPose.Avatar
         [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out).")]
         public ModelAsset streamingModel;
 
+        /// <summary>
+        /// geopose-weights.bytes: the same network as plain float32 tensors, for the
+        /// <see cref="PoseBackend.Managed"/> backend (Runtime/Core's ManagedPoseModel).
+        /// </summary>
+        [Tooltip("geopose-weights.bytes: the same network for the Managed (plain C#) backend.")]
+        public TextAsset managedWeights;
+
         /// <summary>Frames in the windowed model's input (metadata geopose.window).</summary>
         [Tooltip("Window length of the windowed model, frames (geopose.window).")]
         public int window = ModelShape.Window;
@@ -39,6 +46,25 @@ namespace GeoPose.Avatar
         /// </summary>
         [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it).")]
         public float trainingEyeHeight = 1.555f;
+
+        PoseWeights _weights;
+        TextAsset _weightsFrom;
+
+        /// <summary>
+        /// The parsed <see cref="managedWeights"/>, read once per asset and shared by every avatar
+        /// that uses this resource set. Throws InvalidDataException naming the asset when the file is
+        /// not a weights file; null when none is assigned.
+        /// </summary>
+        public PoseWeights ManagedWeights()
+        {
+            if (managedWeights == null) return null;
+            if (_weights == null || _weightsFrom != managedWeights)
+            {
+                _weights = PoseWeights.Parse(managedWeights.bytes, managedWeights.name);
+                _weightsFrom = managedWeights;
+            }
+            return _weights;
+        }
 
         /// <summary>The model asset for a mode (null when not assigned).</summary>
         public ModelAsset ModelFor(PoseModelKind kind) => kind == PoseModelKind.Streaming ? streamingModel : windowedModel;

@@ -116,6 +116,7 @@ namespace UnityEngine
     public class TextAsset : Object
     {
         public string text => throw F.X();
+        public byte[] bytes => throw F.X();
     }
 
     public static class Time

@@ -31,10 +31,10 @@ namespace GeoPose.Tests.Unity
         GameObject _space;
         GeoPoseResourceSet _resources;
 
-        static ModelAsset LoadModel()
+        static T LoadModel<T>(string file) where T : Object
         {
 #if UNITY_EDITOR
-            return UnityEditor.AssetDatabase.LoadAssetAtPath<ModelAsset>(PackageRoot + "/Runtime/Models/geopose-windowed.onnx");
+            return UnityEditor.AssetDatabase.LoadAssetAtPath<T>(PackageRoot + "/Runtime/Models/" + file);
 #else
             return null;
 #endif
@@ -43,10 +43,15 @@ namespace GeoPose.Tests.Unity
         [SetUp]
         public void SetUp()
         {
-            var model = LoadModel();
-            if (model == null) Assert.Ignore("Runtime/Models/geopose-windowed.onnx is not in the package yet (run `make train`).");
+            var windowed = LoadModel<ModelAsset>("geopose-windowed.onnx");
+            var streaming = LoadModel<ModelAsset>("geopose-streaming.onnx");
+            var weights = LoadModel<TextAsset>("geopose-weights.bytes");
+            if (windowed == null || streaming == null || weights == null)
+                Assert.Ignore("Runtime/Models/ lacks geopose-windowed.onnx, geopose-streaming.onnx or geopose-weights.bytes (run `make ship`).");
             _resources = ScriptableObject.CreateInstance<GeoPoseResourceSet>();
-            _resources.windowedModel = model;
+            _resources.windowedModel = windowed;
+            _resources.streamingModel = streaming;
+            _resources.managedWeights = weights;
             _space = new GameObject("Tracking Space");
             _rig = ProceduralHumanoid.Build("Test Rig");
         }
@@ -59,12 +64,13 @@ namespace GeoPose.Tests.Unity
             if (_resources != null) Object.Destroy(_resources);
         }
 
-        GeoPoseAvatar AddAvatar(ITrackerSource source)
+        GeoPoseAvatar AddAvatar(ITrackerSource source, PoseBackend backend = PoseBackend.InferenceEngine)
         {
             _rig.gameObject.SetActive(false); // configure before OnEnable
             var avatar = _rig.gameObject.AddComponent<GeoPoseAvatar>();
             avatar.animator = _rig;
             avatar.resources = _resources;
+            avatar.backend = backend;
             avatar.autoCalibrateHeight = false;
             avatar.Source = source;
             _rig.gameObject.SetActive(true);
@@ -84,7 +90,12 @@ namespace GeoPose.Tests.Unity
         }
 
         [UnityTest]
-        public IEnumerator ReplayedRecordingPutsHipsAtTheTrueHeightAndHandsOnTheControllers()
+        public IEnumerator ReplayedRecordingPutsHipsAtTheTrueHeightAndHandsOnTheControllers() => Replay(PoseBackend.InferenceEngine);
+
+        [UnityTest]
+        public IEnumerator ReplayedRecordingWithTheManagedBackendDoesTheSame() => Replay(PoseBackend.Managed);
+
+        IEnumerator Replay(PoseBackend backend)
         {
             string path = FindRecording();
             if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
@@ -95,7 +106,7 @@ namespace GeoPose.Tests.Unity
             float[] truthPelvisY = File.Exists(truthPath) ? TruthPelvisHeights(File.ReadAllText(truthPath), frames.Length) : null;
 
             var source = new PlaybackSource(frames, _space.transform);
-            var avatar = AddAvatar(source);
+            var avatar = AddAvatar(source, backend);
             // The subject's standing eye height: the highest HMD sample of the recording.
             float userEye = 0f;
             foreach (var f in frames) if (f.Head.Tracked && f.Head.Position.Y > userEye) userEye = f.Head.Position.Y;
