@@ -41,6 +41,10 @@ namespace GeoPose.Benchmarks
                     () => b.EndToEnd(), () => b.Inference(), () => m.EndToEnd(), () => m.Inference(),
                     () => b.OrtFloor(), () => b.OrtNodeFloor(), () => b.FrameMath(), () => b.DecodeFk(),
                 };
+                // Half a second of each part first: .NET's tiered JIT promotes the hot methods to
+                // optimised code in the background, and a part measured before that is measured slow.
+                foreach (var f in fns)
+                    for (long t0 = Stopwatch.GetTimestamp(); (Stopwatch.GetTimestamp() - t0) * 1000.0 / Stopwatch.Frequency < 500;) f();
                 var ops = new int[fns.Length];
                 for (int i = 0; i < fns.Length; i++) ops[i] = Calibrate(fns[i], sliceMs);
                 var samples = new List<double>[fns.Length];

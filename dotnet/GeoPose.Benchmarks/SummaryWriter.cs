@@ -76,7 +76,10 @@ namespace GeoPose.Benchmarks
             sb.AppendLine("| managed / ORT, end to end | " + R(msE / sE) + " | " + R(mwE / wE) + " | | |");
             sb.AppendLine("| managed / ORT, inference | " + R(Get("ManagedInference", "Streaming", Managed) / sInf) + " | " + R(Get("ManagedInference", "Windowed", Managed) / wInf) + " | | |");
             sb.AppendLine();
-            sb.AppendLine("These rows run one after another, the interleaved table below side by side; on a machine whose load drifts, a row on which the two tables disagree was hit by a load change: rerun.");
+            sb.AppendLine("These rows run one after another, the interleaved table below side by side; on a machine whose load drifts, a row on which the two tables disagree was hit by a load change: rerun." +
+                " Allocated B/op is BenchmarkDotNet's whole-process count (the JIT's tiering thread included), spread over the operations of an iteration;" +
+                " the per-thread tests (AllocationTests, OrtAllocationTests) measure the frame path itself: 0 bytes over 10,000 frames for both backends." +
+                " All timings are steady state with the weights warm in this core's caches; in an application whose frame evicts them, add their reload.");
             sb.AppendLine();
 
             sb.AppendLine("## Against the paper's " + PaperMs + " ms per frame and the windowed mode");

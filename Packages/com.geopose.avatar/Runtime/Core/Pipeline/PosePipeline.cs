@@ -188,8 +188,8 @@ namespace GeoPose.Core
             for (int l = 0; l < ModelShape.Layers; l++)
             {
                 int o = (l * n + b) * ModelShape.Hidden;
-                for (int i = 0; i < ModelShape.Hidden; i++)
-                    if (!MathUtil.IsFinite(_state.HOut[o + i]) || !MathUtil.IsFinite(_state.COut[o + i])) return false;
+                if (!MathUtil.AllFinite(new ReadOnlySpan<float>(_state.HOut, o, ModelShape.Hidden)) ||
+                    !MathUtil.AllFinite(new ReadOnlySpan<float>(_state.COut, o, ModelShape.Hidden))) return false;
             }
             return true;
         }
@@ -257,11 +257,7 @@ namespace GeoPose.Core
             ForwardKinematics.Solve(_skeleton, pose.PelvisPosition, pose.GlobalMatrices[0], _locals, pose.GlobalMatrices, pose.Positions);
         }
 
-        static bool AllFinite(ReadOnlySpan<float> y)
-        {
-            for (int i = 0; i < y.Length; i++) if (!MathUtil.IsFinite(y[i])) return false;
-            return true;
-        }
+        static bool AllFinite(ReadOnlySpan<float> y) => MathUtil.AllFinite(y);
 
         /// <summary>Disposes the model if this pipeline owns it.</summary>
         public void Dispose()

@@ -6,6 +6,25 @@ namespace GeoPose.Core.Tests
     public class MathTests
     {
         [Test]
+        public void AllFinite_FindsOneBadValueAnywhere_VectorPartAndTail()
+        {
+            foreach (int n in new[] { 0, 1, 7, 8, 100, 1803 })
+            {
+                var v = new float[n];
+                for (int i = 0; i < n; i++) v[i] = 1e30f * ((i % 3) - 1);   // huge but finite
+                Assert.That(MathUtil.AllFinite(v), Is.True, "all finite, n = " + n);
+                foreach (float bad in new[] { float.NaN, float.PositiveInfinity, float.NegativeInfinity })
+                    for (int at = 0; at < n; at += Math.Max(1, n / 5))
+                    {
+                        float keep = v[at];
+                        v[at] = bad;
+                        Assert.That(MathUtil.AllFinite(v), Is.False, bad + " at " + at + " of " + n);
+                        v[at] = keep;
+                    }
+            }
+        }
+
+        [Test]
         public void QuatToMat3_MatchesHandDerivedYaw90()
         {
             // Unity: a +90 deg rotation about +Y turns forward (+Z) to right (+X).

@@ -25,6 +25,7 @@ namespace GeoPose.Core
         public int PaddedOut { get; }
 
         const int Group = 4;    // panels per group
+        const int PrefetchAhead = 512;   // floats
         readonly float[] _w;    // [group][In][panels in the group][V]
         readonly float[] _b;    // [PaddedOut]
         readonly int _panels;
@@ -162,6 +163,15 @@ namespace GeoPose.Core
             int i = 0;
             for (; i + 2 <= k; i += 2, wi += 2 * ks)      // two inputs per trip: half the loop overhead
             {
+#if NET5_0_OR_GREATER
+                if (System.Runtime.Intrinsics.X86.Sse.IsSupported)
+                {
+                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead);
+                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 16);
+                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 32);
+                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 48);
+                }
+#endif
                 var x = new Vector<float>(a[i]);
                 c0 = Mad(Load(wi), x, c0);
                 c1 = Mad(Load(wi + v), x, c1);
