@@ -36,17 +36,10 @@ namespace GeoPose.Integration.Tests
         [TestCase(PoseModelKind.Windowed, 1, 60)]
         public void FullPipeline_ManagedBackend_ZeroBytes(PoseModelKind kind, int avatars, int rateHz)
         {
-            var input = SyntheticMotion.Stream(Warmup + Frames, rateHz, jitter: 0.002, seed: 7);
-            using var model = ManagedPoseModel.Load(RepoPaths.Weights, kind, avatars);
-            using var p = new PosePipeline(model, Skeleton.Canonical(), avatars, new PipelineSettings());
-            for (int i = 0; i < Warmup; i++) Step(p, input[i], avatars);
-            long calls0 = p.Stats.ModelCalls;
-            long before = GC.GetAllocatedBytesForCurrentThread();
-            for (int i = Warmup; i < Warmup + Frames; i++) Step(p, input[i], avatars);
-            long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
+            ManagedPoseModel managed = null;
+            long bytes = Measure(() => managed = ManagedPoseModel.Load(RepoPaths.Weights, kind, avatars), avatars, rateHz, Frames, out long calls);
             TestContext.WriteLine(kind + ", " + avatars + " avatar(s), " + rateHz + " Hz input, managed backend: " + bytes + " bytes over " + Frames +
-                " frames (" + (p.Stats.ModelCalls - calls0) + " model calls" + (kind == PoseModelKind.Windowed ? ", " + model.WindowsFromMemo + " windows from the sliding memo" : "") + ")");
-            Assert.That(p.Stats.ModelErrors, Is.EqualTo(0));
+                " frames (" + calls + " model calls" + (kind == PoseModelKind.Windowed ? ", " + managed.WindowsFromMemo + " windows from the sliding memo" : "") + ")");
             Assert.That(bytes, Is.EqualTo(0));
         }
 
@@ -61,10 +54,13 @@ namespace GeoPose.Integration.Tests
             Assert.That(perCall, Is.LessThanOrEqualTo(1024));
         }
 
-        static long Measure(PoseModelKind kind, int avatars, int rateHz, int frames, OrtRunPath path, out long calls)
+        static long Measure(PoseModelKind kind, int avatars, int rateHz, int frames, OrtRunPath path, out long calls) =>
+            Measure(() => OrtPoseModel.Load(RepoPaths.ModelFor(kind), avatars, new OrtPoseModelOptions { RunPath = path }), avatars, rateHz, frames, out calls);
+
+        static long Measure(Func<IPoseModel> open, int avatars, int rateHz, int frames, out long calls)
         {
             var input = SyntheticMotion.Stream(Warmup + frames, rateHz, jitter: 0.002, seed: 7);
-            using var model = OrtPoseModel.Load(RepoPaths.ModelFor(kind), avatars, new OrtPoseModelOptions { RunPath = path });
+            using var model = open();
             using var p = new PosePipeline(model, Skeleton.Canonical(), avatars, new PipelineSettings());
             for (int i = 0; i < Warmup; i++) Step(p, input[i], avatars);
             long before0 = p.Stats.ModelCalls;

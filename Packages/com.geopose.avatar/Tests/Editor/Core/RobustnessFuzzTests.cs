@@ -29,35 +29,51 @@ namespace GeoPose.Core.Tests
         [TestCase(PoseModelKind.Streaming, 400000)]
         public void MillionHostileFramesInAll_NeverNaN_NeverThrow(PoseModelKind kind, int hostileFrames)
         {
-            var rng = new Random(kind == PoseModelKind.Windowed ? 41 : 42);
+            using (var p = new PosePipeline(new FakePoseModel(kind) { NaNEvery = 997, ThrowEvery = 4999 }, Skeleton.Canonical()))
+                Feed(p, kind + " (fake backend)", new Random(kind == PoseModelKind.Windowed ? 41 : 42), hostileFrames);
+        }
+
+        // The real managed backend behind the same guard: whatever reaches it (held, re-started,
+        // clamped input) must come out finite. Fewer frames: every one runs the network.
+        [TestCase(PoseModelKind.Windowed, 2000)]
+        [TestCase(PoseModelKind.Streaming, 30000)]
+        public void HostileFrames_ManagedBackend_NeverNaN_NeverThrow(PoseModelKind kind, int hostileFrames)
+        {
+            string weights = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
+            if (weights == null) Assert.Ignore("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
+            using (var p = new PosePipeline(ManagedPoseModel.Load(weights, kind), Skeleton.Canonical()))
+                Feed(p, kind + " (managed backend)", new Random(kind == PoseModelKind.Windowed ? 43 : 44), hostileFrames);
+        }
+
+        // Clean runs of 0-11 frames between hostile bursts of 1-59 frames of a random kind, at a
+        // jittered 90 Hz, until hostileFrames hostile frames went in; every pose must stay sane.
+        static void Feed(PosePipeline p, string what, Random rng, int hostileFrames)
+        {
             var hostile = new HostileInput(rng.Next());
             int fed = 0, total = 0;
             double t = 1.0;
-            using (var p = new PosePipeline(new FakePoseModel(kind) { NaNEvery = 997, ThrowEvery = 4999 }, Skeleton.Canonical()))
+            while (fed < hostileFrames)
             {
-                while (fed < hostileFrames)
+                int clean = rng.Next(0, 12), burst = rng.Next(1, 60);
+                for (int i = 0; i < clean; i++, total++)
                 {
-                    int clean = rng.Next(0, 12), burst = rng.Next(1, 60);
-                    for (int i = 0; i < clean; i++, total++)
-                    {
-                        t += 1.0 / 90 + (rng.NextDouble() - 0.5) * 0.004;
-                        p.Push(TestMotion.At(t));
-                        if (!PoseIsSane(p.Pose(0))) Assert.Fail("insane pose after clean frame " + total);
-                    }
-                    hostile.Begin((Hostility)rng.Next(HostileInput.KindCount), TestMotion.At(t));
-                    for (int i = 0; i < burst; i++, total++, fed++)
-                    {
-                        t += 1.0 / 90 + (rng.NextDouble() - 0.5) * 0.004;
-                        p.Push(hostile.Corrupt(TestMotion.At(t)));
-                        if (!PoseIsSane(p.Pose(0))) Assert.Fail("insane pose after hostile frame " + total);
-                    }
+                    t += 1.0 / 90 + (rng.NextDouble() - 0.5) * 0.004;
+                    p.Push(TestMotion.At(t));
+                    if (!PoseIsSane(p.Pose(0))) Assert.Fail("insane pose after clean frame " + total);
                 }
-                PipelineStats s = p.Stats;
-                TestContext.WriteLine(string.Format(CultureInfo.InvariantCulture,
-                    "{0}: {1} hostile of {2} frames; dropped {3}, discontinuities {4}, frames with lost trackers {5}, model errors {6}, held steps {7}",
-                    kind, fed, total, s.DroppedFrames, s.Discontinuities, s.FramesWithLostTrackers, s.ModelErrors, s.HeldSteps));
-                Assert.That(fed, Is.GreaterThanOrEqualTo(hostileFrames));
+                hostile.Begin((Hostility)rng.Next(HostileInput.KindCount), TestMotion.At(t));
+                for (int i = 0; i < burst; i++, total++, fed++)
+                {
+                    t += 1.0 / 90 + (rng.NextDouble() - 0.5) * 0.004;
+                    p.Push(hostile.Corrupt(TestMotion.At(t)));
+                    if (!PoseIsSane(p.Pose(0))) Assert.Fail("insane pose after hostile frame " + total);
+                }
             }
+            PipelineStats s = p.Stats;
+            TestContext.WriteLine(string.Format(CultureInfo.InvariantCulture,
+                "{0}: {1} hostile of {2} frames; dropped {3}, discontinuities {4}, frames with lost trackers {5}, model errors {6}, held steps {7}",
+                what, fed, total, s.DroppedFrames, s.Discontinuities, s.FramesWithLostTrackers, s.ModelErrors, s.HeldSteps));
+            Assert.That(fed, Is.GreaterThanOrEqualTo(hostileFrames));
         }
 
         [TestCase(PoseModelKind.Windowed)]
