@@ -36,7 +36,7 @@ test-python:
 test-dotnet:
 	dotnet test dotnet/GeoPose.sln -c Release --no-restore -v q --logger "console;verbosity=minimal"
 	# the managed backend again on the portable path Unity runs: no AVX2/FMA, 4-lane vectors
-	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests -c Release --no-build -v q --filter "FullyQualifiedName~ManagedPoseModel" --logger "console;verbosity=minimal"
+	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests -c Release --no-build -v q --filter "FullyQualifiedName~ManagedPoseModel|FullyQualifiedName~PackedLinear" --logger "console;verbosity=minimal"
 
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
