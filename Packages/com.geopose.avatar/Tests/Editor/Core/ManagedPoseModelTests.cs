@@ -304,6 +304,26 @@ namespace GeoPose.Core.Tests
             StringAssert.Contains("x holds 5", a.Message);
         }
 
+        // A one-unit network file holding the given tensors (zeros); only the header is real.
+        static byte[] Tiny(params (string name, int[] shape)[] tensors)
+        {
+            using var m = new MemoryStream();
+            using (var b = new BinaryWriter(m))
+            {
+                b.Write(new[] { (byte)'G', (byte)'P', (byte)'W', (byte)'1' });
+                foreach (int v in new[] { 1, 1, 1, 1, 1, 1, 1, 1, 0, tensors.Length }) b.Write(v);  // version, dims, 1 unit: out 1, no cues
+                foreach (var (name, shape) in tensors)
+                {
+                    byte[] n = System.Text.Encoding.UTF8.GetBytes(name);
+                    b.Write(n.Length); b.Write(n); b.Write(shape.Length);
+                    long count = 1;
+                    foreach (int d in shape) { b.Write(d); count *= d; }
+                    if (count < 1000) for (long i = 0; i < count; i++) b.Write(0f);
+                }
+            }
+            return m.ToArray();
+        }
+
         [Test]
         public void WeightsReader_NamesTheProblem()
         {
@@ -335,6 +355,13 @@ namespace GeoPose.Core.Tests
             BitConverter.GetBytes(float.NaN).CopyTo(nan, nan.Length - 4);     // last float of y_std
             e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(nan, "nan.bytes"));
             StringAssert.Contains("y_std[110] is NaN", e.Message);
+
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Tiny(("a", new[] { 1 }), ("a", new[] { 1 })), "dup.bytes"));
+            StringAssert.Contains("tensor a appears twice", e.Message);
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Tiny(("huge", new[] { 1 << 20, 1 << 20, 1 << 20, 1 << 20 })), "huge.bytes"));
+            StringAssert.Contains("huge: [1048576", e.Message);
+            StringAssert.Contains("runs past the end", e.Message);
+            Assert.That(PoseWeights.Parse(Tiny(("a", new[] { 1 }), ("b", new[] { 2, 1 })), "tiny.bytes").Get("b", 2, 1).Length, Is.EqualTo(2));
 
             var w = PoseWeights.Parse(good, "ok.bytes");
             var s = Assert.Throws<InvalidDataException>(() => w.Get("final.0.weight", 1, 2));

@@ -8,15 +8,18 @@ namespace GeoPose.Core
     // sequences per avatar, one started on each of the last 35 frames: every new frame advances
     // all 35 by one step (one matrix product per layer, rows = 35 x avatars, the frame's own input
     // projection computed once and shared), and the sequence started 34 frames ago has then seen
-    // exactly the window: its output is the answer. Same arithmetic as a window from scratch up
-    // to summation order (~1e-7), about a third less work, and all of it in cache-friendly
-    // matrix products instead of a frame-by-frame recurrence.
+    // exactly the window: its output is the answer. The same arithmetic as a window from scratch
+    // (equal to float rounding: which path answered a call, and so its last bits, depends on the
+    // caller's history), less work, and all of it in cache-friendly matrix products instead of a
+    // frame-by-frame recurrence.
     //
     // The caller stays stateless (IPoseModel): every call is checked against the frames the memo
     // has actually consumed, bit for bit. Same window again -> the stored answer; the window moved
     // on by k <= 4 frames -> k steps; anything else (a restart, a different avatar in the row) ->
     // the memo restarts, and until it has seen 35 frames that row's answer is computed from
-    // scratch. The answer is therefore always the window's, whatever the caller does.
+    // scratch. The answer is therefore always the window's, whatever the caller does. A caller
+    // whose windows never overlap (unrelated windows every call) pays a memo step on top of each
+    // from-scratch window: build that backend with slidingWindows: false.
     public sealed partial class ManagedPoseModel
     {
         const int MaxCatchUp = 4;

@@ -17,6 +17,9 @@ namespace GeoPose.Core
     /// dedicated server, the dotnet/ harness). Unity's Mono and IL2CPP run Vector&lt;T&gt; as
     /// ordinary structs, so in a player use the Inference Engine backend unless measured otherwise.</para>
     /// Construct once (the weights are packed then); every call after that allocates nothing.
+    /// One thread at a time per instance: the scratch buffers (and the windowed mode's sliding
+    /// memo) belong to the instance, so give each thread its own. Results depend only on the
+    /// inputs; the buffers carry no meaning between calls.
     /// </summary>
     public sealed partial class ManagedPoseModel : IPoseModel
     {
@@ -151,7 +154,7 @@ namespace GeoPose.Core
                 _gyAt = Take(ref at, maxBatch * y);
                 AllocateMemo();
             }
-            _scratch = new float[at + 2 * Vector<float>.Count];   // Cell's last vector may read past a gate row
+            _scratch = new float[at + 2 * Vector<float>.Count];   // Cell's last vector may read past a gate row; slack for the last one
         }
 
         static float[] Columns(float[] m, int cols, int from, int count)
@@ -165,7 +168,7 @@ namespace GeoPose.Core
         static int Take(ref int at, int floats)
         {
             int start = at;
-            at += (floats + 15) & ~15;     // keep every buffer 64-byte-granular apart
+            at += (floats + 15) & ~15;     // buffers start a multiple of 16 floats apart
             return start;
         }
 
@@ -310,8 +313,8 @@ namespace GeoPose.Core
         // One LSTM cell update from its pre-activation gates (PyTorch order i, f, g, o, gp floats
         // apart). cPrev null = zero state; cPrev may be cOut. When H is not a multiple of the vector
         // width the last vector is computed whole: its extra lanes read the next gate (or the next
-        // row: the scratch has slack at its end), are clamped finite by the activations, and are
-        // never stored, so nothing outside [0, H) of hOut/cOut is written or of cPrev read.
+        // row or scratch region, or the slack at the scratch's end), and are never stored, so
+        // nothing outside [0, H) of hOut/cOut is written or of cPrev read.
         static unsafe void Cell(float* g, int gp, float* cPrev, float* hOut, float* cOut, int H)
         {
             int v = Vector<float>.Count;

@@ -6,8 +6,8 @@ namespace GeoPose.Core
 {
     /// <summary>
     /// A dense layer y = W x + b with W packed for SIMD: output columns in panels of
-    /// <see cref="Vector{T}.Count"/> (8 floats with AVX2), four panels to a group, each group
-    /// stored input-major ([group][in][4 panels][lane]). A broadcast input multiplies whole panels:
+    /// <see cref="Vector{T}.Count"/> (8 floats with AVX2), four panels to a group (the last group
+    /// holds what remains, 1 to 4), each group stored input-major ([group][in][panels][lane]). A broadcast input multiplies whole panels:
     /// no horizontal sums, no gathers, and a single row (batch 1, bound by how fast the weights
     /// stream from cache) reads the weights as one sequential stream. Rows (batch entries, time
     /// steps) are processed four at a time so each weight load feeds four multiply-adds (larger
@@ -164,13 +164,8 @@ namespace GeoPose.Core
             for (; i + 2 <= k; i += 2, wi += 2 * ks)      // two inputs per trip: half the loop overhead
             {
 #if NET5_0_OR_GREATER
-                if (System.Runtime.Intrinsics.X86.Sse.IsSupported)
-                {
-                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead);
-                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 16);
-                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 32);
-                    System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + 48);
-                }
+                if (System.Runtime.Intrinsics.X86.Sse.IsSupported)          // one prefetch per 64-byte line this trip reads
+                    for (int l = 0; l < 2 * ks; l += 16) System.Runtime.Intrinsics.X86.Sse.Prefetch0(wi + PrefetchAhead + l);
 #endif
                 var x = new Vector<float>(a[i]);
                 c0 = Mad(Load(wi), x, c0);

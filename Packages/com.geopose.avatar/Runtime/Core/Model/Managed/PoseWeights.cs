@@ -69,6 +69,7 @@ namespace GeoPose.Core
         {
             if (bytes == null) throw new ArgumentNullException(nameof(bytes));
             var r = new Reader(bytes, source ?? "weights");
+            if (!BitConverter.IsLittleEndian) throw r.Error("big-endian machines are not supported (the file is little-endian)");
             if (bytes.Length < 4 || bytes[0] != (byte)'G' || bytes[1] != (byte)'P' || bytes[2] != (byte)'W' || bytes[3] != (byte)'1')
                 throw r.Error("not a GeoPose weights file (no GPW1 magic); export one with `python3 -m geopose export`");
             r.Pos = 4;
@@ -107,16 +108,16 @@ namespace GeoPose.Core
                 int rank = r.Int($"{name} rank");
                 if (rank < 0 || rank > 4) throw r.Error($"{name}: rank {rank}");
                 var shape = new int[rank];
-                long count = 1;
+                long count = 1, room = (bytes.Length - r.Pos) / 4;
                 for (int d = 0; d < rank; d++)
                 {
                     shape[d] = r.Positive($"{name} dim {d}");
                     count *= shape[d];
+                    if (count > room) throw r.Error($"{name}: [{string.Join(", ", new ArraySegment<int>(shape, 0, d + 1))}...] runs past the end of the file");
                 }
-                if (count * 4 > bytes.Length - r.Pos) throw r.Error($"{name}: {count} floats run past the end of the file");
+                if (w._tensors.ContainsKey(name)) throw r.Error($"tensor {name} appears twice");
                 var data = new float[count];
                 Buffer.BlockCopy(bytes, r.Pos, data, 0, (int)count * 4);
-                if (!BitConverter.IsLittleEndian) throw r.Error("big-endian machines are not supported");
                 r.Pos += (int)count * 4;
                 for (int j = 0; j < data.Length; j++)
                     if (float.IsNaN(data[j]) || float.IsInfinity(data[j])) throw r.Error($"{name}[{j}] is {data[j]}");

@@ -6,10 +6,10 @@ namespace GeoPose.Core
 {
     /// <summary>
     /// sigmoid and tanh on whole SIMD vectors, for the LSTM gates. tanh is a rational [13/6]
-    /// minimax fit on [-7.905, 7.905] (beyond which float tanh is +-1; absolute error below 5e-7,
-    /// tested against System.Math), sigmoid(x) = (1 + tanh(x / 2)) / 2: multiply-adds and one
-    /// division per vector, no exp, no integer tricks. Inputs are clamped first, so huge or
-    /// infinite pre-activations saturate to 0 / +-1. Only <see cref="System.Numerics"/> operations, so it runs wherever Vector&lt;T&gt; does.
+    /// minimax fit on [-7.905, 7.905] (absolute error below 5e-7 everywhere, tested against
+    /// System.Math), sigmoid(x) = (1 + tanh(x / 2)) / 2: multiply-adds and one division per
+    /// vector, no exp, no integer tricks. Inputs are clamped to the fit's range first, so huge or
+    /// infinite pre-activations saturate (tanh to +-0.9999998, sigmoid to 1.2e-7 / 0.9999999). Only <see cref="System.Numerics"/> operations, so it runs wherever Vector&lt;T&gt; does.
     /// </summary>
     public static class VectorMath
     {
