@@ -35,8 +35,9 @@ test-python:
 
 test-dotnet:
 	dotnet test dotnet/GeoPose.sln -c Release --no-restore -v q --logger "console;verbosity=minimal"
-	# the managed backend again on the portable path Unity runs: no AVX2/FMA, 4-lane vectors
-	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests -c Release --no-build -v q --filter "FullyQualifiedName~ManagedPoseModel|FullyQualifiedName~PackedLinear" --logger "console;verbosity=minimal"
+	# the managed backend, its kernels and maths again as Unity runs them: Runtime/Core built for
+	# netstandard2.1 (no .NET 9 FMA branches), no AVX2, 4-lane vectors
+	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests.Portable -c Release -v q --filter "FullyQualifiedName~ManagedPoseModel|FullyQualifiedName~PackedLinear|FullyQualifiedName~MathTests" --logger "console;verbosity=normal"
 
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
