@@ -56,8 +56,5 @@ namespace GeoPose.Benchmarks
             else _call.RunStreaming(1, x, _state.H, _state.C, _y, _state.HOut, _state.COut);
             return _y[0];
         }
-
-        /// <summary>Windows answered by the sliding sequences / from scratch, for the summary.</summary>
-        public (long memo, long scratch) Reuse => (_model.WindowsFromMemo, _model.WindowsFromScratch);
     }
 }

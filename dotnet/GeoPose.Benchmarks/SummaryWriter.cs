@@ -21,7 +21,7 @@ namespace GeoPose.Benchmarks
                 (quick ? " (quick: ShortRun, 5 iterations, numbers are indicative)" : "") + "; took " + took.TotalSeconds.ToString("F0") + " s.");
             sb.AppendLine("Machine: " + Environment.ProcessorCount + " logical cores, " + System.Runtime.InteropServices.RuntimeInformation.OSDescription +
                 ", .NET " + Environment.Version + ", Vector<float> of " + System.Numerics.Vector<float>.Count + " lanes, fused multiply-add " +
-                (GeoPose.Core.PackedLinear.FusedMultiplyAdd ? "on" : "off") + "; ONNX Runtime intra-op 1 / inter-op 1, spinning off. " +
+                (GeoPose.Core.VectorMath.FusedMultiplyAdd ? "on" : "off") + "; ONNX Runtime intra-op 1 / inter-op 1, spinning off. " +
                 "All rows are BenchmarkDotNet medians (robust to the load spikes of a shared machine), measured in this one process" +
                 " (in-process toolchain), so ratios compare like with like even on a loaded machine; absolute numbers move with the load.");
             sb.AppendLine("Backends: **ONNX Runtime** = OrtPoseModel on Runtime/Models/*.onnx; **managed** = ManagedPoseModel (Runtime/Core, plain C#) on" +

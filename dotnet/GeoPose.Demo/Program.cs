@@ -75,7 +75,7 @@ namespace GeoPose.Demo
                 throw new ArgumentException("unknown backend '" + backend + "'\n" + Usage);
             string other = backend == Backends.Managed ? Backends.OnnxRuntime : Backends.Managed;
             string modelDir = models ?? RepoPaths.Models;
-            foreach (string m in new[] { ModelPath(modelDir, PoseModelKind.Streaming), ModelPath(modelDir, PoseModelKind.Windowed), Path.Combine(modelDir, "geopose-weights.bytes") })
+            foreach (string m in new[] { ModelPath(modelDir, PoseModelKind.Streaming), ModelPath(modelDir, PoseModelKind.Windowed), Path.Combine(modelDir, RepoPaths.WeightsFileName) })
                 if (!File.Exists(m)) throw new FileNotFoundException("model missing: " + m + " (the shipped models live in Packages/com.geopose.avatar/Runtime/Models)", m);
             Directory.CreateDirectory(outDir);
 
@@ -110,7 +110,7 @@ namespace GeoPose.Demo
                 foreach (var kind in new[] { PoseModelKind.Streaming, PoseModelKind.Windowed })
                 {
                     string name = kind.ToString().ToLowerInvariant();
-                    string model = backend == Backends.Managed ? Path.Combine(modelDir, "geopose-weights.bytes") : ModelPath(modelDir, kind);
+                    string model = backend == Backends.Managed ? Path.Combine(modelDir, RepoPaths.WeightsFileName) : ModelPath(modelDir, kind);
                     ReplayResult r = null, o = null;
                     double mean = 0, p50 = 0, p99 = 0, mpjpe = double.NaN, rootPe = double.NaN, otherMean = 0;
                     foreach (string b in new[] { backend, other })
@@ -201,7 +201,7 @@ namespace GeoPose.Demo
             return m;
         }
 
-        static string ModelPath(string dir, PoseModelKind k) => Path.Combine(dir, k == PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx");
+        static string ModelPath(string dir, PoseModelKind k) => Path.Combine(dir, RepoPaths.ModelFileName(k));
 
         static int[] StripFrames(int frames, int count)
         {

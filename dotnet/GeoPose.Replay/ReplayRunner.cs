@@ -101,9 +101,9 @@ namespace GeoPose.Replay
             switch (backend)
             {
                 case Backends.Managed:
-                    return ManagedPoseModel.Load(System.IO.Path.Combine(modelDir, "geopose-weights.bytes"), kind, maxBatch);
+                    return ManagedPoseModel.Load(Path.Combine(modelDir, RepoPaths.WeightsFileName), kind, maxBatch);
                 case Backends.OnnxRuntime:
-                    var m = OrtPoseModel.Load(System.IO.Path.Combine(modelDir, kind == PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx"), maxBatch);
+                    var m = OrtPoseModel.Load(Path.Combine(modelDir, RepoPaths.ModelFileName(kind)), maxBatch);
                     if (m.Kind != kind) { m.Dispose(); throw new InvalidDataException(m.Path + " is a " + m.Kind + " model, expected " + kind); }
                     return m;
                 default:

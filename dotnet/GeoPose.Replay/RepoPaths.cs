@@ -28,11 +28,16 @@ namespace GeoPose.Replay
         /// <summary>Runtime/Models.</summary>
         public static string Models => Path.Combine(Package, "Runtime", "Models");
         /// <summary>The shipped windowed model.</summary>
-        public static string WindowedModel => Path.Combine(Models, "geopose-windowed.onnx");
+        public static string WindowedModel => Path.Combine(Models, ModelFileName(GeoPose.Core.PoseModelKind.Windowed));
         /// <summary>The shipped streaming model.</summary>
-        public static string StreamingModel => Path.Combine(Models, "geopose-streaming.onnx");
+        public static string StreamingModel => Path.Combine(Models, ModelFileName(GeoPose.Core.PoseModelKind.Streaming));
         /// <summary>The shipped weights for the managed C# backend (same network as the ONNX graphs).</summary>
-        public static string Weights => Path.Combine(Models, "geopose-weights.bytes");
+        public static string Weights => Path.Combine(Models, WeightsFileName);
+        /// <summary>File name of the managed backend's weights in a models folder.</summary>
+        public const string WeightsFileName = "geopose-weights.bytes";
+        /// <summary>File name of a kind's ONNX graph in a models folder.</summary>
+        public static string ModelFileName(GeoPose.Core.PoseModelKind kind) =>
+            kind == GeoPose.Core.PoseModelKind.Windowed ? "geopose-windowed.onnx" : "geopose-streaming.onnx";
         /// <summary>Tests/Data~.</summary>
         public static string TestData => Path.Combine(Package, "Tests", "Data~");
         /// <summary>golden-model.json (PyTorch input/output pairs).</summary>

@@ -16,6 +16,16 @@ namespace GeoPose.Core
             float tau = 1f / (2f * (float)Math.PI * cutoffHz);
             return 1f / (1f + tau / dt);
         }
+
+        /// <summary>
+        /// One step of the adaptive part shared by every one-euro state: low-passes the measured
+        /// speed into <paramref name="smoothedSpeed"/> and returns the blend factor for the value.
+        /// </summary>
+        public static float AdaptiveAlpha(ref float smoothedSpeed, float speed, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
+        {
+            smoothedSpeed += Alpha(derivativeCutoffHz, dt) * (speed - smoothedSpeed);
+            return Alpha(minCutoffHz + beta * smoothedSpeed, dt);
+        }
     }
 
     /// <summary>One-euro state of a 3-vector.</summary>
@@ -32,9 +42,7 @@ namespace GeoPose.Core
         public Vec3 Filter(Vec3 x, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
         {
             if (!_started || !(dt > 0f)) { _value = x; _speed = 0f; _started = true; return x; }
-            float speed = Vec3.Distance(x, _value) / dt;
-            _speed += OneEuro.Alpha(derivativeCutoffHz, dt) * (speed - _speed);
-            float a = OneEuro.Alpha(minCutoffHz + beta * _speed, dt);
+            float a = OneEuro.AdaptiveAlpha(ref _speed, Vec3.Distance(x, _value) / dt, dt, minCutoffHz, beta, derivativeCutoffHz);
             _value = Vec3.Lerp(_value, x, a);
             return _value;
         }
@@ -54,9 +62,7 @@ namespace GeoPose.Core
         public Quat Filter(Quat q, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
         {
             if (!_started || !(dt > 0f)) { _value = q; _speed = 0f; _started = true; return q; }
-            float speed = Quat.AngleDeg(q, _value) / MathUtil.Rad2Deg / dt;
-            _speed += OneEuro.Alpha(derivativeCutoffHz, dt) * (speed - _speed);
-            float a = OneEuro.Alpha(minCutoffHz + beta * _speed, dt);
+            float a = OneEuro.AdaptiveAlpha(ref _speed, Quat.AngleDeg(q, _value) / MathUtil.Rad2Deg / dt, dt, minCutoffHz, beta, derivativeCutoffHz);
             _value = Quat.Slerp(_value, q, a);
             return _value;
         }

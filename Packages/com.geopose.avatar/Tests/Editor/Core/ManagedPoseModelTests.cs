@@ -248,7 +248,7 @@ namespace GeoPose.Core.Tests
                     worstTanh = Math.Max(worstTanh, Math.Abs(t[l] - Math.Tanh(xd)));
                 }
             }
-            TestContext.WriteLine($"over [-20, 20]: sigmoid abs {worstSig:E2}, tanh abs {worstTanh:E2} (fused multiply-add: {PackedLinear.FusedMultiplyAdd})");
+            TestContext.WriteLine($"over [-20, 20]: sigmoid abs {worstSig:E2}, tanh abs {worstTanh:E2} (fused multiply-add: {VectorMath.FusedMultiplyAdd})");
             Assert.That(worstSig, Is.LessThan(3e-7));
             Assert.That(worstTanh, Is.LessThan(5e-7));
         }

@@ -170,7 +170,7 @@ namespace GeoPose.Core
                         u.InputCue.Forward(rows, uc, _uStride, g, _gStride, relu: false, accumulate: true);
                     }
                     u.Recurrent.Forward(rows, hk, H, g, _gStride, relu: false, accumulate: true);
-                    for (int r = 0; r < rows; r++) Cell(g + r * _gStride, _gateStride, ck + r * H, hk + r * H, ck + r * H, H);
+                    for (int r = 0; r < rows; r++) Cell(g + r * _gStride, ck + r * H, hk + r * H, ck + r * H, H);
                     if (u.IsCue)
                     {
                         u.Fc1.Forward(rows, hk, H, h1, _h1Stride, relu: true);

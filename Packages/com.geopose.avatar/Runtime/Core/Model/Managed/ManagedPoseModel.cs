@@ -35,7 +35,7 @@ namespace GeoPose.Core
         readonly Unit[] _units;
         readonly PackedLinear _final1, _final2;
         readonly float[] _xMean, _xStd, _yMean, _yStd;
-        readonly int _hidden, _gateStride, _gates, _rowsPerBatch;   // gate i of row r starts at r * _gStride + i * _gateStride
+        readonly int _hidden, _gates, _rowsPerBatch;   // gate i (i, f, g, o) of row r starts at r * _gStride + i * _hidden
         readonly int _zStride, _uStride, _gStride, _h1Stride, _oStride, _f1Stride, _ynStride;
         readonly int _zAt, _uAt, _gAt, _hsAt, _cwAt, _h1At, _oAt, _f1At, _ynAt, _pxAt, _fzAt, _hfAt, _gxAt, _gyAt;
         readonly float[] _scratch;
@@ -69,8 +69,7 @@ namespace GeoPose.Core
             MaxBatch = maxBatch;
             Source = weights.Source;
             _hidden = weights.Hidden;
-            _gateStride = _hidden;
-            _gates = 4 * _gateStride;
+            _gates = 4 * _hidden;
             _rowsPerBatch = kind == PoseModelKind.Windowed ? ModelShape.Window : 1;
             int x = weights.XDim, y = weights.YDim;
 
@@ -83,12 +82,13 @@ namespace GeoPose.Core
             {
                 string p = $"units.{k}.";
                 int inDim = weights.UnitInput(k), outDim = weights.UnitOutputs[k];
+                float[] wih = weights.Get(p + "lstm.weight_ih_l0", _gates, inDim);
+                float[] bih = weights.Get(p + "lstm.bias_ih_l0", _gates), bhh = weights.Get(p + "lstm.bias_hh_l0", _gates);
                 var u = new Unit
                 {
                     InDim = inDim, OutDim = outDim, ZOffset = zOffset, IsCue = isCue[k],
-                    Input = new PackedLinear(weights.Get(p + "lstm.weight_ih_l0", 4 * _hidden, inDim), _gates, inDim,
-                        weights.Get(p + "lstm.bias_ih_l0", 4 * _hidden), weights.Get(p + "lstm.bias_hh_l0", 4 * _hidden)),
-                    Recurrent = new PackedLinear(weights.Get(p + "lstm.weight_hh_l0", 4 * _hidden, _hidden), _gates, _hidden),
+                    Input = new PackedLinear(wih, _gates, inDim, bih, bhh),
+                    Recurrent = new PackedLinear(weights.Get(p + "lstm.weight_hh_l0", _gates, _hidden), _gates, _hidden),
                     Fc1 = new PackedLinear(weights.Get(p + "fc.0.weight", weights.UnitFc, _hidden), weights.UnitFc, _hidden,
                         weights.Get(p + "fc.0.bias", weights.UnitFc)),
                     Fc2 = new PackedLinear(weights.Get(p + "fc.2.weight", outDim, weights.UnitFc), outDim, weights.UnitFc,
@@ -104,9 +104,7 @@ namespace GeoPose.Core
                 }
                 if (kind == PoseModelKind.Windowed && slidingWindows)
                 {
-                    float[] wih = weights.Get(p + "lstm.weight_ih_l0", 4 * _hidden, inDim);
-                    u.InputX = new PackedLinear(Columns(wih, inDim, 0, x), _gates, x,
-                        weights.Get(p + "lstm.bias_ih_l0", 4 * _hidden), weights.Get(p + "lstm.bias_hh_l0", 4 * _hidden));
+                    u.InputX = new PackedLinear(Columns(wih, inDim, 0, x), _gates, x, bih, bhh);
                     if (inDim > x) u.InputCue = new PackedLinear(Columns(wih, inDim, x, inDim - x), _gates, inDim - x);
                 }
                 _units[k] = u;
@@ -200,7 +198,7 @@ namespace GeoPose.Core
                     for (int b = 0; b < batch; b++)
                     {
                         int at = (k * batch + b) * H;
-                        Cell(g + b * _gStride, _gateStride, pc + at, pho + at, pco + at, H);
+                        Cell(g + b * _gStride, pc + at, pho + at, pco + at, H);
                     }
                     u.Fc1.Forward(batch, pho + k * batch * H, H, h1, _h1Stride, relu: true);
                     u.Fc2.Forward(batch, h1, _h1Stride, o, _oStride, relu: false);
@@ -241,7 +239,7 @@ namespace GeoPose.Core
                     if (t > 0)                       // zero initial state: frame 0 has no recurrent term
                         u.Recurrent.Forward(batch, hs + (t - 1) * H, T * H, g + t * _gStride, T * _gStride, relu: false, accumulate: true);
                     for (int b = 0; b < batch; b++)
-                        Cell(g + (b * T + t) * _gStride, _gateStride, t == 0 ? null : cw + b * H, hs + (b * T + t) * H, cw + b * H, H);
+                        Cell(g + (b * T + t) * _gStride, t == 0 ? null : cw + b * H, hs + (b * T + t) * H, cw + b * H, H);
                 }
                 if (u.IsCue)
                 {
@@ -310,12 +308,12 @@ namespace GeoPose.Core
                     y[b * n + i] = yn[b * _ynStride + i] * _yStd[i] + _yMean[i];
         }
 
-        // One LSTM cell update from its pre-activation gates (PyTorch order i, f, g, o, gp floats
+        // One LSTM cell update from its pre-activation gates (PyTorch order i, f, g, o, H floats
         // apart). cPrev null = zero state; cPrev may be cOut. When H is not a multiple of the vector
         // width the last vector is computed whole: its extra lanes read the next gate (or the next
         // row or scratch region, or the slack at the scratch's end), and are never stored, so
         // nothing outside [0, H) of hOut/cOut is written or of cPrev read.
-        static unsafe void Cell(float* g, int gp, float* cPrev, float* hOut, float* cOut, int H)
+        static unsafe void Cell(float* g, float* cPrev, float* hOut, float* cOut, int H)
         {
             int v = Vector<float>.Count;
             float* tail = stackalloc float[v];
@@ -323,8 +321,8 @@ namespace GeoPose.Core
             {
                 bool whole = j + v <= H;
                 var i = VectorMath.Sigmoid(*(Vector<float>*)(g + j));
-                var gg = VectorMath.Tanh(*(Vector<float>*)(g + 2 * gp + j));
-                var o = VectorMath.Sigmoid(*(Vector<float>*)(g + 3 * gp + j));
+                var gg = VectorMath.Tanh(*(Vector<float>*)(g + 2 * H + j));
+                var o = VectorMath.Sigmoid(*(Vector<float>*)(g + 3 * H + j));
                 var cn = i * gg;
                 if (cPrev != null)
                 {
@@ -335,7 +333,7 @@ namespace GeoPose.Core
                         for (int l = 0; l < v; l++) tail[l] = j + l < H ? cPrev[j + l] : 0f;
                         cp = *(Vector<float>*)tail;
                     }
-                    cn += VectorMath.Sigmoid(*(Vector<float>*)(g + gp + j)) * cp;
+                    cn += VectorMath.Sigmoid(*(Vector<float>*)(g + H + j)) * cp;
                 }
                 var hn = o * VectorMath.Tanh(cn);
                 if (whole)

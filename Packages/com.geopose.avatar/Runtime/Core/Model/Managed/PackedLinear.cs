@@ -1,6 +1,7 @@
 using System;
 using System.Numerics;
 using System.Runtime.CompilerServices;
+using static GeoPose.Core.VectorMath;
 
 namespace GeoPose.Core
 {
@@ -212,22 +213,6 @@ namespace GeoPose.Core
             if (relu) c0 = VectorMath.Relu(c0);
             Store(c, c0);
         }
-
-        /// <summary>
-        /// True when the multiply-adds are fused (one rounding, one instruction: x86 FMA3 or Arm64
-        /// NEON on .NET 9+); then the compute-bound kernels run about 1.6x faster on this project's
-        /// benchmark machine. Unity's runtimes take the portable multiply-then-add path. Set
-        /// DOTNET_EnableFMA=0 to force that path under .NET (make test runs both).
-        /// </summary>
-        public static readonly bool FusedMultiplyAdd =
-#if NET9_0_OR_GREATER
-            System.Runtime.Intrinsics.X86.Fma.IsSupported || System.Runtime.Intrinsics.Arm.AdvSimd.Arm64.IsSupported;
-#else
-            false;
-#endif
-
-        [MethodImpl(MethodImplOptions.AggressiveInlining)]
-        static Vector<float> Mad(Vector<float> a, Vector<float> b, Vector<float> c) => VectorMath.Mad(a, b, c);
 
         static unsafe Vector<float> Load(float* p) => *(Vector<float>*)p;
         static unsafe void Store(float* p, Vector<float> value) => *(Vector<float>*)p = value;

@@ -37,12 +37,25 @@ namespace GeoPose.Core
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
         public static Vector<float> Sigmoid(Vector<float> x) => Mad(Tanh(x * Half), Half, Half);
 
+        /// <summary>
+        /// True when <see cref="Mad"/> is fused (one rounding, one instruction: x86 FMA3 or Arm64
+        /// NEON on .NET 9+); then the compute-bound kernels run about 1.6x faster on this project's
+        /// benchmark machine. Unity's runtimes take the portable multiply-then-add path. Set
+        /// DOTNET_EnableAVX2=0 to take that path under .NET (make test runs both).
+        /// </summary>
+        public static readonly bool FusedMultiplyAdd =
+#if NET9_0_OR_GREATER
+            System.Runtime.Intrinsics.X86.Fma.IsSupported || System.Runtime.Intrinsics.Arm.AdvSimd.Arm64.IsSupported;
+#else
+            false;
+#endif
+
         /// <summary>a * b + c per lane; fused (one rounding, one instruction) where the hardware has it.</summary>
         [MethodImpl(MethodImplOptions.AggressiveInlining)]
         public static Vector<float> Mad(Vector<float> a, Vector<float> b, Vector<float> c)
         {
 #if NET9_0_OR_GREATER
-            if (PackedLinear.FusedMultiplyAdd) return Vector.FusedMultiplyAdd(a, b, c);
+            if (FusedMultiplyAdd) return Vector.FusedMultiplyAdd(a, b, c);
 #endif
             return a * b + c;
         }
