@@ -1,4 +1,4 @@
-"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, export, golden, render, recording."""
+"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, ablation, export, golden, render, recording."""
 from __future__ import annotations
 
 import argparse
@@ -34,6 +34,15 @@ def _train(a):
 def _evaluate(a):
     from .evaluate import main as evaluate_main
     return evaluate_main(a)
+
+
+def _ablation(a):
+    import sys as _sys
+    from .dataset import Dataset
+    from .evaluate import ablation_report
+    cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
+    print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note))
+    return 0
 
 
 def _export(a):
@@ -98,6 +107,15 @@ def main(argv=None) -> int:
     from .evaluate import add_arguments
     add_arguments(s)
     s.set_defaults(fn=_evaluate)
+
+    s = sub.add_parser("ablation", help="one table of several checkpoints (validation and streaming test metrics)")
+    s.add_argument("--dataset", required=True)
+    s.add_argument("--models", nargs="+", required=True, help="checkpoints, in the order of the table")
+    s.add_argument("--split", default="heldout", choices=["paper", "heldout"])
+    s.add_argument("--report", required=True)
+    s.add_argument("--command")
+    s.add_argument("--note", default="")
+    s.set_defaults(fn=_ablation)
 
     s = sub.add_parser("export", help="checkpoint -> windowed + streaming ONNX (+ golden pairs)")
     s.add_argument("--checkpoint", required=True)

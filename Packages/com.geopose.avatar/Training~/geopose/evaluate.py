@@ -28,6 +28,25 @@ PAPER = {  # method.md section 9 (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "AvatarPoser (paper)": {"CMU": [8.37, 5.93, 2.88, 4.91], "HDM05": [8.05, 6.39, 3.87, 7.58]},
 }
 HEADLINE = ("mpjpe", "mpjre", "root_pe", "root_re")
+AVATARPOSER = ("mpjpe", "mpjre_aa", "root_pe_l1", "root_re_aa")
+# Held-out-trial targets of the shipped network (MPJPE, MPJRE, rootPE, rootRE); every other metric
+# must beat both baselines.
+HELDOUT_TARGETS = {"mpjpe": 7.0, "mpjre": 14.0, "root_pe": 6.0, "root_re": 9.0}
+COLUMNS = {
+    "mpjpe": "mean joint position error over the 22 points, pelvis subtracted from both (cm)",
+    "mpjre": "Eq. 16: mean geodesic angle of the 18 rotation joints' global rotations (deg)",
+    "root_pe": "pelvis world position error, Euclidean (cm)",
+    "root_re": "pelvis world rotation error, geodesic (deg)",
+    "mpjre_aa": "AvatarPoser's evaluation code until early 2023: mean absolute difference of the axis-angle "
+                "components of the 17 joints' local rotations (deg)",
+    "root_pe_l1": "pelvis position error as the sum of absolute x, y, z differences (cm)",
+    "root_re_aa": "pelvis global rotation as the mean absolute axis-angle component difference (deg)",
+    "hand_pe": "wrists, root-aligned (cm)", "upper_pe": "spine, neck, head, arms, root-aligned (cm)",
+    "lower_pe": "legs and feet, root-aligned (cm)", "mpjve": "joint velocity error (cm/s)",
+    "jitter": "mean jerk of the predicted joints (m/s^3)", "jitter_truth": "the same of the truth (m/s^3)",
+    "foot_sliding": "horizontal foot motion while within 5 cm of the floor (cm/frame)",
+    "floor_penetration": "depth of the lowest foot point below the floor (cm)",
+}
 
 
 def add_arguments(s):
@@ -41,6 +60,7 @@ def add_arguments(s):
     s.add_argument("--command", help="the command line to print in the report (default: this one)")
     s.add_argument("--tag", default="", help="suffix of the report's file names (report-<split>-<tag>.md)")
     s.add_argument("--note", default="", help="a paragraph printed under the report's title")
+    s.add_argument("--streaming-only", action="store_true", help="skip the windowed runs (quick comparisons)")
 
 
 def hung_pelvis_ratio(ds: Dataset, segs) -> float:
@@ -61,7 +81,8 @@ def baseline_hung(x, ratio):
     return y
 
 
-def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print) -> dict:
+def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print,
+             windowed: bool = True) -> dict:
     from .train import model_from_checkpoint
     net = model_from_checkpoint(model_path)
     net_b = model_from_checkpoint(head_world) if head_world else None
@@ -96,11 +117,13 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         o, mm = origin[frames], m[frames]
         true_p, true_r = F.decode_y(y[frames], o, mm, off)
         preds = {"geopose-streaming": (stream[i][frames], o, mm),
-                 "geopose-windowed": (run_windowed(net, x, frames), o, mm),
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
+        if windowed:
+            preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
         if net_b is not None:
             preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
-            preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
+            if windowed:
+                preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
         # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
         # separated by training frames, and velocity, jerk and sliding must not difference across them.
         bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
@@ -113,7 +136,9 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         meta["category"] += [info["category"]] * len(frames)
         meta["clip"] += [info["clip"]] * len(frames)
     log(f"evaluated {sum(len(v) for v in by_clip.values())} segments of {len(clips)} clips in {time.time() - t0:.0f} s")
-    joined = {k: {m: np.concatenate([d[m] for d in v]) for m in v[0]} for k, v in series.items() if v}
+    order = ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming", "baseline-head-world-windowed",
+             "baseline-hung-pelvis")
+    joined = {k: {m: np.concatenate([d[m] for d in series[k]]) for m in series[k][0]} for k in order if series[k]}
     ds_arr, cat_arr = np.array(meta["dataset"]), np.array(meta["category"])
     result = {"split": split, "frames": int(len(ds_arr)), "clips": len(clips), "hung_pelvis_ratio": ratio,
               "methods": {}}
@@ -160,23 +185,48 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     plots = _plots(result, series, meta, folder, ds, model_path, plot_clip, name)
     md = [f"# GeoPose evaluation — split `{result['split']}`" + (f" ({tag})" if tag else ""), "", note, "",
           "Produced by:", "", "```", command, "```", "",
-          f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Metrics as in "
-          "`Documentation~/conventions.md` and method.md section 8: MPJPE root-aligned over 22 points, "
-          "MPJRE over the 18 rotation joints' global rotations, rootPE/rootRE of the pelvis in the world.", ""]
-    md += ["## Headline", "", "| method | data | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |", "|---|---|---|---|---|---|"]
+          f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Columns:", ""]
+    md += [f"- `{k}`: {v}" for k, v in COLUMNS.items()] + [""]
+    md += ["## Headline (the paper's definitions, Eq. 16)", "",
+           "| method | data | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |", "|---|---|---|---|---|---|"]
     for k, r in result["methods"].items():
         for d, v in [("all", r["all"])] + list(r["per_dataset"].items()):
             md.append(f"| {k} | {d} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE) + " |")
+    md += ["", "## The same under AvatarPoser's definitions", "",
+           "| method | data | MPJPE cm | MPJRE (axis-angle components) deg | rootPE (L1) cm | rootRE (axis-angle components) deg |",
+           "|---|---|---|---|---|---|"]
+    for k, r in result["methods"].items():
+        for d, v in [("all", r["all"])] + list(r["per_dataset"].items()):
+            md.append(f"| {k} | {d} | " + " | ".join(f"{v[m]:.2f}" for m in AVATARPOSER) + " |")
     if result["split"] == "paper":
+        md += ["", "The paper's own numbers (its Table; which MPJRE definition its AvatarPoser run used is "
+               "not stated, see the targets below):", "",
+               "| method | data | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |", "|---|---|---|---|---|---|"]
         for k, rows in PAPER.items():
             for d, v in rows.items():
                 md.append(f"| {k} | {d} | " + " | ".join(f"{x:.2f}" for x in v) + " |")
-    if result["split"] == "paper" and "CMU" in result["methods"]["geopose-streaming"]["per_dataset"]:
-        ours = result["methods"]["geopose-streaming"]["per_dataset"]["CMU"]
-        md += ["", "## Targets (issue: the paper's own CMU numbers)", "",
-               "| metric | target | geopose-streaming, CMU test | met |", "|---|---|---|---|"]
-        for m, t in zip(HEADLINE, PAPER["GeoPose (paper)"]["CMU"]):
+    main = "geopose-streaming"
+    if result["split"] == "paper" and "CMU" in result["methods"][main]["per_dataset"]:
+        ours = result["methods"][main]["per_dataset"]["CMU"]
+        md += ["", "## Targets: the paper's CMU numbers", "",
+               "| metric | target | ours, Eq. 16 | met | ours, AvatarPoser's definition | met |", "|---|---|---|---|---|---|"]
+        for m, m2, t in zip(HEADLINE, AVATARPOSER, PAPER["GeoPose (paper)"]["CMU"]):
+            md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} | "
+                      f"{ours[m2]:.2f} | {'yes' if ours[m2] <= t else 'no'} |")
+    if result["split"] == "heldout":
+        ours = result["methods"][main]["all"]
+        md += ["", "## Targets on held-out trials", "", "| metric | target | geopose-streaming | met |", "|---|---|---|---|"]
+        for m, t in HELDOUT_TARGETS.items():
             md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} |")
+        base = [k for k in ("baseline-head-world-streaming", "baseline-hung-pelvis") if k in result["methods"]]
+        md += ["", "Better than both baselines (lower is better; `jitter_truth` is not a method's property):", "",
+               "| metric | geopose-streaming | " + " | ".join(base) + " | better than all |", "|---|---|" + "---|" * len(base) + "---|"]
+        for m in MX.UNITS:
+            if m == "jitter_truth":
+                continue
+            vals = [result["methods"][b]["all"][m] for b in base]
+            md.append(f"| {m} | {ours[m]:.2f} | " + " | ".join(f"{v:.2f}" for v in vals) + " | "
+                      f"{'yes' if all(ours[m] < v for v in vals) else 'no'} |")
     md += ["", "## All metrics (all test frames)", "",
            "| method | " + " | ".join(f"{m} ({MX.UNITS[m]})" for m in MX.UNITS) + " |",
            "|---|" + "---|" * len(MX.UNITS)]
@@ -240,10 +290,45 @@ def main(a) -> int:
             for r in s["skipped"]:
                 print("  " + r["reason"], file=sys.stderr)
     ds = Dataset.load(dataset)
-    res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None)
+    res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None,
+                   windowed=not a.streaming_only)
     cmd = a.command or "python3 -m geopose " + " ".join(sys.argv[1:])
     path = write_report(res, report, cmd, ds, Path(a.model), a.plot_clip, a.tag, a.note)
     for k, r in res["methods"].items():
         print(f"{k:32s} " + "  ".join(f"{m} {r['all'][m]:.2f}" for m in HEADLINE))
     print(path)
     return 0
+
+
+def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "") -> Path:
+    """One table: each checkpoint's validation metrics at its selected step (train side only) and its
+    streaming test metrics on the split, in the order given (a ladder of recipes at equal budget)."""
+    import torch
+    rows = []
+    for ck in checkpoints:
+        ck = Path(ck)
+        state = torch.load(ck, map_location="cpu")
+        hist = {h["step"]: h for h in state.get("history", [])}
+        val = hist.get(state["step"], {})
+        cfg = state.get("config", {})
+        res = evaluate(ds, ck, split, None, log=lambda *_: None, windowed=False)
+        if cfg.get("frame") == "head-world":
+            res = evaluate(ds, ck, split, ck, log=lambda *_: None, windowed=False)
+            test = res["methods"]["baseline-head-world-streaming"]["all"]
+        else:
+            test = res["methods"]["geopose-streaming"]["all"]
+        rows.append((ck.stem, state["step"], val, test))
+    md = [f"# Ablation on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
+          "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "
+          "test trials. Lower is better.", "",
+          "| recipe | step | val score | val MPJPE | val MPJRE | val rootPE | val rootRE | test MPJPE cm | test MPJRE deg "
+          "| test rootPE cm | test rootRE deg | test MPJRE (aa) deg | test jitter m/s^3 | test foot sliding cm/frame |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, step, v, t in rows:
+        md.append(f"| {name} | {step} | {v.get('val_score', float('nan')):.3f} | "
+                  + " | ".join(f"{v.get('val_' + k, float('nan')):.2f}" for k in HEADLINE) + " | "
+                  + " | ".join(f"{t[k]:.2f}" for k in HEADLINE + ("mpjre_aa", "jitter", "foot_sliding")) + " |")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"ablation-{split}.md"
+    path.write_text("\n".join(md) + "\n")
+    return path

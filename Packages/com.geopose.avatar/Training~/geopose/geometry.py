@@ -115,6 +115,15 @@ def rotation_angle(r: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip((tr - 1) / 2, -1.0, 1.0))
 
 
+def rotation_vector(r: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) -> (..., 3) axis * angle (radians, angle in [0, pi]), via the unit quaternion."""
+    q = mat_to_quat(r)
+    v = q[..., :3]
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    ang = 2.0 * np.arctan2(n, q[..., 3:])
+    return np.where(n > 1e-12, v / np.maximum(n, 1e-300) * ang, 2.0 * v)
+
+
 def angle_between(ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     """Angle of ra rb^T (Eq. 16), radians."""
     return rotation_angle(ra @ np.swapaxes(rb, -1, -2))

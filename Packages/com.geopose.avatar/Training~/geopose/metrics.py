@@ -11,8 +11,21 @@ from . import skeleton as sk
 CONTACT_HEIGHT = 0.05      # a foot point this close to the floor counts as in contact (m)
 
 
+def _local(glob):
+    """(T, 18, 3, 3) global -> parent-local rotations of the 17 articulated joints (T, 17, 3, 3)."""
+    par = sk.PARENTS[1: sk.N_ROT]
+    return np.swapaxes(glob[:, par], -1, -2) @ glob[:, 1: sk.N_ROT]
+
+
 def per_frame(pred_pos, pred_rot, true_pos, true_rot, fps: float = 60.0) -> dict:
-    """Per-frame error series (T,) of every metric; `summarize` averages them."""
+    """Per-frame error series (T,) of every metric; `summarize` averages them.
+
+    Two definitions of the rotation errors (conventions.md, "Metrics"):
+      mpjre, root_re   Eq. 16 of the paper: geodesic angle of R^ R^T of global rotations (headline)
+      mpjre_aa         AvatarPoser's evaluation code (until early 2023): the mean absolute difference
+                       of the axis-angle components of the 17 joints' local rotations
+      root_re_aa       the same component-wise difference for the pelvis's global rotation
+      root_pe_l1       pelvis position error as the sum of its absolute component differences"""
     ra_p = pred_pos - pred_pos[:, :1]
     ra_t = true_pos - true_pos[:, :1]
     jpe = np.linalg.norm(ra_p - ra_t, axis=-1) * 100                     # (T, 22) cm, root aligned
@@ -22,6 +35,9 @@ def per_frame(pred_pos, pred_rot, true_pos, true_rot, fps: float = 60.0) -> dict
         "mpjre": jre.mean(1),
         "root_pe": np.linalg.norm(pred_pos[:, 0] - true_pos[:, 0], axis=-1) * 100,
         "root_re": jre[:, 0],
+        "mpjre_aa": np.degrees(np.abs(g.rotation_vector(_local(pred_rot)) - g.rotation_vector(_local(true_rot)))).mean((1, 2)),
+        "root_pe_l1": np.abs(pred_pos[:, 0] - true_pos[:, 0]).sum(-1) * 100,
+        "root_re_aa": np.degrees(np.abs(g.rotation_vector(pred_rot[:, 0]) - g.rotation_vector(true_rot[:, 0]))).mean(-1),
         "hand_pe": jpe[:, list(sk.HAND_POINTS)].mean(1),
         "upper_pe": jpe[:, list(sk.UPPER_POINTS)].mean(1),
         "lower_pe": jpe[:, list(sk.LOWER_POINTS)].mean(1),
@@ -60,6 +76,7 @@ def summarize(series: dict, mask=None) -> dict:
     return res
 
 
-UNITS = {"mpjpe": "cm", "mpjre": "deg", "root_pe": "cm", "root_re": "deg", "hand_pe": "cm", "upper_pe": "cm",
+UNITS = {"mpjpe": "cm", "mpjre": "deg", "root_pe": "cm", "root_re": "deg", "mpjre_aa": "deg", "root_pe_l1": "cm",
+         "root_re_aa": "deg", "hand_pe": "cm", "upper_pe": "cm",
          "lower_pe": "cm", "mpjve": "cm/s", "jitter": "m/s^3", "jitter_truth": "m/s^3",
          "foot_sliding": "cm/frame", "floor_penetration": "cm"}

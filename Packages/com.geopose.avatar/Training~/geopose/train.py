@@ -14,11 +14,20 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from . import features as F
+from . import metrics as MX
+from .augment import AugmentConfig, SequenceAugmenter, mirror_arrays
 from .dataset import Dataset
-from .features import reframe
+from .inference import run_streaming
 from .loss import LossWeights, geopose_loss
 from .model import GeoPoseNet, ModelConfig
 from .progress import bar as progress_bar
+from .sampler import SequenceSampler
+
+# Checkpoint selection: the validation score is the sum of the four headline metrics (streaming,
+# validation runs of the train side), each divided by its target on held-out trials, so that one
+# centimetre of MPJPE and two degrees of MPJRE weigh alike.
+SELECT_SCALE = {"mpjpe": 7.0, "mpjre": 14.0, "root_pe": 6.0, "root_re": 9.0}
 
 
 @dataclass
@@ -41,6 +50,21 @@ class TrainConfig:
     init: str = ""                # checkpoint to start from (e.g. streaming fine-tuned from windowed)
     max_clips: int = 0            # >0: only the first N clips (smoke runs)
     snapshots: list = field(default_factory=list)   # steps at which a copy checkpoint-STEP.pt is kept
+    # Loss (Eqs. 14-15): the paper's lambdas are l1 = l2 = 1, l3 = 0.1, l4 = 0.01.
+    l1: float = 1.0
+    l2: float = 1.0
+    l3: float = 0.1
+    l4: float = 0.01
+    sampler: str = "cover"        # cover: sequences start at any window and stop at their run's end
+                                  # full: only runs of window*chunks frames (the first recipe; for comparison)
+    warp: list = field(default_factory=lambda: [1.0, 1.0])   # time-warp rate range (log-uniform per sequence)
+    mirror: bool = False          # mirror half the sequences left/right
+    scale: list = field(default_factory=lambda: [1.0, 1.0])  # uniform body scale range
+    grip_m: float = 0.0           # controller grip offset std, position (m)
+    grip_deg: float = 0.0         # ... and rotation (deg), per sequence
+    noise_m: float = 0.0          # tracker noise std per frame, position (m)
+    noise_deg: float = 0.0        # ... and rotation (deg)
+    weight_decay: float = 0.0     # Adam weight decay (L2)
 
     def __post_init__(self):
         if self.mode not in ("windowed", "streaming"):
@@ -52,6 +76,24 @@ class TrainConfig:
         for f in ("iterations", "batch", "window", "chunks", "lr_every"):
             if getattr(self, f) <= 0:
                 raise ValueError(f"TrainConfig.{f} must be positive, got {getattr(self, f)}")
+        if self.sampler not in ("cover", "full"):
+            raise ValueError(f"TrainConfig.sampler: '{self.sampler}' is not cover|full")
+        for f in ("warp", "scale"):
+            v = getattr(self, f)
+            if len(v) != 2 or not 0 < v[0] <= v[1]:
+                raise ValueError(f"TrainConfig.{f} must be [low, high] with 0 < low <= high, got {v}")
+        for f in ("l1", "l2", "l3", "l4", "grip_m", "grip_deg", "noise_m", "noise_deg", "weight_decay"):
+            if not getattr(self, f) >= 0:
+                raise ValueError(f"TrainConfig.{f} must be >= 0, got {getattr(self, f)}")
+
+    @property
+    def loss_weights(self) -> LossWeights:
+        return LossWeights(self.l1, self.l2, self.l3, self.l4)
+
+    @property
+    def augment(self) -> AugmentConfig:
+        return AugmentConfig(mirror=self.mirror, scale=tuple(self.scale), grip_m=self.grip_m,
+                             grip_deg=self.grip_deg, noise_m=self.noise_m, noise_deg=self.noise_deg)
 
     @classmethod
     def from_dict(cls, d: dict) -> "TrainConfig":
@@ -62,9 +104,10 @@ class TrainConfig:
         return cls(**d)
 
 
-def train_runs(ds: Dataset, cfg: TrainConfig):
-    """Train and validation runs: [global start, global end) of contiguous frames of the train side.
-    Validation takes a seeded val_fraction of the train segments (never the test side)."""
+def train_runs(ds: Dataset, cfg: TrainConfig, with_clip: bool = False):
+    """Train and validation runs: [global start, global end) of contiguous frames of the train side
+    (with the clip index as a third element when with_clip). Validation takes a seeded
+    val_fraction of the train segments (never the test side)."""
     rng = np.random.default_rng(cfg.seed + 12345)
     segs = [s for s in ds.segments(cfg.split, "train") if cfg.max_clips <= 0 or s[0] < cfg.max_clips]
     is_val = rng.random(len(segs)) < cfg.val_fraction
@@ -76,6 +119,8 @@ def train_runs(ds: Dataset, cfg: TrainConfig):
             r[-1][1] = g0 + (e - s)
         else:
             r.append([g0, g0 + (e - s), c])
+    if with_clip:
+        return [tuple(r) for r in runs[False]], [tuple(r) for r in runs[True]]
     return [(a, b) for a, b, _ in runs[False]], [(a, b) for a, b, _ in runs[True]]
 
 
@@ -85,10 +130,13 @@ def window_starts(runs, length):
 
 
 def load_arrays(ds: Dataset, cfg: TrainConfig):
-    x, y = ds.x, ds.y
+    """X, Y and the reference frame (origin, M) the network sees them in."""
+    x, y, origin, m = ds.x, ds.y, ds.origin, ds.m
     if cfg.frame == "head-world":
-        x, y = reframe(ds.x, ds.y, ds.origin, ds.m, "head-world")
-    return x.astype(np.float32), y.astype(np.float32)
+        x, y = F.reframe(ds.x, ds.y, ds.origin, ds.m, "head-world")
+        tp, _ = F.decode_trackers(ds.x, ds.origin, ds.m)
+        origin, m = F.head_world_frame(tp)
+    return x.astype(np.float32), y.astype(np.float32), origin, m
 
 
 def _dist():
@@ -111,29 +159,38 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ds = Dataset.load(dataset)
-    x_all, y_all = load_arrays(ds, cfg)
-    train_r, val_r = train_runs(ds, cfg)
+    x_all, y_all, frame_o, frame_m = load_arrays(ds, cfg)
+    train_r, val_r = train_runs(ds, cfg, with_clip=True)
+    train_r2 = [(a, b) for a, b, _ in train_r]
     seq = cfg.window * (cfg.chunks if cfg.mode == "streaming" else 1)
-    starts = window_starts(train_r, seq)
-    val_starts = window_starts(val_r, cfg.window)
-    if len(starts) == 0:
-        raise SystemExit(f"train: no training sequence of {seq} frames in split '{cfg.split}'")
-    train_idx = np.concatenate([np.arange(a, b) for a, b in train_r])
+    chunks = cfg.chunks if cfg.mode == "streaming" else 1
+    if cfg.sampler == "full":
+        train_r2 = [(a, b) for a, b in train_r2 if b - a >= seq]
+        if not train_r2:
+            raise SystemExit(f"train: no training sequence of {seq} frames in split '{cfg.split}'")
+    train_idx = np.concatenate([np.arange(a, b) for a, b in train_r2])
+    val = Validation(ds, x_all, y_all, frame_o, frame_m, val_r, cfg.window)
 
     model = GeoPoseNet(ModelConfig())
     with torch.no_grad():
-        model.x_mean.copy_(torch.from_numpy(x_all[train_idx].mean(0)))
-        model.x_std.copy_(torch.from_numpy(np.maximum(x_all[train_idx].std(0), 1e-2)))
-        model.y_mean.copy_(torch.from_numpy(y_all[train_idx].mean(0)))
-        model.y_std.copy_(torch.from_numpy(np.maximum(y_all[train_idx].std(0), 1e-2)))
-    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
-    step, history = 0, []
+        xs, ys = x_all[train_idx], y_all[train_idx]
+        if cfg.mirror:
+            mx, my = mirror_arrays(xs, ys)
+            xs, ys = np.concatenate([xs, mx]), np.concatenate([ys, my])
+        model.x_mean.copy_(torch.from_numpy(xs.mean(0)))
+        model.x_std.copy_(torch.from_numpy(np.maximum(xs.std(0), 1e-2)))
+        model.y_mean.copy_(torch.from_numpy(ys.mean(0)))
+        model.y_std.copy_(torch.from_numpy(np.maximum(ys.std(0), 1e-2)))
+        del xs, ys
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    step, history, best = 0, [], None
     ckpt = out / "checkpoint.pt"
     if ckpt.exists():
         state = load_checkpoint(ckpt)
         model.load_state_dict(state["model"])
         opt.load_state_dict(state["optimizer"])
         step, history = state["step"], state.get("history", [])
+        best = state.get("best")
         log(f"resumed {ckpt} at step {step}")
     elif cfg.init:
         state = load_checkpoint(Path(cfg.init))
@@ -148,68 +205,73 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     for g in opt.param_groups:
         g["lr"] = cfg.lr * cfg.lr_decay ** (step // cfg.lr_every)
     rng = np.random.default_rng(cfg.seed * 1000 + rank + step)
+    gen = torch.Generator().manual_seed(cfg.seed * 1000 + rank + step)
     local_batch = max(1, cfg.batch // world)
     xt, yt = torch.from_numpy(x_all), torch.from_numpy(y_all)
-    offs = torch.arange(cfg.window)
-    w = LossWeights()
+    w = cfg.loss_weights
     bar = progress_bar(cfg.iterations, "training", "it", progress and rank == 0, initial=step)
     t0, it0 = time.time(), step
     mean_x, std_x = model.x_mean.to(device), model.x_std.to(device)
     mean_y, std_y = model.y_mean.to(device), model.y_std.to(device)
     recent = []
     if rank == 0 and step == 0:
-        history.append({"step": 0, "train": float("nan"), "lr": cfg.lr, "it_per_s": 0.0,
-                        "val": validate(model, x_all, y_all, val_starts, cfg.window, device, w)})
-    # Truncated BPTT with persistent cursors: each batch row walks through a sequence of
-    # `chunks` windows, carrying its LSTM state from one iteration to the next, then restarts
-    # at a random place with a zero state. chunks=1 is the windowed mode (always a zero state);
-    # with chunks>1 a 1/chunks share of the windows still starts from zero, so the one network
-    # serves both the windowed and the streaming export.
-    chunks = cfg.chunks if cfg.mode == "streaming" else 1
-    pos = rng.choice(starts, local_batch)
-    left = rng.integers(1, chunks + 1, local_batch)
+        history.append({"step": 0, "train": float("nan"), "lr": cfg.lr, "it_per_s": 0.0, **val(model, device, w)})
+    # Truncated BPTT (sampler.py): each batch row walks through up to `chunks` windows of one run,
+    # carrying its LSTM state from one iteration to the next, then restarts with a zero state.
+    # chunks=1 is the windowed mode (always a zero state); with chunks>1 a share of the windows
+    # still starts from zero, so the one network serves both the windowed and the streaming export.
+    sampler = SequenceSampler(train_r2, cfg.window, chunks, local_batch, rng, tuple(cfg.warp),
+                              min_length=seq if cfg.sampler == "full" else 0)
+    augment = SequenceAugmenter(cfg.augment, local_batch, gen)
     state = model.zero_state(local_batch, device)
     while step < cfg.iterations:
         net.train()
-        fresh = left <= 0
+        fresh, i0, i1, u = sampler.next()
         if fresh.any():
-            pos[fresh] = rng.choice(starts, int(fresh.sum()))
-            left[fresh] = chunks
+            augment.renew(torch.from_numpy(fresh))
             keep = torch.from_numpy(~fresh).to(device=device, dtype=torch.float32)[None, :, None]
             state = (state[0] * keep, state[1] * keep)
-        idx = torch.from_numpy(pos)[:, None] + offs
-        xb = (xt[idx].to(device) - mean_x) / std_x
-        yb = (yt[idx].to(device) - mean_y) / std_y
+        i0, i1 = torch.from_numpy(i0), torch.from_numpy(i1)
+        uu = torch.from_numpy(u).float()[..., None]
+        xb = xt[i0] + (xt[i1] - xt[i0]) * uu
+        yb = yt[i0] + (yt[i1] - yt[i0]) * uu
+        xb, yb = augment(xb, yb)
+        xb = (xb.to(device) - mean_x) / std_x
+        yb = (yb.to(device) - mean_y) / std_y
         outs, yn, state = _fwd(net, xb, state)
         loss = geopose_loss(model, outs, yn, yb, w)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
         state = (state[0].detach(), state[1].detach())
-        pos += cfg.window
-        left -= 1
         recent.append(float(loss))
         sched.step()
         step += 1
         bar.update(1)
+        is_best = False
         if rank == 0 and (step % cfg.val_every == 0 or step == cfg.iterations):
-            val = validate(model, x_all, y_all, val_starts, cfg.window, device, w)
+            v = val(model, device, w)
             its = (step - it0) / max(time.time() - t0, 1e-9)
-            history.append({"step": step, "train": float(np.mean(recent)), "val": val,
+            history.append({"step": step, "train": float(np.mean(recent)), **v,
                             "lr": opt.param_groups[0]["lr"], "it_per_s": its})
             recent = []
-            log(f"step {step}: train {history[-1]['train']:.5f} val {val:.5f} lr {history[-1]['lr']:.2e} "
-                f"({its:.2f} it/s)")
-        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots):
-            save_checkpoint(ckpt, model, opt, step, cfg, history)
+            if np.isfinite(v["val_score"]) and (best is None or v["val_score"] < best["val_score"]):
+                best, is_best = {"step": step, "val_score": v["val_score"]}, True
+            log(f"step {step}: train {history[-1]['train']:.5f} val {v['val']:.5f} score {v['val_score']:.3f} "
+                f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
+                f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
+        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best):
+            save_checkpoint(ckpt, model, opt, step, cfg, history, best)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
+            if is_best:
+                shutil.copy(ckpt, out / "best.pt")
     bar.close()
     if world > 1:
         import torch.distributed as dist
         dist.barrier()
         dist.destroy_process_group()
-    result = {"step": step, "history": history, "seconds": time.time() - t0,
+    result = {"step": step, "best": best, "history": history, "seconds": time.time() - t0,
               "it_per_s": (step - it0) / max(time.time() - t0, 1e-9), "world_size": world}
     if rank == 0:
         (out / "train-log.json").write_text(json.dumps({"config": asdict(cfg), **result}, indent=1))
@@ -226,28 +288,53 @@ def _fwd(net, xb, state):
     return net(xb, state, normalized=True)
 
 
-@torch.no_grad()
-def validate(model, x_all, y_all, starts, window, device, w, max_windows=2048):
-    if len(starts) == 0:
-        return float("nan")
-    model.eval()
-    sel = starts if len(starts) <= max_windows else starts[np.linspace(0, len(starts) - 1, max_windows).astype(int)]
-    idx = torch.from_numpy(sel)[:, None] + torch.arange(window)
-    total, n = 0.0, 0
-    for i in range(0, len(idx), 1024):
-        b = idx[i:i + 1024]
-        xb = (torch.from_numpy(x_all)[b].to(device) - model.x_mean) / model.x_std
-        yb = (torch.from_numpy(y_all)[b].to(device) - model.y_mean) / model.y_std
-        outs, yn, _ = model.forward_normalized(xb)
-        total += float(geopose_loss(model, outs, yn, yb, w)) * len(b)
-        n += len(b)
-    return total / n
+class Validation:
+    """The validation runs (a seeded share of the train side): the loss on their 35-frame windows,
+    and the headline metrics of the streaming network over each whole run, from a zero state."""
+
+    def __init__(self, ds, x_all, y_all, origin, m, runs, window, max_windows=2048):
+        self.x, self.y, self.window = x_all, y_all, window
+        self.runs = [(a, b, c) for a, b, c in runs if b - a >= 4]
+        starts = window_starts([(a, b) for a, b, _ in runs], window)
+        if len(starts) > max_windows:
+            starts = starts[np.linspace(0, len(starts) - 1, max_windows).astype(int)]
+        self.starts = starts
+        self.truth = [F.decode_y(y_all[a:b], origin[a:b], m[a:b], ds.offsets[c]) for a, b, c in self.runs]
+        self.frames = [(origin[a:b], m[a:b], ds.offsets[c]) for a, b, c in self.runs]
+
+    @torch.no_grad()
+    def __call__(self, model, device, w) -> dict:
+        if len(self.runs) == 0:
+            return {"val": float("nan"), "val_score": float("nan"),
+                    **{f"val_{k}": float("nan") for k in SELECT_SCALE}}
+        model.eval()
+        idx = torch.from_numpy(self.starts)[:, None] + torch.arange(self.window)
+        total, n = 0.0, 0
+        for i in range(0, len(idx), 1024):
+            b = idx[i:i + 1024]
+            xb = (torch.from_numpy(self.x)[b].to(device) - model.x_mean) / model.x_std
+            yb = (torch.from_numpy(self.y)[b].to(device) - model.y_mean) / model.y_std
+            outs, yn, _ = model.forward_normalized(xb)
+            total += float(geopose_loss(model, outs, yn, yb, w)) * len(b)
+            n += len(b)
+        cpu = model.to("cpu")
+        preds = run_streaming(cpu, [self.x[a:b] for a, b, _ in self.runs])
+        model.to(device)
+        series = []
+        for yp, (tp, tr), (o, mm, off) in zip(preds, self.truth, self.frames):
+            pp, pr = F.decode_y(yp, o, mm, off)
+            series.append(MX.per_frame(pp, pr, tp, tr))
+        summ = MX.summarize({k: np.concatenate([s[k] for s in series]) for k in SELECT_SCALE})
+        out = {"val": total / max(n, 1), **{f"val_{k}": v for k, v in summ.items()}}
+        out["val_score"] = float(sum(summ[k] / SELECT_SCALE[k] for k in SELECT_SCALE))
+        return out
 
 
-def save_checkpoint(path: Path, model, opt, step, cfg, history):
+def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None):
     tmp = Path(str(path) + ".tmp")
     torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "step": step,
-                "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history}, tmp)
+                "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history,
+                "best": best}, tmp)
     os.replace(tmp, path)
 
 

@@ -55,3 +55,38 @@ def test_hung_pelvis_baseline_sits_below_the_head_in_the_rest_pose():
     pos, glob = F.decode_y(y, np.zeros((2, 3)), np.broadcast_to(np.eye(3), (2, 3, 3)), sk.REFERENCE_OFFSETS)
     np.testing.assert_allclose(glob, np.broadcast_to(np.eye(3), glob.shape), atol=1e-6)
     assert pos[0, sk.INDEX["left_ankle"], 1] < pos[0, 0, 1] - 0.7
+
+
+def test_avatarposer_style_rotation_errors_by_hand():
+    # every joint at rest in the truth; in the prediction the left elbow alone turns 30 deg about +X
+    t = 4
+    rot = np.broadcast_to(np.eye(3), (t, sk.N_ROT, 3, 3)).copy()
+    pos = np.zeros((t, sk.N_POINTS, 3))
+    pred = rot.copy()
+    e = sk.INDEX["left_elbow"]
+    pred[:, e] = g.axis_angle([1, 0, 0], np.radians(30))
+    s = MX.summarize(MX.per_frame(pos, pred, pos, rot))
+    # local axis-angle (30, 0, 0) deg against (0, 0, 0): 30 deg over 17 joints x 3 components
+    np.testing.assert_allclose(s["mpjre_aa"], 30.0 / (17 * 3), atol=1e-9)
+    # Eq. 16 counts the elbow's global error once over 18 joints (the wrist has no rotation joint)
+    np.testing.assert_allclose(s["mpjre"], 30.0 / 18, atol=1e-6)
+    assert abs(s["root_re_aa"]) < 1e-9
+    # the pelvis turned 90 deg about +Y and moved (3, 4, 0) cm
+    pred2 = rot.copy()
+    pred2[:, 0] = g.axis_angle([0, 1, 0], np.radians(90))
+    pos2 = pos.copy()
+    pos2[:, 0] = [0.03, 0.04, 0.0]
+    s = MX.summarize(MX.per_frame(pos2, pred2, pos, rot))
+    np.testing.assert_allclose(s["root_re_aa"], 90.0 / 3, atol=1e-6)
+    np.testing.assert_allclose(s["root_re"], 90.0, atol=1e-6)
+    np.testing.assert_allclose(s["root_pe_l1"], 7.0, atol=1e-9)
+    np.testing.assert_allclose(s["root_pe"], 5.0, atol=1e-9)
+    # the pelvis's three children (spine1, both hips) kept their global rotation, so their local
+    # rotations turned -90 deg about +Y: 3 x 90 deg over 17 joints x 3 components
+    np.testing.assert_allclose(s["mpjre_aa"], 90.0 * 3 / (17 * 3), atol=1e-6)
+
+
+def test_rotation_vector_near_pi_and_zero():
+    for ang in (0.0, 1e-7, 1.0, np.pi - 1e-6):
+        v = g.rotation_vector(g.axis_angle([0, 0, 1], ang))
+        np.testing.assert_allclose(v, [0, 0, ang], atol=1e-6)

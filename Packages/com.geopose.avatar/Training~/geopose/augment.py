@@ -1,0 +1,144 @@
+"""Training-time augmentation of (X, Y) batches: mirroring, body scale, controller grip offsets and
+tracker noise. All of it acts on the stored representation, so no clip is re-read.
+
+Mirroring is exact: reflecting a clip through the body's sagittal plane (S = diag(-1, 1, 1) in the
+avatar frame, left and right swapped) maps the avatar frame to S M S, every avatar-frame position
+p to S p and every rotation R to S R S (tests/test_augment.py checks it against mirroring a real
+clip and recomputing its features). On the 6D columns of a rotation, S R S flips the signs below.
+Scaling the body about the avatar frame's origin is exact too: the origin and heading do not move,
+every position scales, no rotation changes.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from . import skeleton as sk
+
+SIXD_MIRROR = np.array([1, -1, -1, -1, 1, 1], dtype=np.float32)   # S R S on [column 0, column 1]
+POS_MIRROR = np.array([-1, 1, 1], dtype=np.float32)
+
+
+def _mirror_joint(name: str) -> str:
+    for a, b in (("left_", "right_"), ("right_", "left_")):
+        if name.startswith(a):
+            return b + name[len(a):]
+    return name
+
+
+def mirror_maps():
+    """(x_index, x_sign, y_index, y_sign): mirrored[..., i] = v[..., index[i]] * sign[i]."""
+    tracker_swap = [0, 2, 1]                       # head, left, right
+    xi, xs = [], []
+    for s in tracker_swap:
+        xi += list(range(9 * s, 9 * s + 9))
+        xs += list(POS_MIRROR) + list(SIXD_MIRROR)
+    yi, ys = list(range(9)), list(POS_MIRROR) + list(SIXD_MIRROR)
+    for j in range(1, sk.N_ROT):
+        m = sk.INDEX[_mirror_joint(sk.JOINTS[j])]
+        yi += list(range(9 + 6 * (m - 1), 15 + 6 * (m - 1)))
+        ys += list(SIXD_MIRROR)
+    return (np.array(xi), np.array(xs, dtype=np.float32), np.array(yi), np.array(ys, dtype=np.float32))
+
+
+def mirror_points() -> np.ndarray:
+    """Index map of the 22 skeleton points under mirroring (left <-> right)."""
+    return np.array([sk.INDEX[_mirror_joint(n)] for n in sk.POINTS])
+
+
+def mirror_arrays(x: np.ndarray, y: np.ndarray):
+    xi, xs, yi, ys = mirror_maps()
+    return x[..., xi] * xs, y[..., yi] * ys
+
+
+@dataclass
+class AugmentConfig:
+    mirror: bool = False              # half the sequences mirrored left/right
+    scale: tuple = (1.0, 1.0)         # uniform body scale range (log-uniform per sequence)
+    grip_m: float = 0.0               # controller grip offset: std of the position offset (m) ...
+    grip_deg: float = 0.0             # ... and of the rotation offset angle (deg), per sequence
+    noise_m: float = 0.0              # per-frame tracker position noise std (m)
+    noise_deg: float = 0.0            # per-frame tracker rotation noise std (deg)
+
+    @property
+    def active(self) -> bool:
+        return (self.mirror or self.scale[0] != 1.0 or self.scale[1] != 1.0 or self.grip_m > 0
+                or self.grip_deg > 0 or self.noise_m > 0 or self.noise_deg > 0)
+
+
+class SequenceAugmenter:
+    """Per-row parameters drawn when a row starts a new sequence and kept while it continues, so a
+    streaming sequence is one consistent (mirrored, scaled, gripped) player."""
+
+    def __init__(self, cfg: AugmentConfig, batch: int, gen: torch.Generator):
+        self.cfg, self.gen, self.batch = cfg, gen, batch
+        xi, xs, yi, ys = mirror_maps()
+        self.xi, self.xs = torch.from_numpy(xi), torch.from_numpy(xs)
+        self.yi, self.ys = torch.from_numpy(yi), torch.from_numpy(ys)
+        self.flip = torch.zeros(batch, dtype=torch.bool)
+        self.scale = torch.ones(batch)
+        self.grip_p = torch.zeros(batch, 2, 3)
+        self.grip_r = torch.eye(3).repeat(batch, 2, 1, 1)
+        self.renew(torch.ones(batch, dtype=torch.bool))
+
+    def renew(self, rows: torch.Tensor) -> None:
+        n = int(rows.sum())
+        if n == 0:
+            return
+        c, g = self.cfg, self.gen
+        if c.mirror:
+            self.flip[rows] = torch.rand(n, generator=g) < 0.5
+        lo, hi = np.log(c.scale[0]), np.log(c.scale[1])
+        self.scale[rows] = torch.exp(lo + (hi - lo) * torch.rand(n, generator=g))
+        self.grip_p[rows] = torch.randn(n, 2, 3, generator=g) * c.grip_m
+        self.grip_r[rows] = _random_rotations((n, 2), np.radians(c.grip_deg), g)
+
+    def __call__(self, x: torch.Tensor, y: torch.Tensor):
+        """Raw x [B, T, 27], y [B, T, 111] -> augmented copies."""
+        c = self.cfg
+        if not c.active:
+            return x, y
+        if self.flip.any():
+            f = self.flip[:, None, None]
+            x = torch.where(f, x[..., self.xi] * self.xs, x)
+            y = torch.where(f, y[..., self.yi] * self.ys, y)
+        b, t, _ = x.shape
+        tr = x.reshape(b, t, 3, 9)
+        p, r = tr[..., 0:3], _sixd_to_mat(tr[..., 3:9])
+        if c.grip_m > 0 or c.grip_deg > 0:
+            # The controller is the wrist target held with an offset: p' = p + R dp, R' = R dR.
+            rc = r[:, :, 1:]
+            p = torch.cat([p[:, :, :1], p[:, :, 1:] + (rc @ self.grip_p[:, None, :, :, None])[..., 0]], 2)
+            r = torch.cat([r[:, :, :1], rc @ self.grip_r[:, None]], 2)
+        if c.noise_m > 0:
+            p = p + torch.randn(p.shape, generator=self.gen) * c.noise_m
+        if c.noise_deg > 0:
+            r = r @ _random_rotations((b, t, 3), np.radians(c.noise_deg), self.gen)
+        s = self.scale[:, None, None, None]
+        x = torch.cat([p * s, r[..., :, 0], r[..., :, 1]], -1).reshape(b, t, 27)
+        y = torch.cat([y[..., 0:3] * self.scale[:, None, None], y[..., 3:]], -1)
+        return x, y
+
+
+def _sixd_to_mat(d: torch.Tensor) -> torch.Tensor:
+    a1, a2 = d[..., 0:3], d[..., 3:6]
+    b1 = a1 / a1.norm(dim=-1, keepdim=True).clamp_min(1e-8)
+    u = a2 - (b1 * a2).sum(-1, keepdim=True) * b1
+    b2 = u / u.norm(dim=-1, keepdim=True).clamp_min(1e-8)
+    return torch.stack([b1, b2, torch.cross(b1, b2, dim=-1)], -1)
+
+
+def _random_rotations(shape, std_rad: float, gen: torch.Generator) -> torch.Tensor:
+    """Rotations about uniformly random axes with normally distributed angles (std in radians)."""
+    if std_rad <= 0:
+        return torch.eye(3).expand(*shape, 3, 3).clone()
+    axis = torch.randn(*shape, 3, generator=gen)
+    axis = axis / axis.norm(dim=-1, keepdim=True).clamp_min(1e-8)
+    ang = (torch.randn(*shape, generator=gen) * std_rad)[..., None, None]
+    k = torch.zeros(*shape, 3, 3)
+    k[..., 0, 1], k[..., 0, 2] = -axis[..., 2], axis[..., 1]
+    k[..., 1, 0], k[..., 1, 2] = axis[..., 2], -axis[..., 0]
+    k[..., 2, 0], k[..., 2, 1] = -axis[..., 1], axis[..., 0]
+    return torch.eye(3) + torch.sin(ang) * k + (1 - torch.cos(ang)) * (k @ k)
