@@ -45,35 +45,42 @@ prepare: setup-python
 demo: setup
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
-# The shipped models: train (configs/paper.json), export both graphs + golden pairs, the replay recording.
-# Resumes from build/train/paper/checkpoint.pt after a stop. About 30-60 min on 2 cores.
+# The shipped network: configs/geopose.json on the held-out-trial split (no trial of its test side is
+# trained on), the checkpoint chosen on validation (best.pt); then export both graphs, the weights
+# and the golden pairs, and the replay recording of a test-side trial. Resumes from
+# build/train/geopose/checkpoint.pt after a stop. About an hour on one core of this 2-core machine.
 TRAINED = $(ABS_BUILD)/train
 SHIP_CKPT = $(abspath $(TRAIN_DIR))/checkpoints
+DEMO_CLIP = cmu/bvh-cgspeed/09/09_12.bvh.gz
 train: setup-python prepare
-	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/paper" --config configs/paper.json
+	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/geopose" --config configs/geopose.json
 	$(MAKE) ship
 
 ship: setup-python
-	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper/checkpoint.pt" --out "$(SHIP_CKPT)/paper.pt"
-	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper/checkpoint-600.pt" --out "$(SHIP_CKPT)/paper-600.pt"
-	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
-	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/paper.pt" --out "$(abspath $(PKG))/Tests/Data~"
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose/best.pt" --out "$(SHIP_CKPT)/geopose.pt"
+	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
+	$(GEOPOSE) recording --file "$(ABS_DATA)/$(DEMO_CLIP)" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Tests/Data~"
 
-# The comparison networks of the evaluation: baseline (b) and the held-out-trial models.
+# The comparison networks of the evaluation: the same recipe on the paper's random split (the paper
+# protocol), and the equal-budget ladder of configs/ablation/ on the held-out split (each step adds
+# one change to the one before; the last one again on head-relative world inputs is baseline b).
+ABLATIONS = 0-first-recipe 1-cover-sampler 2-balanced-loss 3-mirror 4-scale 5-time-warp 6-grip-noise 6-grip-noise-head-world
 train-baselines: setup-python prepare
-	for n in paper-head-world heldout heldout-head-world; do \
-	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/$$n" --config configs/$$n.json && \
-	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/checkpoint.pt" --out "$(SHIP_CKPT)/$$n.pt" || exit 1; done
+	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/paper-protocol" --config configs/paper-protocol.json
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper-protocol/best.pt" --out "$(SHIP_CKPT)/paper-protocol.pt"
+	for n in $(ABLATIONS); do \
+	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/ablation/$$n" --config configs/ablation/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/ablation/$$n/best.pt" --out "$(SHIP_CKPT)/ablation/$$n.pt" || exit 1; done
 
 # The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
 REPORT = $(abspath $(PKG))/Documentation~/evaluation
-NOTE_PAPER = The shipped network (checkpoints/paper.pt: 2000 iterations of batch 128, truncated BPTT over 4 x 35 frames, one CPU thread at about 0.9 iterations/s: 37 min of training on this 2-core machine, see train-log.json of make train) on the paper protocol: a random 90/10 split of 2-second chunks (seed 0). Baseline (b) is the same network and recipe fed head-relative world inputs, trained 600 iterations; the equal-budget comparison is report-paper-600.md. Targets missed (see the Targets table): MPJRE, rootPE and rootRE. What was tried: the paper's network, losses, lambdas, optimizer and learning-rate schedule at a smaller budget (2000 x 128 windows against the paper's 3100 x 256) on about a fifth of its data; the rest-pose correction that gives every source one meaning of identity; the yaw-invariant avatar frame. The validation loss flattened after about 1000 iterations (0.636 at 1000, 0.601 at 2000, loss-paper.png) while the training loss kept falling: the model is data-bound, and more mocap (AMASS-scale) or regularisation is the next step, not more iterations. Never tuned on the test split: the validation loss uses 5 percent of the train side.
-NOTE_600 = Equal budget: the GeoPose network and baseline (b) both after 600 iterations of the same recipe (the shipped run's 600-step snapshot, checkpoints/paper-600.pt, against checkpoints/paper-head-world.pt).
-NOTE_HELDOUT = Held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training. Both networks trained 600 iterations of the shipped recipe on the train side (checkpoints/heldout.pt, checkpoints/heldout-head-world.pt).
+NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json) on held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network fed head-relative world inputs, trained with the same recipe at the ablation budget (600 iterations of 128, checkpoints/ablation/6-grip-noise-head-world.pt); the equal-budget comparison is ablation-heldout.md.
+NOTE_PAPER = The paper protocol: the shipped recipe (configs/paper-protocol.json) trained on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128).
+NOTE_ABLATION = Each row adds one change to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. Row 0 is the first recipe: sequences only from runs of 4 x 35 frames and the paper's lambdas (l4 = 0.01).
 evaluate: setup-python prepare
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-600.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --tag 600 --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_600)"
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --head-world "$(SHIP_CKPT)/heldout-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/ablation/6-grip-noise-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-protocol.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
+	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_ABLATION)" --models $(foreach n,$(ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"
