@@ -36,6 +36,12 @@ def _evaluate(a):
     return evaluate_main(a)
 
 
+def _calibrate_sources(a):
+    from .source_calibration import TABLE, write
+    print(write(Path(a.data), Path(a.out) if a.out else TABLE))
+    return 0
+
+
 def _ablation(a):
     import sys as _sys
     from .dataset import Dataset
@@ -107,6 +113,11 @@ def main(argv=None) -> int:
     from .evaluate import add_arguments
     add_arguments(s)
     s.set_defaults(fn=_evaluate)
+
+    s = sub.add_parser("calibrate-sources", help="measure the per-naming corrections against ASF/AMC (source_calibration.json)")
+    s.add_argument("--data", required=True)
+    s.add_argument("--out", help="default: geopose/source_calibration.json")
+    s.set_defaults(fn=_calibrate_sources)
 
     s = sub.add_parser("ablation", help="one table of several checkpoints (validation and streaming test metrics)")
     s.add_argument("--dataset", required=True)

@@ -144,7 +144,7 @@ def make_splits(infos: list[ClipInfo], seed: int, test_fraction: float = 0.1) ->
 def _fingerprint(files: list[Path], seed: int) -> str:
     h = hashlib.sha1(f"v{FORMAT_VERSION};seed={seed}".encode())
     code = Path(__file__).parent
-    for src in sorted(list(code.glob("*.py")) + list((code / "readers").glob("*.py"))):
+    for src in sorted(list(code.glob("*.py")) + list(code.glob("*.json")) + list((code / "readers").glob("*.py"))):
         h.update(src.read_bytes())
     for f in files:
         st = f.stat()

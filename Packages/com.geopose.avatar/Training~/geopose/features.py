@@ -63,16 +63,26 @@ def rest_corrections(rest_positions: np.ndarray) -> np.ndarray:
     return q
 
 
-def canonicalize(motion) -> Clip:
-    """SourceMotion (readers) -> Clip: rest facing and rest bone directions removed, offsets measured."""
+def canonicalize(motion, calibrate: bool = True) -> Clip:
+    """SourceMotion (readers) -> Clip: rest facing and rest bone directions removed, the source
+    naming's constant corrections applied (source_calibration.py; calibrate=False only to measure
+    them), offsets measured."""
+    from . import source_calibration
     rot = motion.rotations @ rest_corrections(motion.rest_positions)
     pos = motion.positions
+    if calibrate:
+        rot, pos = source_calibration.apply(motion.naming, rot, pos)
     par = sk.PARENTS
     offsets = np.zeros((sk.N_POINTS, 3))
     for j in range(1, sk.N_POINTS):
         p = par[j]
         d = pos[:, j] - pos[:, p]
         offsets[j] = np.mean(np.einsum("tji,tj->ti", rot[:, p], d), axis=0)
+    # The canonical body is rigid between its 22 points; a source is not quite (ASF's lower back,
+    # HDM05 above all: its head sat 3-5 cm from where the canonical skeleton puts it). Positions are
+    # therefore re-derived by forward kinematics, so the imaginary trackers sit exactly on the body
+    # that the targets describe.
+    pos, _ = forward_kinematics(pos[:, 0], local_rotations(rot), offsets)
     return Clip(name=str(motion.path), fps=float(motion.fps), rotations=rot, positions=pos,
                 offsets=offsets)
 
