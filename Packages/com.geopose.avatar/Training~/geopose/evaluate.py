@@ -303,11 +303,11 @@ def main(a) -> int:
 def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "") -> Path:
     """One table: each checkpoint's validation metrics at its selected step (train side only) and its
     streaming test metrics on the split, in the order given (a ladder of recipes at equal budget)."""
-    import torch
+    from .train import load_checkpoint
     rows = []
     for ck in checkpoints:
         ck = Path(ck)
-        state = torch.load(ck, map_location="cpu")
+        state = load_checkpoint(ck)
         hist = {h["step"]: h for h in state.get("history", [])}
         val = hist.get(state["step"], {})
         cfg = state.get("config", {})
