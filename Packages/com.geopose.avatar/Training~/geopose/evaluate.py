@@ -28,7 +28,7 @@ PAPER = {  # method.md section 9 (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "AvatarPoser (paper)": {"CMU": [8.37, 5.93, 2.88, 4.91], "HDM05": [8.05, 6.39, 3.87, 7.58]},
 }
 HEADLINE = ("mpjpe", "mpjre", "root_pe", "root_re")
-AVATARPOSER = ("mpjpe", "mpjre_aa", "root_pe_l1", "root_re_aa")
+AVATARPOSER = ("mpjpe", "mpjre_aa", "root_pe_xyz", "root_re_xyz")
 # Held-out-trial targets of the shipped network (MPJPE, MPJRE, rootPE, rootRE); every other metric
 # must beat both baselines.
 HELDOUT_TARGETS = {"mpjpe": 7.0, "mpjre": 14.0, "root_pe": 6.0, "root_re": 9.0}
@@ -39,8 +39,9 @@ COLUMNS = {
     "root_re": "pelvis world rotation error, geodesic (deg)",
     "mpjre_aa": "AvatarPoser's evaluation code until early 2023: mean absolute difference of the axis-angle "
                 "components of the 17 joints' local rotations (deg)",
-    "root_pe_l1": "pelvis position error as the sum of absolute x, y, z differences (cm)",
-    "root_re_aa": "pelvis global rotation as the mean absolute axis-angle component difference (deg)",
+    "root_pe_xyz": "pelvis position error per component: the mean of |dx|, |dy|, |dz| (cm)",
+    "root_re_xyz": "pelvis rotation error per component: the mean absolute x, y, z component of the axis-angle "
+                   "vector of the error rotation R^ R^T (deg)",
     "hand_pe": "wrists, root-aligned (cm)", "upper_pe": "spine, neck, head, arms, root-aligned (cm)",
     "lower_pe": "legs and feet, root-aligned (cm)", "mpjve": "joint velocity error (cm/s)",
     "jitter": "mean jerk of the predicted joints (m/s^3)", "jitter_truth": "the same of the truth (m/s^3)",
@@ -192,8 +193,8 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     for k, r in result["methods"].items():
         for d, v in [("all", r["all"])] + list(r["per_dataset"].items()):
             md.append(f"| {k} | {d} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE) + " |")
-    md += ["", "## The same under AvatarPoser's definitions", "",
-           "| method | data | MPJPE cm | MPJRE (axis-angle components) deg | rootPE (L1) cm | rootRE (axis-angle components) deg |",
+    md += ["", "## MPJRE as AvatarPoser's code computed it, root errors per component", "",
+           "| method | data | MPJPE cm | MPJRE (axis-angle components) deg | rootPE per component cm | rootRE per component deg |",
            "|---|---|---|---|---|---|"]
     for k, r in result["methods"].items():
         for d, v in [("all", r["all"])] + list(r["per_dataset"].items()):

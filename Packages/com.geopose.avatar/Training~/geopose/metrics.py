@@ -24,8 +24,9 @@ def per_frame(pred_pos, pred_rot, true_pos, true_rot, fps: float = 60.0) -> dict
       mpjre, root_re   Eq. 16 of the paper: geodesic angle of R^ R^T of global rotations (headline)
       mpjre_aa         AvatarPoser's evaluation code (until early 2023): the mean absolute difference
                        of the axis-angle components of the 17 joints' local rotations
-      root_re_aa       the same component-wise difference for the pelvis's global rotation
-      root_pe_l1       pelvis position error as the sum of its absolute component differences"""
+      root_pe_xyz      pelvis position error per component: the mean of |dx|, |dy|, |dz|
+      root_re_xyz      pelvis rotation error per component: the mean absolute x, y, z components of
+                       the axis-angle vector of R^ R^T (a split of root_re over the three axes)"""
     ra_p = pred_pos - pred_pos[:, :1]
     ra_t = true_pos - true_pos[:, :1]
     jpe = np.linalg.norm(ra_p - ra_t, axis=-1) * 100                     # (T, 22) cm, root aligned
@@ -36,8 +37,8 @@ def per_frame(pred_pos, pred_rot, true_pos, true_rot, fps: float = 60.0) -> dict
         "root_pe": np.linalg.norm(pred_pos[:, 0] - true_pos[:, 0], axis=-1) * 100,
         "root_re": jre[:, 0],
         "mpjre_aa": np.degrees(np.abs(g.rotation_vector(_local(pred_rot)) - g.rotation_vector(_local(true_rot)))).mean((1, 2)),
-        "root_pe_l1": np.abs(pred_pos[:, 0] - true_pos[:, 0]).sum(-1) * 100,
-        "root_re_aa": np.degrees(np.abs(g.rotation_vector(pred_rot[:, 0]) - g.rotation_vector(true_rot[:, 0]))).mean(-1),
+        "root_pe_xyz": np.abs(pred_pos[:, 0] - true_pos[:, 0]).mean(-1) * 100,
+        "root_re_xyz": np.degrees(np.abs(g.rotation_vector(pred_rot[:, 0] @ np.swapaxes(true_rot[:, 0], -1, -2)))).mean(-1),
         "hand_pe": jpe[:, list(sk.HAND_POINTS)].mean(1),
         "upper_pe": jpe[:, list(sk.UPPER_POINTS)].mean(1),
         "lower_pe": jpe[:, list(sk.LOWER_POINTS)].mean(1),
@@ -76,7 +77,7 @@ def summarize(series: dict, mask=None) -> dict:
     return res
 
 
-UNITS = {"mpjpe": "cm", "mpjre": "deg", "root_pe": "cm", "root_re": "deg", "mpjre_aa": "deg", "root_pe_l1": "cm",
-         "root_re_aa": "deg", "hand_pe": "cm", "upper_pe": "cm",
+UNITS = {"mpjpe": "cm", "mpjre": "deg", "root_pe": "cm", "root_re": "deg", "mpjre_aa": "deg", "root_pe_xyz": "cm",
+         "root_re_xyz": "deg", "hand_pe": "cm", "upper_pe": "cm",
          "lower_pe": "cm", "mpjve": "cm/s", "jitter": "m/s^3", "jitter_truth": "m/s^3",
          "foot_sliding": "cm/frame", "floor_penetration": "cm"}

@@ -70,16 +70,16 @@ def test_avatarposer_style_rotation_errors_by_hand():
     np.testing.assert_allclose(s["mpjre_aa"], 30.0 / (17 * 3), atol=1e-9)
     # Eq. 16 counts the elbow's global error once over 18 joints (the wrist has no rotation joint)
     np.testing.assert_allclose(s["mpjre"], 30.0 / 18, atol=1e-6)
-    assert abs(s["root_re_aa"]) < 1e-9
+    assert abs(s["root_re_xyz"]) < 1e-9
     # the pelvis turned 90 deg about +Y and moved (3, 4, 0) cm
     pred2 = rot.copy()
     pred2[:, 0] = g.axis_angle([0, 1, 0], np.radians(90))
     pos2 = pos.copy()
     pos2[:, 0] = [0.03, 0.04, 0.0]
     s = MX.summarize(MX.per_frame(pos2, pred2, pos, rot))
-    np.testing.assert_allclose(s["root_re_aa"], 90.0 / 3, atol=1e-6)
+    np.testing.assert_allclose(s["root_re_xyz"], 90.0 / 3, atol=1e-6)      # all of it about +Y
     np.testing.assert_allclose(s["root_re"], 90.0, atol=1e-6)
-    np.testing.assert_allclose(s["root_pe_l1"], 7.0, atol=1e-9)
+    np.testing.assert_allclose(s["root_pe_xyz"], 7.0 / 3, atol=1e-9)
     np.testing.assert_allclose(s["root_pe"], 5.0, atol=1e-9)
     # the pelvis's three children (spine1, both hips) kept their global rotation, so their local
     # rotations turned -90 deg about +Y: 3 x 90 deg over 17 joints x 3 components
