@@ -14,7 +14,10 @@ __all__ = ["load_motion", "SourceMotion", "detect_naming", "MocapError", "CANONI
 def load_motion(path, asf_path=None, target_fps: float = 60.0, keep_tpose: bool = False,
                 amc_fps: float = 120.0) -> SourceMotion:
     """Read one clip (.bvh / .amc, plain or .gz). An AMC's skeleton is ``asf_path`` or the ASF
-    found beside it (see asf_amc.find_asf). Raises MocapError (file, line, reason) on bad input."""
+    found beside it (see asf_amc.find_asf). Raises MocapError (file, line, reason) on bad input,
+    including input beyond the bounds in readers.motion (text size, rate, duration, values)."""
+    from .motion import check_rate
+    check_rate(str(path), None, target_fps, "target rate")
     name = Path(path).name.lower()
     if name.endswith(".gz"):
         name = name[:-3]

@@ -20,7 +20,8 @@ import numpy as np
 
 from ..errors import MocapError
 from . import namings
-from .motion import axis_rotation, build_motion, read_text
+from .motion import (MAX_ABS_VALUE, axis_rotation, build_motion, check_duration, check_rate,
+                     read_text)
 
 _ROT = {"rx": "x", "ry": "y", "rz": "z"}
 
@@ -69,10 +70,14 @@ def parse_asf(path) -> Skeleton:
         if len(tokens) < n:
             raise MocapError(path, ln, f"expected {n} numbers, got {len(tokens)}")
         try:
-            return [float(t) for t in tokens[:n]]
+            v = [float(t) for t in tokens[:n]]
         except ValueError:
             bad = next(t for t in tokens[:n] if not _isnum(t))
             raise MocapError(path, ln, f"not a number: {bad!r}") from None
+        for t, x in zip(tokens, v):
+            if not abs(x) <= MAX_ABS_VALUE:  # also NaN
+                raise MocapError(path, ln, f"{t!r} is not a finite number within {MAX_ABS_VALUE:g}")
+        return v
 
     hier_seen = False
     for n, raw in enumerate(lines, start=1):
@@ -96,7 +101,11 @@ def parse_asf(path) -> Skeleton:
                 continue
         if section == ":units":
             if key == "length":
-                sk.unit = 0.0254 / floats(s[1:], n, 1)[0]
+                length = floats(s[1:], n, 1)[0]
+                if not length > 0:
+                    raise MocapError(path, n, f"units length {length:g} must be positive "
+                                              f"(one file unit is 1/length inch)")
+                sk.unit = 0.0254 / length
             elif key == "angle":
                 sk.degrees = s[1].lower().startswith("deg") if len(s) > 1 else True
         elif section == ":root":
@@ -217,7 +226,7 @@ def parse_amc(path, sk: Skeleton):
         if ok:
             try:
                 vals = a[:, val_cols].astype(np.float64)
-                ok = bool(np.all(np.isfinite(vals)))
+                ok = bool(np.all(np.abs(vals) <= MAX_ABS_VALUE))  # finite and within range
             except ValueError:
                 ok = False
     if not ok:
@@ -257,6 +266,8 @@ def _locate_amc_error(path, lines, start, bones, counts):
                     raise ValueError
             except ValueError:
                 raise MocapError(path, ln, f"not a finite number: {t!r}") from None
+            if not abs(float(t)) <= MAX_ABS_VALUE:
+                raise MocapError(path, ln, f"value {t!r} is beyond {MAX_ABS_VALUE:g}")
         k += 1
     if k != len(bones):
         raise MocapError(path, len(lines), f"last frame has {k} of {len(bones)} bone lines "
@@ -327,6 +338,7 @@ def find_asf(amc_path) -> Path:
 
 
 def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps=120.0):
+    check_rate(str(path), None, amc_fps, "AMC rate")
     asf = Path(asf_path) if asf_path is not None else find_asf(path)
     if not asf.is_file():
         raise MocapError(str(path), None, f"ASF skeleton {asf} not found")
@@ -342,6 +354,7 @@ def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps
         raise MocapError(str(asf), sk.bones[unconnected[0]].line,
                          f"bone {unconnected[0]!r} is not in the hierarchy")
     motion, frames, degrees = parse_amc(path, sk)
+    check_duration(str(path), None, frames, amc_fps, target_fps)
     names, pos, rot, end = _fk(sk, motion, frames, degrees)
     zero = {b: np.zeros((1, v.shape[1])) for b, v in motion.items()}
     _, rpos, _, rend = _fk(sk, zero, 1, degrees)

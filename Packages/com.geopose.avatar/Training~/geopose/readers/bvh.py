@@ -6,7 +6,9 @@ component (the root's are the world position); rotation = product of the rotatio
 the order listed (CHANNELS ... Zrotation Yrotation Xrotation -> Rz Ry Rx).
 The rate is 1 / Frame Time, rounded to a whole number of Hz when within 0.01 Hz of one
 (".0083333" is 120 Hz). The naming comes from the joint names (namings.detect_naming), the unit
-from the naming (namings.DEFAULT_UNIT), checked by the standing height.
+from the naming (namings.DEFAULT_UNIT), checked by the standing height. A frame time outside
+1 ms .. 1 s, a clip longer than motion.MAX_SECONDS or a value beyond motion.MAX_ABS_VALUE is
+refused with the line that says so.
 """
 from __future__ import annotations
 
@@ -18,9 +20,11 @@ import numpy as np
 
 from ..errors import MocapError
 from . import namings
-from .motion import build_motion, euler_matrix, read_text
+from .motion import (FPS_RANGE, MAX_ABS_VALUE, build_motion, check_duration, euler_matrix,
+                     read_text)
 
 _CHANNELS = {"xposition", "yposition", "zposition", "xrotation", "yrotation", "zrotation"}
+MAX_HIERARCHY_TOKENS = 100_000   # a real skeleton has a few thousand; bounds a hostile hierarchy
 
 
 @dataclass
@@ -44,6 +48,8 @@ def _parse_hierarchy(path, lines):
             motion_line = n
             break
         toks.extend((t, n + 1) for t in s)
+        if len(toks) > MAX_HIERARCHY_TOKENS:
+            raise MocapError(path, n + 1, f"hierarchy longer than {MAX_HIERARCHY_TOKENS} tokens")
     if motion_line is None:
         raise MocapError(path, len(lines), "no MOTION section (file truncated?)")
     joints: List[_Joint] = []
@@ -54,9 +60,12 @@ def _parse_hierarchy(path, lines):
     def number(k):
         t, ln = toks[k]
         try:
-            return float(t)
+            v = float(t)
         except ValueError:
             raise MocapError(path, ln, f"not a number: {t!r}") from None
+        if not abs(v) <= MAX_ABS_VALUE:  # also NaN
+            raise MocapError(path, ln, f"offset {t!r} is not a finite number within {MAX_ABS_VALUE:g}")
+        return v
 
     def need(k, what):
         if k >= len(toks):
@@ -118,11 +127,15 @@ def _parse_hierarchy(path, lines):
                 n = int(toks[i + 1][0])
             except ValueError:
                 raise MocapError(path, ln, f"bad channel count {toks[i + 1][0]!r}") from None
+            if not 0 <= n <= len(_CHANNELS):
+                raise MocapError(path, ln, f"channel count {n} is not 0-{len(_CHANNELS)}")
             need(i + 1 + n, f"{n} channel names")
             names = [toks[i + 2 + k][0] for k in range(n)]
             for c in names:
                 if c.lower() not in _CHANNELS:
                     raise MocapError(path, ln, f"unknown channel {c!r}")
+            if len({c.lower() for c in names}) != n:
+                raise MocapError(path, ln, f"repeated channel in {' '.join(names)}")
             top = stack[-1] if stack else None
             if top is None or isinstance(top, tuple):
                 raise MocapError(path, ln, "CHANNELS outside a joint")
@@ -137,7 +150,7 @@ def _parse_hierarchy(path, lines):
     return joints, motion_line
 
 
-def _parse_motion(path, lines, motion_line, n_channels):
+def _parse_motion(path, lines, motion_line, n_channels, target_fps=60.0):
     def header(k, key):
         if k >= len(lines):
             raise MocapError(path, len(lines), f"file ends before '{key}'")
@@ -152,11 +165,14 @@ def _parse_motion(path, lines, motion_line, n_channels):
 
     frames = header(motion_line + 1, "Frames:")
     dt = header(motion_line + 2, "Frame Time:")
-    if frames != int(frames) or frames < 1:
-        raise MocapError(path, motion_line + 2, f"bad frame count {frames}")
-    if not dt > 0:
-        raise MocapError(path, motion_line + 3, f"bad frame time {dt}")
+    if not (np.isfinite(frames) and frames == int(frames) and frames >= 1):
+        raise MocapError(path, motion_line + 2, f"bad frame count {frames:g}")
+    lo, hi = FPS_RANGE
+    if not (1 / hi <= dt <= 1 / lo):  # also NaN; 1/dt then never divides by zero
+        raise MocapError(path, motion_line + 3, f"frame time {dt:g} s is outside {1 / hi:g}-{1 / lo:g} s "
+                                                f"({lo:g}-{hi:g} Hz)")
     frames = int(frames)
+    check_duration(path, motion_line + 3, frames, 1.0 / dt, target_fps)
     first = motion_line + 3  # 0-based index of the first frame line
     body = lines[first:]
     while body and not body[-1].strip():
@@ -178,7 +194,7 @@ def _parse_motion(path, lines, motion_line, n_channels):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         values = np.fromstring(" ".join(body), dtype=np.float64, sep=" ")
-    if values.size == frames * n_channels and np.all(np.isfinite(values)):
+    if values.size == frames * n_channels and np.all(np.abs(values) <= MAX_ABS_VALUE):  # not NaN
         fps = 1.0 / dt
         if abs(fps - round(fps)) < 0.01:  # "Frame Time: .0083333" means 120 Hz
             fps = float(round(fps))
@@ -190,6 +206,8 @@ def _parse_motion(path, lines, motion_line, n_channels):
                     raise ValueError
             except ValueError:
                 raise MocapError(path, first + k + 1, f"not a finite number: {t!r}") from None
+            if not abs(float(t)) <= MAX_ABS_VALUE:
+                raise MocapError(path, first + k + 1, f"value {t!r} is beyond {MAX_ABS_VALUE:g}")
     raise MocapError(path, first + 1, "cannot parse the frames")
 
 
@@ -247,7 +265,7 @@ def load_bvh(path, target_fps=60.0, keep_tpose=False, naming=None):
         dup = next(j for k, j in enumerate(joints) if j.name in names[:k])
         raise MocapError(path, dup.line, f"duplicate joint name {dup.name!r}")
     n_channels = sum(len(j.channels) for j in joints)
-    values, fps, frames = _parse_motion(path, lines, motion_line, n_channels)
+    values, fps, frames = _parse_motion(path, lines, motion_line, n_channels, target_fps)
     pos, rot, end = _fk(joints, values)
     rpos, _, rend = _fk(joints, np.zeros((1, n_channels)))
     unit = namings.DEFAULT_UNIT[naming]

@@ -119,15 +119,54 @@ def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, 
                         source_frames=int(source_frames))
 
 
-def read_text(path) -> str:
-    """A text file, plain or gzip-compressed (told apart by its magic bytes)."""
-    import gzip
+# Bounds on what one clip may make the reader allocate. Real clips are at most a few MB of text
+# and under a minute; these leave room for long takes while keeping a hostile or mislabelled
+# file (a gzip bomb, a Frame Time in milliseconds read as seconds) from exhausting memory.
+MAX_TEXT_BYTES = 64 << 20        # decompressed text of one file
+MAX_SECONDS = 900.0              # duration of one clip (frames x frame time)
+FPS_RANGE = (1.0, 1000.0)        # a plausible capture rate (frame time 1 ms .. 1 s)
+MAX_ABS_VALUE = 1e7              # |channel value| in file units (cm, inches, degrees)
+
+
+def check_rate(path, line, fps, what="rate"):
+    """Raise MocapError unless fps is a finite rate in FPS_RANGE."""
     from ..errors import MocapError
+    lo, hi = FPS_RANGE
+    if not (lo <= fps <= hi):  # also false for NaN
+        raise MocapError(path, line, f"{what} {fps:g} Hz is outside {lo:g}-{hi:g} Hz "
+                                     f"(frame time {1 / hi:g}-{1 / lo:g} s)")
+
+
+def check_duration(path, line, frames, fps, target_fps):
+    """Raise MocapError when a clip is longer than MAX_SECONDS (bounds the resampled frames)."""
+    from ..errors import MocapError
+    seconds = (frames - 1) / fps
+    if seconds > MAX_SECONDS:
+        raise MocapError(path, line, f"{frames:g} frames at {fps:g} Hz last {seconds:.0f} s, longer than "
+                                     f"{MAX_SECONDS:.0f} s ({int(MAX_SECONDS * target_fps)} frames at "
+                                     f"{target_fps:g} Hz): split the take or check the frame time")
+
+
+def read_text(path) -> str:
+    """A text file, plain or gzip-compressed (told apart by its magic bytes), of at most
+    MAX_TEXT_BYTES after decompression (a gzip bomb stops there, never in memory)."""
+    import gzip
+    import zlib
+    from ..errors import MocapError
+    packed = False
     try:
         with open(path, "rb") as f:
-            data = f.read()
-        if data[:2] == b"\x1f\x8b":
-            data = gzip.decompress(data)
-    except (OSError, EOFError) as e:  # EOFError: a truncated .gz
+            packed = f.read(2) == b"\x1f\x8b"
+            f.seek(0)
+            if packed:
+                with gzip.GzipFile(fileobj=f) as g:
+                    data = g.read(MAX_TEXT_BYTES + 1)
+            else:
+                data = f.read(MAX_TEXT_BYTES + 1)
+    except (OSError, EOFError, zlib.error) as e:  # EOFError: a truncated .gz; zlib.error: damaged
         raise MocapError(path, None, f"cannot read: {e}") from None
+    if len(data) > MAX_TEXT_BYTES:
+        raise MocapError(path, None, f"more than {MAX_TEXT_BYTES >> 20} MiB of text"
+                                     f"{' after decompression' if packed else ''}: too large for one "
+                                     f"clip (split the take)")
     return data.decode("latin-1")
