@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import features as F
+from . import jsonio
 from .errors import MocapError
 from .progress import bar as progress_bar
 
@@ -90,17 +91,40 @@ def _load(args):
         motion = load_motion(str(path))
         clip = F.canonicalize(motion)
         x, y, origin, m = F.features(clip)
-        if not (np.isfinite(x).all() and np.isfinite(y).all()):
-            raise MocapError(str(path), None, "non-finite values after conversion")
         info.naming = motion.naming
         info.frames = clip.frames
         info.standing_height = float(motion.standing_height)
-        return info, dict(x=x.astype(np.float32), y=y.astype(np.float32), origin=origin.astype(np.float32),
-                          m=m.astype(np.float32), offsets=clip.offsets.astype(np.float32))
+        arrays = dict(x=x.astype(np.float32), y=y.astype(np.float32), origin=origin.astype(np.float32),
+                      m=m.astype(np.float32), offsets=clip.offsets.astype(np.float32))
+        check_finite(str(path), arrays)
+        return info, arrays
     except MocapError as e:
         return info, str(e)
     except Exception as e:  # a reader bug must not lose the other clips either
         return info, f"{path}: unexpected {type(e).__name__}: {e}"
+
+
+def check_finite(path: str, arrays: dict) -> None:
+    """MocapError unless every array, as stored (float32: a value beyond 3.4e38 becomes inf), is finite."""
+    for name, a in arrays.items():
+        bad = ~np.isfinite(a)
+        if bad.any():
+            at = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise MocapError(path, None, f"non-finite {name}{list(at)} after conversion to float32 "
+                                         f"(values too large for the clip's units?)")
+
+
+def check_out(out: Path) -> None:
+    """SystemExit, before any clip is read, unless ``out`` is (or can be made) a writable folder."""
+    if out.exists() and not out.is_dir():
+        raise SystemExit(f"prepare: --out {out} exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as e:
+        raise SystemExit(f"prepare: cannot write to --out {out}: {e.strerror or e}") from None
 
 
 def dedupe(infos: list[ClipInfo], namings: dict) -> tuple[list[ClipInfo], list[tuple[ClipInfo, str]]]:
@@ -157,15 +181,20 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     """Build (or reuse) the dataset; returns the summary dict (also written as summary.json)."""
     data, out = Path(data), Path(out)
     if not data.is_dir():
-        raise SystemExit(f"prepare: data folder not found: {data}")
+        raise SystemExit(f"prepare: data folder not found: {data}" if not data.exists() else
+                         f"prepare: --data {data} is not a folder")
     files = find_motion_files(data)
     fp = _fingerprint(files, seed)
     summary_file = out / "summary.json"
     if not force and summary_file.exists():
-        s = json.loads(summary_file.read_text())
-        if s.get("fingerprint") == fp and (out / "data.npz").exists():
+        try:
+            s = json.loads(summary_file.read_text())
+        except (OSError, ValueError):
+            s = {}                                  # an unreadable cache is a stale one
+        if isinstance(s, dict) and s.get("fingerprint") == fp and (out / "data.npz").exists():
             s["cached"] = True
             return s
+    check_out(out)                                  # a cached dataset may be read-only; a new one not
     manifest = read_manifest(data)
     infos = [describe(p, data, manifest) for p in files]
     t0 = time.time()
@@ -215,7 +244,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
         for i, why in dups:
             w.writerow([i.clip, why])
     splits = make_splits(kept, seed)
-    (out / "splits.json").write_text(json.dumps(splits))
+    (out / "splits.json").write_text(jsonio.dumps(splits))
     frames = {name: {side: int(sum(e - s for _, s, e in segs)) for side, segs in sp.items()}
               for name, sp in splits.items() if isinstance(sp, dict)}
     # The standing HMD height of the training subjects: the runtime's height calibration scales a
@@ -229,7 +258,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
                "per_dataset": {ds: int(sum(i.frames for i in kept if i.dataset == ds))
                                for ds in sorted({i.dataset for i in kept})},
                "cached": False}
-    summary_file.write_text(json.dumps(summary, indent=1))
+    summary_file.write_text(jsonio.dumps(summary, indent=1))
     return summary
 
 

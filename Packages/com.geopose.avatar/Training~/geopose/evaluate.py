@@ -18,6 +18,7 @@ import numpy as np
 
 from . import features as F
 from . import geometry as g
+from . import jsonio
 from . import metrics as MX
 from . import skeleton as sk
 from .dataset import Dataset, prepare
@@ -75,6 +76,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
     t0 = time.time()
     xs = [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips]
     stream = run_streaming(net, xs)
+    require_finite_predictions(str(model_path), stream, clips, ds)
     if net_b is not None:
         xb, ob, mb = [], [], []
         for c in clips:
@@ -86,6 +88,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             ob.append(o2)
             mb.append(m2)
         stream_b = run_streaming(net_b, xb)
+        require_finite_predictions(str(head_world), stream_b, clips, ds)
     series = {k: [] for k in ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming",
                               "baseline-head-world-windowed", "baseline-hung-pelvis")}
     meta = {"dataset": [], "category": [], "clip": []}
@@ -156,7 +159,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     name = result["split"] + (f"-{tag}" if tag else "")
     series, meta = result.pop("_series"), result.pop("_meta")
     result["command"] = command
-    (folder / f"report-{name}.json").write_text(json.dumps(result, indent=1))
+    (folder / f"report-{name}.json").write_text(jsonio.dumps_report(result, indent=1))  # undefined -> null
     plots = _plots(result, series, meta, folder, ds, model_path, plot_clip, name)
     md = [f"# GeoPose evaluation — split `{result['split']}`" + (f" ({tag})" if tag else ""), "", note, "",
           "Produced by:", "", "```", command, "```", "",
@@ -230,7 +233,20 @@ def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip, name):
     return out
 
 
+def require_finite_predictions(name: str, preds: list, clips: list, ds: Dataset) -> None:
+    """SystemExit naming the first clip on which a network's output is not finite: a NaN 6D
+    decodes to a fixed, plausible-looking rotation, so it must stop here, not reach a metric."""
+    for c, y in zip(clips, preds):
+        if not np.isfinite(y).all():
+            raise SystemExit(f"evaluate: {name} gives non-finite output on clip {ds.clips[c]['clip']}: "
+                             f"refusing to score it")
+
+
 def main(a) -> int:
+    from .train import model_from_checkpoint
+    for p in (a.model, a.head_world):   # a missing, unsafe or non-finite network stops before any data is read
+        if p:
+            model_from_checkpoint(Path(p))
     report = Path(a.report)
     dataset = Path(a.dataset) if a.dataset else report.parent / "dataset"
     if a.data:

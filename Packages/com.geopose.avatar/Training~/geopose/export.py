@@ -14,6 +14,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from . import jsonio
 from . import skeleton as sk
 from .train import model_from_checkpoint
 from .weights import write_weights
@@ -87,12 +88,23 @@ def _export(module, args, path: Path, inputs, outputs, dynamic, mode):
     return path
 
 
+@torch.no_grad()
+def require_finite_output(net, x, source) -> None:
+    """SystemExit unless the network's output on x is finite: finite weights can still overflow
+    (a weight of 3e38) into inf / NaN, which no graph or weights file may carry."""
+    y, _ = net(x, None)
+    if not bool(torch.isfinite(y).all()):
+        raise SystemExit(f"{source}: the network's output is not finite on its mean input "
+                         f"(weights too large?): refusing to export")
+
+
 def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed: int = 0) -> list[Path]:
-    net = model_from_checkpoint(checkpoint)
-    out.mkdir(parents=True, exist_ok=True)
+    net = model_from_checkpoint(checkpoint)      # refuses NaN / inf parameters and buffers by name
     n, hdim = net.n_units, net.cfg.lstm_hidden
     win, stream = Windowed(net).eval(), Streaming(net).eval()
     x = torch.zeros(2, WINDOW, sk.X_DIM) + net.x_mean
+    require_finite_output(net, x, f"checkpoint {checkpoint}")
+    out.mkdir(parents=True, exist_ok=True)
     paths = [
         _export(win, (x,), out / "geopose-windowed.onnx", ["x"], ["y"], {"x": {0: "batch"}, "y": {0: "batch"}},
                 "windowed"),
@@ -134,7 +146,7 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
            "windowed": win_cases, "streaming": stream}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-model.json"
-    path.write_text(json.dumps(doc))
+    path.write_text(jsonio.dumps(doc))          # strict: a non-finite golden value is refused
     return path
 
 

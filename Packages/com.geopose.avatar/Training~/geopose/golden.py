@@ -5,13 +5,13 @@ pose, a 90-degree yaw, the head pitched straight down and up (both heading fallb
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from . import features as F
 from . import geometry as g
+from . import jsonio
 from . import skeleton as sk
 
 SCHEMA = ("skeleton: points, parents, offsets [22][3] (parent canonical frame, m). "
@@ -92,5 +92,5 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-frame.json"
-    path.write_text(json.dumps(doc, indent=0))
+    path.write_text(jsonio.dumps(doc, indent=0))
     return path

@@ -6,14 +6,17 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import shutil
 import time
+import types
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 import torch
 
+from . import jsonio
 from .dataset import Dataset
 from .features import reframe
 from .loss import LossWeights, geopose_loss
@@ -212,7 +215,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     result = {"step": step, "history": history, "seconds": time.time() - t0,
               "it_per_s": (step - it0) / max(time.time() - t0, 1e-9), "world_size": world}
     if rank == 0:
-        (out / "train-log.json").write_text(json.dumps({"config": asdict(cfg), **result}, indent=1))
+        (out / "train-log.json").write_text(jsonio.dumps_report({"config": asdict(cfg), **result}, indent=1))
         plot_curves(history, out / "loss.png", f"GeoPose {cfg.mode} ({cfg.frame} frame, {cfg.split} split)")
     return result
 
@@ -251,18 +254,89 @@ def save_checkpoint(path: Path, model, opt, step, cfg, history):
     os.replace(tmp, path)
 
 
+class _Refused(pickle.UnpicklingError):
+    """A checkpoint that names a Python object other than tensors and plain values."""
+
+
+# What a checkpoint may name: torch.load's own weights-only allowlist (tensors, storages, dtypes,
+# OrderedDict). Used where torch's weights-only unpickler lacks an opcode (torch 1.13 has no
+# BINFLOAT, so it cannot read the plain floats of config and history); same rule, Python's unpickler.
+_ALLOWED = {"collections.OrderedDict", "torch._utils._rebuild_tensor_v2", "torch._utils._rebuild_parameter",
+            "torch.Size", "torch.nn.parameter.Parameter", "torch.Tensor"}
+
+
+class _AllowlistUnpickler(pickle.Unpickler):
+    def find_class(self, module, name):
+        full = f"{module}.{name}"
+        try:
+            from torch._weights_only_unpickler import _get_allowed_globals
+            allowed = _get_allowed_globals()
+        except ImportError:
+            allowed = {}
+        if full in allowed:
+            return allowed[full]
+        if full in _ALLOWED:
+            return super().find_class(module, name)
+        raise _Refused(f"it names {full}")
+
+
+_allowlist_pickle = types.ModuleType("geopose_allowlist_pickle")
+_allowlist_pickle.Unpickler = _AllowlistUnpickler
+_allowlist_pickle.load = lambda f, **kw: _AllowlistUnpickler(f, **kw).load()
+
+
+def _torch_load_tensors_only(path: Path):
+    """torch.load that builds tensors and plain values only: never runs code from the pickle."""
+    try:
+        return torch.load(path, map_location="cpu", weights_only=True)
+    except pickle.UnpicklingError as e:
+        msg = str(e)
+        if "Unsupported operand" not in msg:      # an opcode this torch's weights-only reader lacks
+            if "Weights only load failed" in msg:
+                raise _Refused(msg.split("error:", 1)[-1].strip().splitlines()[0][:200]) from None
+            raise
+    return torch.load(path, map_location="cpu", pickle_module=_allowlist_pickle)
+
+
 def load_checkpoint(path: Path) -> dict:
+    """A checkpoint's dict (model, step, config, model_config, ...). Loads tensors and plain values
+    only (a pickle naming any other object is refused, never run); SystemExit with the reason on
+    a missing, corrupt, unsafe or malformed file."""
     path = Path(path)
     if not path.exists():
         raise SystemExit(f"checkpoint not found: {path}")
+    if not path.is_file():
+        raise SystemExit(f"checkpoint {path} is not a file")
     try:
-        state = torch.load(path, map_location="cpu")
+        state = _torch_load_tensors_only(path)
+    except _Refused as e:
+        raise SystemExit(f"checkpoint {path} refused: it holds objects other than tensors and plain values, "
+                         f"and loading them could run code ({e})") from None
     except Exception as e:
-        raise SystemExit(f"checkpoint {path} is unreadable or corrupt: {type(e).__name__}: {e}")
+        raise SystemExit(f"checkpoint {path} is unreadable or corrupt: {type(e).__name__}: {e}") from None
+    if not isinstance(state, dict):
+        raise SystemExit(f"checkpoint {path} holds a {type(state).__name__}, not a GeoPose checkpoint "
+                         f"(a dict of model, step, config, model_config)")
     for k in ("model", "step", "config", "model_config"):
         if k not in state:
             raise SystemExit(f"checkpoint {path} lacks '{k}': not a GeoPose checkpoint")
+    if not isinstance(state["model"], dict) or not all(isinstance(v, torch.Tensor) for v in state["model"].values()):
+        raise SystemExit(f"checkpoint {path}: 'model' is not a state dict of tensors")
+    for k in ("config", "model_config"):
+        if not isinstance(state[k], dict):
+            raise SystemExit(f"checkpoint {path}: '{k}' is a {type(state[k]).__name__}, not a dict")
+    if not isinstance(state["step"], int) or isinstance(state["step"], bool) or state["step"] < 0:
+        raise SystemExit(f"checkpoint {path}: 'step' is {state['step']!r}, not a step count")
     return state
+
+
+def require_finite(net: torch.nn.Module, source) -> None:
+    """SystemExit naming the first parameter or buffer that holds a NaN or an infinity."""
+    for name, t in list(net.named_parameters()) + list(net.named_buffers()):
+        bad = ~torch.isfinite(t)
+        if bool(bad.any()):
+            raise SystemExit(f"{source}: tensor '{name}' has {int(bad.sum())} non-finite value(s) (NaN or inf) "
+                             f"of {t.numel()}: refusing to use this network")
 
 
 def strip_checkpoint(src: Path, dst: Path) -> Path:
@@ -276,12 +350,18 @@ def strip_checkpoint(src: Path, dst: Path) -> Path:
 
 
 def model_from_checkpoint(path: Path) -> GeoPoseNet:
+    """The network of a checkpoint, in eval mode; SystemExit if it is unusable (see load_checkpoint)
+    or any of its tensors is not finite."""
     state = load_checkpoint(path)
-    model = GeoPoseNet(ModelConfig(**state["model_config"]))
+    try:
+        model = GeoPoseNet(ModelConfig(**state["model_config"]))
+    except (TypeError, ValueError) as e:
+        raise SystemExit(f"checkpoint {path}: bad model_config: {e}") from None
     try:
         model.load_state_dict(state["model"])
     except RuntimeError as e:
         raise SystemExit(f"checkpoint {path} does not match the model: {e}")
+    require_finite(model, f"checkpoint {path}")
     model.eval()
     return model
 
