@@ -8,12 +8,29 @@ TRAINING = Path(__file__).resolve().parents[1]          # Training~
 REPO = TRAINING.parents[2]                               # the repository root
 sys.path.insert(0, str(TRAINING))
 
+# On a developer's machine a test whose data is missing skips; in CI (CI=true, as CI services
+# set it) nothing may pass silently: every skip is reported as a failure with its reason.
+IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    rep = outcome.get_result()
+    if IN_CI and rep.skipped and not hasattr(rep, "wasxfail"):
+        reason = rep.longrepr[2] if isinstance(rep.longrepr, tuple) else str(rep.longrepr)
+        rep.outcome = "failed"
+        rep.longrepr = f"skipped under CI=true, where every test must run: {reason}"
+
 
 @pytest.fixture(scope="session")
 def mocap_dir() -> Path:
     d = Path(os.environ.get("GEOPOSE_DATA", REPO / ".." / "shared" / "mocap"))
     if not (d / "MANIFEST.tsv").is_file():
-        pytest.skip(f"mocap data not found at {d} (set GEOPOSE_DATA)")
+        why = f"mocap data not found at {d} (set GEOPOSE_DATA to the mocap folder)"
+        if IN_CI:
+            pytest.fail(why, pytrace=False)
+        pytest.skip(why)
     return d
 
 

@@ -16,7 +16,7 @@ from geopose.train import TrainConfig, model_from_checkpoint, train
 
 TRAINING = Path(__file__).resolve().parents[1]
 PACKAGE = TRAINING.parent
-OPS_TABLE = PACKAGE.parents[1].parent / "shared" / "data" / "sentis-onnx-ops.tsv"
+OPS_TABLE = TRAINING / "tests" / "data" / "sentis-onnx-ops.tsv"   # vendored: see its header for the source
 
 
 def test_units_follow_the_written_grouping_and_cues():
@@ -124,8 +124,6 @@ def test_torchrun_two_processes(small_dataset, tmp_path):
 
 
 def sentis_ops():
-    if not OPS_TABLE.exists():
-        pytest.skip(f"{OPS_TABLE} not found")
     rows = {}
     for line in OPS_TABLE.read_text().splitlines():
         cols = line.split("\t")
