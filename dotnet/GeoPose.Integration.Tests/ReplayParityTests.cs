@@ -22,8 +22,14 @@ namespace GeoPose.Integration.Tests
         {
             string csv = RepoPaths.ReplayCsv, json = RepoPaths.ReplayTruth;
             if (!File.Exists(csv) || !File.Exists(json))
-                Assert.Ignore("replay recording not there yet (" + csv + " and " + json +
-                    "): made by `python3 -m geopose recording` on the held-out clip; this parity test waits for it");
+            {
+                string why = "replay recording not there yet (" + csv + " and " + json +
+                    "): made by `python3 -m geopose recording` on the held-out clip; this parity test waits for it";
+                // in CI (CI=true) a missing recording fails: nothing may pass silently there
+                if (string.Equals(Environment.GetEnvironmentVariable("CI")?.Trim(), "true", StringComparison.OrdinalIgnoreCase))
+                    Assert.Fail(why);
+                Assert.Ignore(why);
+            }
             var errors = new List<TrackerCsvError>();
             var frames = ReplayRunner.ReadCsv(csv, errors);
             Assert.That(errors, Is.Empty, "bad rows in " + csv);

@@ -18,7 +18,7 @@ namespace GeoPose.Core.Tests
         {
             if (_root != null) return _root;
             string path = TestData.Find("golden-frame.json");
-            if (path == null) Assert.Ignore("Tests/Data~/golden-frame.json not found (run `make golden`); parity with Python is not checked");
+            if (path == null) TestData.Missing("Tests/Data~/golden-frame.json not found (run `make golden`); parity with Python is not checked");
             _root = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "golden-frame.json");
             return _root;
         }
@@ -153,7 +153,7 @@ namespace GeoPose.Core.Tests
         public void TestData_IsFoundFromTheTestDirectory()
         {
             string p = TestData.Find("golden-frame.json");
-            if (p == null) Assert.Ignore("golden-frame.json not present");
+            if (p == null) TestData.Missing("golden-frame.json not present");
             Assert.That(p.Replace('\\', '/'), Does.Contain("Tests/Data~/golden-frame.json"));
         }
     }

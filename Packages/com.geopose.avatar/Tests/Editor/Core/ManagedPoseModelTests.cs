@@ -21,7 +21,7 @@ namespace GeoPose.Core.Tests
         {
             if (_weights != null) return _weights;
             string path = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
-            if (path == null) Assert.Ignore("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
+            if (path == null) TestData.Missing("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
             return _weights = PoseWeights.Read(path);
         }
 
@@ -29,7 +29,7 @@ namespace GeoPose.Core.Tests
         {
             if (_golden != null) return _golden;
             string path = TestData.Find("golden-model.json");
-            if (path == null) Assert.Ignore("Tests/Data~/golden-model.json not found (run `make ship`)");
+            if (path == null) TestData.Missing("Tests/Data~/golden-model.json not found (run `make ship`)");
             return _golden = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "golden-model.json");
         }
 
@@ -328,7 +328,7 @@ namespace GeoPose.Core.Tests
         public void WeightsReader_NamesTheProblem()
         {
             string path = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
-            if (path == null) Assert.Ignore("no shipped weights");
+            if (path == null) TestData.Missing("no shipped weights");
             byte[] good = File.ReadAllBytes(path);
 
             var e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(new byte[] { 0x08, 0x01, 0x02, 0x03, 0, 0 }, "model.onnx"));

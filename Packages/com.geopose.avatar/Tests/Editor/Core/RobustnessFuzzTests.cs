@@ -40,7 +40,7 @@ namespace GeoPose.Core.Tests
         public void HostileFrames_ManagedBackend_NeverNaN_NeverThrow(PoseModelKind kind, int hostileFrames)
         {
             string weights = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
-            if (weights == null) Assert.Ignore("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
+            if (weights == null) TestData.Missing("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
             using (var p = new PosePipeline(ManagedPoseModel.Load(weights, kind), Skeleton.Canonical()))
                 Feed(p, kind + " (managed backend)", new Random(kind == PoseModelKind.Windowed ? 43 : 44), hostileFrames);
         }

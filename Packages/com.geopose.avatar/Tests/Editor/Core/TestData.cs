@@ -45,6 +45,18 @@ namespace GeoPose.Core.Tests
         /// <summary>Full path of a file elsewhere in the package (e.g. "Runtime/Models/geopose-weights.bytes"), or null.</summary>
         public static string FindInPackage(string packageRelativePath) => Find(Path.Combine("..", "..", packageRelativePath));
 
+        /// <summary>
+        /// A test whose data file is missing: ignored on a developer's machine, failed in CI
+        /// (environment variable CI=true, as CI services set it), where nothing may pass silently.
+        /// </summary>
+        public static void Missing(string why)
+        {
+            string ci = Environment.GetEnvironmentVariable("CI");
+            if (ci != null && (ci.Trim().Equals("true", StringComparison.OrdinalIgnoreCase) || ci.Trim() == "1"))
+                Assert.Fail(why + " (CI=true: this file is required)");
+            Assert.Ignore(why);
+        }
+
         static string Probe(string packageDir, string fileName)
         {
             string p = Path.GetFullPath(Path.Combine(packageDir, "Tests", "Data~", fileName));
