@@ -260,7 +260,9 @@ class _Refused(pickle.UnpicklingError):
 
 # What a checkpoint may name: torch.load's own weights-only allowlist (tensors, storages, dtypes,
 # OrderedDict). Used where torch's weights-only unpickler lacks an opcode (torch 1.13 has no
-# BINFLOAT, so it cannot read the plain floats of config and history); same rule, Python's unpickler.
+# BINFLOAT, so it cannot read the plain floats of config and history): the same rule on Python's
+# unpickler, through torch's own zip reader (torch 1.13's torch.load ignores a pickle_module
+# unless weights_only is off, and then runs the stock unpickler).
 _ALLOWED = {"collections.OrderedDict", "torch._utils._rebuild_tensor_v2", "torch._utils._rebuild_parameter",
             "torch.Size", "torch.nn.parameter.Parameter", "torch.Tensor"}
 
@@ -295,7 +297,12 @@ def _torch_load_tensors_only(path: Path):
             if "Weights only load failed" in msg:
                 raise _Refused(msg.split("error:", 1)[-1].strip().splitlines()[0][:200]) from None
             raise
-    return torch.load(path, map_location="cpu", pickle_module=_allowlist_pickle)
+    from torch import serialization as ts
+    with open(path, "rb") as f:
+        if not ts._is_zipfile(f):
+            raise pickle.UnpicklingError("not a zip-format torch checkpoint")
+        with ts._open_zipfile_reader(f) as z:
+            return ts._load(z, "cpu", _allowlist_pickle, encoding="utf-8")
 
 
 def load_checkpoint(path: Path) -> dict:

@@ -13,6 +13,10 @@ sys.path.insert(0, str(TRAINING))
 IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "limit(seconds): time limit of one hostile-input case (test_hostile.py)")
+
+
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
     outcome = yield

@@ -166,7 +166,7 @@ def read_text(path) -> str:
     except (OSError, EOFError, zlib.error) as e:  # EOFError: a truncated .gz; zlib.error: damaged
         raise MocapError(path, None, f"cannot read: {e}") from None
     if len(data) > MAX_TEXT_BYTES:
-        raise MocapError(path, None, f"more than {MAX_TEXT_BYTES >> 20} MiB of text"
+        raise MocapError(path, None, f"more than {MAX_TEXT_BYTES / 2 ** 20:g} MiB of text"
                                      f"{' after decompression' if packed else ''}: too large for one "
                                      f"clip (split the take)")
     return data.decode("latin-1")
