@@ -2,7 +2,7 @@
 Python's json module emits by default (other parsers, C#'s among them, reject them).
 
 Two writers, one per meaning of a non-finite number:
-  dumps         refuses it (ValueError naming the field): golden vectors, datasets, checksums —
+  dumps         refuses it (ValueError naming the field): golden vectors, dataset files —
                 where a NaN is a bug upstream, it must stop the command, not travel in a file.
   dumps_report  writes it as null, "undefined": a metric over no frames (foot sliding of a
                 clip without floor contact), the training loss before the first step.
