@@ -261,8 +261,8 @@ class _Refused(pickle.UnpicklingError):
 # What a checkpoint may name: torch.load's own weights-only allowlist (tensors, storages, dtypes,
 # OrderedDict). Used where torch's weights-only unpickler lacks an opcode (torch 1.13 has no
 # BINFLOAT, so it cannot read the plain floats of config and history): the same rule on Python's
-# unpickler, through torch's own zip reader (torch 1.13's torch.load ignores a pickle_module
-# unless weights_only is off, and then runs the stock unpickler).
+# unpickler, through torch's own zip reader (torch 1.13's torch.load cannot be given it: without
+# weights_only it swaps any pickle_module for the stock, unrestricted one).
 _ALLOWED = {"collections.OrderedDict", "torch._utils._rebuild_tensor_v2", "torch._utils._rebuild_parameter",
             "torch.Size", "torch.nn.parameter.Parameter", "torch.Tensor"}
 
@@ -293,9 +293,11 @@ def _torch_load_tensors_only(path: Path):
         return torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError as e:
         msg = str(e)
-        if "Unsupported operand" not in msg:      # an opcode this torch's weights-only reader lacks
-            if "Weights only load failed" in msg:
-                raise _Refused(msg.split("error:", 1)[-1].strip().splitlines()[0][:200]) from None
+        if "Unsupported operand" in msg:          # an opcode this torch's weights-only reader lacks:
+            pass                                  # the same allowlist on the full unpickler, below
+        elif "Weights only load failed" in msg:   # it names a global outside the allowlist
+            raise _Refused(msg.split("error:", 1)[-1].strip().splitlines()[0][:200]) from None
+        else:
             raise
     from torch import serialization as ts
     with open(path, "rb") as f:
