@@ -24,6 +24,9 @@ namespace Unity.Netcode
         public FastBufferWriter(int size, Allocator allocator, int maxSize = -1) => throw F.X();
         public void WriteValueSafe<T>(in T value, ForPrimitives unused = default) where T : unmanaged, IComparable, IConvertible, IComparable<T>, IEquatable<T> => throw F.X();
         public void WriteBytesSafe(byte[] value, int size = -1, int offset = 0) => throw F.X();
+        public void WriteBytesSafe(NativeArray<byte> value, int size = -1, int offset = 0) => throw F.X();
+        // In Unity.Collections: any call to WriteBytesSafe needs that assembly referenced (CS0012).
+        public void WriteBytesSafe(NativeList<byte> value, int size = -1, int offset = 0) => throw F.X();
         public void Dispose() => throw F.X();
     }
 

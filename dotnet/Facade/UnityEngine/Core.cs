@@ -196,6 +196,13 @@ namespace UnityEngine
 
 namespace Unity.Collections
 {
+    // NativeArray lives in UnityEngine.CoreModule (unlike NativeList): only in NGO overloads here.
+    public struct NativeArray<T> : System.IDisposable where T : struct
+    {
+        public int Length => throw new System.NotImplementedException("compile-only facade");
+        public void Dispose() => throw new System.NotImplementedException("compile-only facade");
+    }
+
     public enum Allocator
     {
         Invalid = 0, None = 1, Temp = 2, TempJob = 3, Persistent = 4, AudioKernel = 5, Domain = 6, FirstUserIndex = 64,

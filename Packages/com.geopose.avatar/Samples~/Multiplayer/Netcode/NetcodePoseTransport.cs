@@ -9,8 +9,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer.Netcode
     /// <summary>
     /// <see cref="IPoseTransport"/> over Netcode for GameObjects named messages (compiled only when
     /// com.unity.netcode.gameobjects is installed: the asmdef's versionDefines set GEOPOSE_NETCODE).
-    /// Clients send their packet to the server; the server relays it to everyone, prefixed with the
-    /// sender's client id; each client drops its own. Unreliable sequenced delivery: a lost pose
+    /// Clients send their packet to the server; the server relays it to everyone, tagged with the
+    /// sender's client id; each client drops its own, and a host ignores its own relay coming back
+    /// (routing and header in <see cref="PoseRelayRules"/>). Unreliable sequenced delivery: a lost pose
     /// packet is bridged by the jitter buffer, a resent one would only arrive too late.
     /// Add it beside the scene's NetworkManager and start a host/client as usual.
     /// </summary>
@@ -21,7 +22,8 @@ namespace GeoPose.Avatar.Samples.Multiplayer.Netcode
         const int MaxPacket = 256;
 
         readonly PacketQueue _queue = new PacketQueue(256, MaxPacket);
-        readonly byte[] _scratch = new byte[MaxPacket];
+        readonly byte[] _scratch = new byte[MaxPacket]; // received packet
+        readonly byte[] _send = new byte[MaxPacket];    // outgoing copy: a host's send re-enters OnMessage
         NetworkManager _manager;
 
         /// <inheritdoc/>
@@ -45,40 +47,40 @@ namespace GeoPose.Avatar.Samples.Multiplayer.Netcode
 
         void OnMessage(ulong sender, FastBufferReader reader)
         {
-            // Payload: ulong origin (0 when sent by a client to the server), ushort length, bytes.
+            // Never throw in here (it runs inside Netcode's dispatch): check lengths before reading.
+            if (!PoseRelayRules.HeaderFits(reader.Length - reader.Position)) return;
+            reader.ReadValueSafe(out byte kind);
             reader.ReadValueSafe(out ulong origin);
             reader.ReadValueSafe(out ushort length);
-            if (length > MaxPacket || length > reader.Length - reader.Position) return; // malformed: ignored
+            if (!PoseRelayRules.PacketFits(length, reader.Length - reader.Position, MaxPacket)) return;
+            var route = PoseRelayRules.Route(_manager.IsServer, _manager.LocalClientId, sender, kind, origin, out ulong player);
+            if (route == PoseRoute.Ignore) return;
             byte[] data = _scratch;
             reader.ReadBytesSafe(ref data, length, 0);
-            if (_manager.IsServer && origin == 0)
-            {
-                origin = sender == NetworkManager.ServerClientId ? _manager.LocalClientId : sender;
-                Relay(origin, new ReadOnlySpan<byte>(_scratch, 0, length));
-            }
-            if (origin != _manager.LocalClientId) _queue.Enqueue(new ReadOnlySpan<byte>(_scratch, 0, length), origin);
+            var packet = new ReadOnlySpan<byte>(_scratch, 0, length);
+            _queue.Enqueue(packet, player);
+            if (route == PoseRoute.RelayAndDeliver) Write(PoseRelayRules.FromServer, player, packet);
         }
 
         /// <inheritdoc/>
         public void Send(ReadOnlySpan<byte> packet)
         {
-            if (!IsConnected || packet.Length > MaxPacket) return;
-            if (_manager.IsServer) { Relay(_manager.LocalClientId, packet); return; }
-            Write(0UL, packet, false);
+            if (!IsConnected || packet.Length == 0 || packet.Length > MaxPacket) return;
+            if (_manager.IsServer) Write(PoseRelayRules.FromServer, _manager.LocalClientId, packet);
+            else Write(PoseRelayRules.ToServer, 0UL, packet);
         }
 
-        void Relay(ulong origin, ReadOnlySpan<byte> packet) => Write(origin, packet, true);
-
-        void Write(ulong origin, ReadOnlySpan<byte> packet, bool toAll)
+        void Write(byte kind, ulong origin, ReadOnlySpan<byte> packet)
         {
-            packet.CopyTo(_scratch);
-            var writer = new FastBufferWriter(MaxPacket + 16, Allocator.Temp);
+            packet.CopyTo(_send);
+            var writer = new FastBufferWriter(MaxPacket + PoseRelayRules.HeaderBytes, Allocator.Temp);
             try
             {
+                writer.WriteValueSafe(kind);
                 writer.WriteValueSafe(origin);
                 writer.WriteValueSafe((ushort)packet.Length);
-                writer.WriteBytesSafe(_scratch, packet.Length, 0);
-                if (toAll) _manager.CustomMessagingManager.SendNamedMessageToAll(Message, writer, NetworkDelivery.UnreliableSequenced);
+                writer.WriteBytesSafe(_send, packet.Length, 0);
+                if (kind == PoseRelayRules.FromServer) _manager.CustomMessagingManager.SendNamedMessageToAll(Message, writer, NetworkDelivery.UnreliableSequenced);
                 else _manager.CustomMessagingManager.SendNamedMessage(Message, NetworkManager.ServerClientId, writer, NetworkDelivery.UnreliableSequenced);
             }
             finally
