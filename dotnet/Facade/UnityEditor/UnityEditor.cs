@@ -67,6 +67,9 @@ namespace UnityEditor
         public static void SaveAssets() => throw F.X();
     }
 
+    [AttributeUsage(AttributeTargets.Class)]
+    public class InitializeOnLoadAttribute : Attribute { }
+
     public sealed class EditorApplication
     {
         public static bool isPlaying { get => throw F.X(); set => throw F.X(); }

@@ -130,6 +130,7 @@ namespace UnityEngine
         public static void Log(object message, Object context) => throw F.X();
         public static void LogWarning(object message) => throw F.X();
         public static void LogWarning(object message, Object context) => throw F.X();
+        public static void LogError(object message) => throw F.X();
         public static void LogError(object message, Object context) => throw F.X();
         public static void LogException(Exception exception, Object context) => throw F.X();
     }
