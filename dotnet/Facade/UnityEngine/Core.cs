@@ -56,8 +56,6 @@ namespace UnityEngine
         Sphere = 0, Capsule = 1, Cylinder = 2, Cube = 3, Plane = 4, Quad = 5,
     }
 
-    public class Collider : Component { }
-
     public class Transform : Component
     {
         protected Transform() => throw F.X();

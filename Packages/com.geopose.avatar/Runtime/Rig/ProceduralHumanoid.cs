@@ -1,5 +1,3 @@
-using GeoPose.Avatar.Solvers;
-using GeoPose.Core;
 using UnityEngine;
 
 namespace GeoPose.Avatar
@@ -8,7 +6,8 @@ namespace GeoPose.Avatar
     /// Builds a Humanoid rig at run time from a plain transform hierarchy (AvatarBuilder), standing
     /// in T-pose facing +Z with its feet on y = 0: the PlayMode tests' rig and the multiplayer
     /// sample's avatars, so neither needs imported art. Proportions are a 1.75 m adult scaled to
-    /// <c>height</c>.
+    /// <c>height</c>. Bones only, no meshes: the Animation module (declared in package.json) is all
+    /// it needs; the sample adds its own boxes (and with them the Physics module's colliders).
     /// </summary>
     public static class ProceduralHumanoid
     {
@@ -51,10 +50,10 @@ namespace GeoPose.Avatar
 
         /// <summary>
         /// Creates the rig: a root GameObject with an Animator whose Humanoid Avatar was built from
-        /// the hierarchy. With <paramref name="visuals"/>, each bone gets a box (no collider) so the
-        /// body can be seen.
+        /// the hierarchy. Each bone's GameObject is named after its <see cref="HumanBodyBones"/>
+        /// value and created in parent-before-child order.
         /// </summary>
-        public static Animator Build(string name, float height = ReferenceHeight, bool visuals = false)
+        public static Animator Build(string name, float height = ReferenceHeight)
         {
             float s = height / ReferenceHeight;
             var root = new GameObject(name);
@@ -95,29 +94,7 @@ namespace GeoPose.Avatar
             var animator = root.AddComponent<Animator>();
             animator.avatar = avatar;
             animator.applyRootMotion = false;
-            if (visuals) AddVisuals(bones, s);
             return animator;
-        }
-
-        static void AddVisuals(Transform[] bones, float s)
-        {
-            for (int i = 0; i < Defs.Length; i++)
-            {
-                // A box from this bone towards its (first) child.
-                int child = -1;
-                for (int k = i + 1; k < Defs.Length; k++) if (Defs[k].Parent == i) { child = k; break; }
-                Vector3 to = child >= 0 ? Defs[child].Local * s : (i == 5 ? new Vector3(0f, 0.2f, 0f) * s : Vector3.zero);
-                float len = to.magnitude;
-                if (len < 1e-3f) continue;
-                var box = GameObject.CreatePrimitive(PrimitiveType.Cube);
-                Object.Destroy(box.GetComponent<Collider>());
-                box.name = bones[i].name + " Visual";
-                box.transform.SetParent(bones[i], false);
-                box.transform.localPosition = to * 0.5f;
-                box.transform.localRotation = UnityConvert.ToUnity(SolverMath.FromTo(Vec3.UnitZ, UnityConvert.ToCore(to)));
-                float w = (i == 5 ? 0.18f : 0.07f) * s;
-                box.transform.localScale = new Vector3(w, w, len);
-            }
         }
     }
 }

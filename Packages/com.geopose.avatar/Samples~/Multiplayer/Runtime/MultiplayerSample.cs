@@ -56,7 +56,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer
                 room.SetParent(transform, false);
                 room.localPosition = new Vector3((i - (remotePlayers - 1) * 0.5f) * spacing, 0f, 3f);
                 spaces[i] = room;
-                rigs[i] = ProceduralHumanoid.Build("Remote Avatar " + (i + 1), 1.65f + 0.05f * (i % 4), visuals: true);
+                float height = 1.65f + 0.05f * (i % 4);
+                rigs[i] = ProceduralHumanoid.Build("Remote Avatar " + (i + 1), height);
+                AvatarBoxes.Add(rigs[i].transform, height / ProceduralHumanoid.ReferenceHeight);
                 rigs[i].transform.SetParent(room, false);
             }
             try
