@@ -17,11 +17,11 @@ namespace GeoPose.Avatar
     public sealed class GeoPoseResourceSet : ScriptableObject
     {
         /// <summary>geopose-windowed.onnx: x [B, 35, 27] -> y [B, 111].</summary>
-        [Tooltip("geopose-windowed.onnx (x [B,35,27] -> y [B,111]).")]
+        [Tooltip("geopose-windowed.onnx (x [B,35,27] -> y [B,111]): the Windowed mode's model (Inference Engine backend).")]
         public ModelAsset windowedModel;
 
         /// <summary>geopose-streaming.onnx: x [B, 27], h, c [9, B, 100] -> y, h_out, c_out.</summary>
-        [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out).")]
+        [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out): the Streaming mode's model (Inference Engine backend).")]
         public ModelAsset streamingModel;
 
         /// <summary>
@@ -31,20 +31,24 @@ namespace GeoPose.Avatar
         [Tooltip("geopose-weights.bytes: the same network for the Managed (plain C#) backend.")]
         public TextAsset managedWeights;
 
-        /// <summary>Frames in the windowed model's input (metadata geopose.window).</summary>
-        [Tooltip("Window length of the windowed model, frames (geopose.window).")]
-        public int window = ModelShape.Window;
+        /// <summary>
+        /// Frames in the windowed model's input: 35, fixed when the model was trained (metadata
+        /// geopose.window) and assumed by the pipeline. Not a setting: a model of another window
+        /// would need its own pipeline; <see cref="InferencePoseModel"/> rejects any other value.
+        /// </summary>
+        public int window => ModelShape.Window;
 
-        /// <summary>The model's clock, Hz (metadata geopose.rate_hz).</summary>
-        [Tooltip("The model's frame rate, Hz (geopose.rate_hz).")]
-        public int rateHz = ModelShape.RateHz;
+        /// <summary>The models' clock, Hz: 60, fixed at training (metadata geopose.rate_hz); the pipeline resamples any tracker rate to it.</summary>
+        public int rateHz => ModelShape.RateHz;
 
         /// <summary>
         /// Standing HMD (eye) height of the training skeletons, metres: tracker inputs are scaled by
         /// trainingEyeHeight / userEyeHeight so a tall or short user looks like the training data.
         /// 1.555 m is printed by `make prepare` ("standing HMD height") for the shipped training set.
+        /// The range is HeightCalibration's, which refuses anything outside it.
         /// </summary>
-        [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it).")]
+        [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it). Change it only with a model trained on other skeletons.")]
+        [Range(0.9f, 2.3f)]
         public float trainingEyeHeight = 1.555f;
 
         PoseWeights _weights;

@@ -46,12 +46,19 @@ namespace GeoPose.Avatar
 
         /// <summary>
         /// Loads <paramref name="asset"/> and creates a worker. Throws ArgumentException naming the
-        /// missing input/output when the asset is not a GeoPose model of <paramref name="kind"/>.
+        /// missing input/output when the asset is not a GeoPose model of <paramref name="kind"/>, and
+        /// ArgumentOutOfRangeException for a <paramref name="window"/> other than
+        /// <see cref="ModelShape.Window"/> (kept as a parameter for callers that pass the resource
+        /// set's).
         /// </summary>
         public InferencePoseModel(ModelAsset asset, PoseModelKind kind, InferenceDevice device, int maxBatch = 1, int window = ModelShape.Window)
         {
             if (asset == null) throw new ArgumentNullException(nameof(asset), "no ModelAsset assigned (GeoPoseResourceSet)");
             if (maxBatch < 1) throw new ArgumentOutOfRangeException(nameof(maxBatch), maxBatch, "at least 1");
+            // The pipeline fills exactly ModelShape.Window frames; any other window would feed the
+            // model a half-empty or cut input and freeze the pose, so it is refused here.
+            if (window != ModelShape.Window)
+                throw new ArgumentOutOfRangeException(nameof(window), window, "the GeoPose models and pipeline use a window of " + ModelShape.Window + " frames");
             Model model = ModelLoader.Load(asset);
             Require(model, asset.name, true, ModelShape.InputX);
             Require(model, asset.name, false, ModelShape.OutputY);
