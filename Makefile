@@ -42,7 +42,8 @@ test-dotnet:
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
 
-demo: setup
+# .NET only: the replay runs the shipped models in C#, no Python or torch needed.
+demo: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
 # The shipped models: train (configs/paper.json), export both graphs + golden pairs, the replay recording.

@@ -7,7 +7,7 @@ using NUnit.Framework;
 namespace GeoPose.Integration.Tests
 {
     /// <summary>
-    /// Issue 4 section 6 with the real backends INSIDE the measurement: 10,000 frames of the full
+    /// The zero-allocation standard (DEVELOPERS.md) with the real backends INSIDE the measurement: 10,000 frames of the full
     /// pipeline (90 Hz jittered input -> resampler -> frame math -> ONNX Runtime or the managed
     /// backend -> decode -> FK) on
     /// GC.GetAllocatedBytesForCurrentThread. Core's own AllocationTests cover the pipeline with the

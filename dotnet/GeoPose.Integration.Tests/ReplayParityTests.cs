@@ -8,7 +8,7 @@ using NUnit.Framework;
 namespace GeoPose.Integration.Tests
 {
     /// <summary>
-    /// Issue 4 section 4: the bundled recording (Tests/Data~/replay.csv, a held-out clip's imaginary
+    /// Replay parity: the bundled recording (Tests/Data~/replay.csv, a held-out clip's imaginary
     /// trackers at exact 60 Hz) replayed through the whole C# pipeline — guard, resampler, avatar
     /// frame, features, ONNX Runtime, decode, FK, smoothing off — over the clip's own offsets reproduces
     /// Python's MPJPE and root PE for that clip within 0.1 cm. The metrics are computed here from

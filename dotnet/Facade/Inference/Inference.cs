@@ -1,5 +1,5 @@
 // One source, two assemblies: Unity.InferenceEngine (com.unity.ai.inference 2.2+) and Unity.Sentis
-// (com.unity.sentis 2.0-2.1) have the same API under two namespaces (unity-api.md).
+// (com.unity.sentis 2.0-2.1) have the same API under two namespaces (../VERIFIED.md).
 using System;
 using System.Collections.Generic;
 using UnityEngine;

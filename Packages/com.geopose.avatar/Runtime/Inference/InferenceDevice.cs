@@ -2,7 +2,7 @@ namespace GeoPose.Avatar
 {
     /// <summary>
     /// Where the model runs. GPUPixel is deliberately absent: it has no LSTM and throws with no
-    /// fallback (unity-api.md). CPU is the default: the model is tiny, the readback is free, and
+    /// fallback (Inference Engine's and Sentis' supported-operator tables). CPU is the default: the model is tiny, the readback is free, and
     /// it is the path that allocates nothing per frame.
     /// </summary>
     public enum InferenceDevice

@@ -23,7 +23,7 @@ from . import skeleton as sk
 from .dataset import Dataset, prepare
 from .inference import run_streaming, run_windowed
 
-PAPER = {  # method.md section 9 (GeoPose, AvatarPoser; CMU and HDM05 test sets)
+PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
     "AvatarPoser (paper)": {"CMU": [8.37, 5.93, 2.88, 4.91], "HDM05": [8.05, 6.39, 3.87, 7.58]},
 }
@@ -161,7 +161,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     md = [f"# GeoPose evaluation — split `{result['split']}`" + (f" ({tag})" if tag else ""), "", note, "",
           "Produced by:", "", "```", command, "```", "",
           f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Metrics as in "
-          "`Documentation~/conventions.md` and method.md section 8: MPJPE root-aligned over 22 points, "
+          "`Documentation~/conventions.md`: MPJPE root-aligned over 22 points, "
           "MPJRE over the 18 rotation joints' global rotations, rootPE/rootRE of the pelvis in the world.", ""]
     md += ["## Headline", "", "| method | data | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |", "|---|---|---|---|---|---|"]
     for k, r in result["methods"].items():

@@ -1,4 +1,4 @@
-"""Pose metrics (method.md section 8): one implementation for training reports, evaluation,
+"""Pose metrics (the GeoPose paper's; definitions in Documentation~/conventions.md): one implementation for training reports, evaluation,
 recordings and the C# parity target. Inputs are world positions (T, 22, 3) in metres and global
 rotations (T, 18, 3, 3); the floor is y = 0."""
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The GeoPose network: nine propagating LSTM units (p-LSTM chain) and a final regressor.
 
-Unit k (method.md section 6, Documentation~/conventions.md for the joint grouping):
+Unit k (the GeoPose paper's p-LSTM chain; Documentation~/conventions.md for the joint grouping):
   input  = X (normalised) ++ pose cue from earlier units
   LSTM(100) -> FC(150) -> ReLU -> Linear -> the unit's joints (in normalised Y units)
 Pose cue: concatenation along units 1-5 and 6-9; elimination between 5 and 6 drops the upper-body

@@ -1,4 +1,4 @@
-"""`recording`: a tracker CSV (the runtime's recording contract, Documentation~/tracker-csv.md) made
+"""`recording`: a tracker CSV (the runtime's recording contract, Documentation~/tracker-formats.md) made
 from a mocap clip's imaginary trackers, plus its ground truth for the C# replay parity and the demo.
 
 The CSV is in tracking space (Unity axes, metres, seconds, floor y = 0). At rate 60 the timestamps

@@ -22,7 +22,7 @@ PARENTS = np.array([
 ])
 INDEX = {n: i for i, n in enumerate(POINTS)}
 
-# The p-LSTM units (method.md section 6): which joints each unit emits, in Y order.
+# The p-LSTM units (the paper's propagating chain): which joints each unit emits, in Y order.
 UNITS = (
     ("pelvis",),
     ("spine1", "spine2", "spine3"),

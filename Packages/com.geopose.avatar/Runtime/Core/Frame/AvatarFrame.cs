@@ -3,7 +3,7 @@ using System;
 namespace GeoPose.Core
 {
     /// <summary>
-    /// The avatar frame of one tracker frame (method.md section 4, conventions.md): an origin a on
+    /// The avatar frame of one tracker frame (conventions.md, Avatar frame): an origin a on
     /// the floor under the centre of the trackers' bounding box taken in the heading axes, and a
     /// heading-only rotation M (rows
     /// x_a, y_a, z_a). p_a = M (p_w - a), R_a = M R_w; back: p_w = M^T p_a + a, R_w = M^T R_a.

@@ -3,7 +3,7 @@ using System;
 namespace GeoPose.Core
 {
     /// <summary>
-    /// The tracker CSV, the recording contract (issue 4 section 2; Documentation~ describes it for
+    /// The tracker CSV, the recording contract (Documentation~/tracker-formats.md describes it for
     /// users): optional comment lines starting with '#', one header line
     /// <c>t,head_px,head_py,head_pz,head_qx,head_qy,head_qz,head_qw,left_px,...,left_qw,right_px,...,right_qw</c>
     /// optionally followed by <c>head_tracked,left_tracked,right_tracked</c> (1/0 or true/false), then

@@ -2,7 +2,7 @@ using System;
 
 namespace GeoPose.Core.Tests
 {
-    /// <summary>The kinds of bad input the runtime must survive (issue 4 section 5), and a generator of them.</summary>
+    /// <summary>The kinds of bad input the runtime must survive (DEVELOPERS.md, Standards), and a generator of them.</summary>
     enum Hostility
     {
         NaNPosition, InfRotation, ZeroQuaternion, NonUnitQuaternion, Untracked, Frozen, Teleport,
