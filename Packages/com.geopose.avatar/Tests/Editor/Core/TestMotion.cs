@@ -2,22 +2,14 @@ using System;
 
 namespace GeoPose.Core.Tests
 {
-    /// <summary>A known, smooth tracker motion (a person swaying, turning and waving) and streams of it.</summary>
+    /// <summary>A known, smooth tracker motion and jittered time stamps to sample it at.</summary>
     static class TestMotion
     {
-        /// <summary>The exact tracker frame at time t; phase shifts the motion for several avatars.</summary>
-        public static TrackerFrame At(double t, float phase = 0f)
-        {
-            float tt = (float)t + phase;
-            Vec3 head = new Vec3(0.3f * (float)Math.Sin(0.5 * tt) + phase, 1.6f + 0.05f * (float)Math.Sin(2.0 * tt), 0.2f * (float)Math.Cos(0.4 * tt));
-            Quat hr = TestMath.Yaw(40f * (float)Math.Sin(0.3 * tt)) * TestMath.Pitch(15f * (float)Math.Sin(1.1 * tt));
-            Quat yaw = TestMath.Yaw(40f * (float)Math.Sin(0.3 * tt));
-            Vec3 l = head + yaw * new Vec3(-0.3f + 0.1f * (float)Math.Sin(1.7 * tt), -0.5f + 0.15f * (float)Math.Sin(1.3 * tt), 0.25f + 0.1f * (float)Math.Cos(1.5 * tt));
-            Vec3 r = head + yaw * new Vec3(0.3f + 0.1f * (float)Math.Cos(1.9 * tt), -0.5f + 0.15f * (float)Math.Cos(1.2 * tt), 0.25f + 0.1f * (float)Math.Sin(1.6 * tt));
-            Quat lr = yaw * Quat.AngleAxis(30f * (float)Math.Sin(2.1 * tt), Vec3.UnitX) * Quat.AngleAxis(20f * (float)Math.Sin(1.4 * tt), Vec3.UnitZ);
-            Quat rr = yaw * Quat.AngleAxis(25f * (float)Math.Cos(1.8 * tt), Vec3.UnitX) * Quat.AngleAxis(20f * (float)Math.Cos(1.1 * tt), Vec3.UnitY);
-            return new TrackerFrame(t, new TrackerSample(head, hr), new TrackerSample(l, lr), new TrackerSample(r, rr));
-        }
+        /// <summary>
+        /// The exact tracker frame at time t: Runtime/Core's <see cref="SyntheticTrackers"/> (the one
+        /// made-up motion of the repository); phase shifts the motion for several avatars.
+        /// </summary>
+        public static TrackerFrame At(double t, float phase = 0f) => SyntheticTrackers.At(t, phase);
 
         /// <summary>
         /// Time stamps of a headset at rateHz with +-jitter seconds of jitter and a dropProbability
