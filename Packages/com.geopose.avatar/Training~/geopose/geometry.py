@@ -71,6 +71,10 @@ def sixd_decode(d: np.ndarray) -> np.ndarray:
     a1 ~ 0 falls back to +X; a2 parallel to a1 falls back to the axis least aligned with b1."""
     d = np.asarray(d, dtype=np.float64)
     a1, a2 = d[..., 0:3], d[..., 3:6]
+    # Non-finite columns first become +X and +Y, as in C#'s SixD.Decode (an Inf would otherwise
+    # pass the length test and divide into NaN).
+    a1 = np.where(np.isfinite(a1).all(-1, keepdims=True), a1, np.array([1.0, 0.0, 0.0]))
+    a2 = np.where(np.isfinite(a2).all(-1, keepdims=True), a2, np.array([0.0, 1.0, 0.0]))
     n1 = np.linalg.norm(a1, axis=-1, keepdims=True)
     b1 = np.where(n1 > 1e-8, a1 / np.maximum(n1, EPS), np.array([1.0, 0.0, 0.0]))
     u = a2 - np.sum(b1 * a2, -1, keepdims=True) * b1

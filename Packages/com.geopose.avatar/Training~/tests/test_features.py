@@ -83,9 +83,16 @@ def test_sixd_round_trip_and_noisy_decode():
     noisy = g.sixd_decode(six + rng.normal(scale=0.3, size=six.shape))
     np.testing.assert_allclose(noisy @ np.swapaxes(noisy, 1, 2), np.broadcast_to(np.eye(3), noisy.shape), atol=1e-9)
     np.testing.assert_allclose(np.linalg.det(noisy), 1.0, atol=1e-9)
-    for d in ([0, 0, 0, 0, 0, 0], [1, 0, 0, 3, 0, 0], [np.nan] * 0 + [0, 0, 0, 0, 1, 0]):
+    # degenerate and non-finite 6D (a network's NaN included) still decode to a rotation
+    nan = np.nan
+    cases = ([0, 0, 0, 0, 0, 0], [1, 0, 0, 3, 0, 0], [0, 0, 0, 0, 1, 0],
+             [nan] * 6, [nan, 0, 0, 0, 1, 0], [1, 0, 0, nan, 0, 0], [np.inf, 0, 0, 0, 1, 0])
+    for d in cases:
         rr = g.sixd_decode(np.array(d, float))
-        assert np.isfinite(rr).all() and abs(np.linalg.det(rr) - 1) < 1e-9
+        assert np.isfinite(rr).all(), d
+        assert abs(np.linalg.det(rr) - 1) < 1e-9, d
+        np.testing.assert_allclose(rr @ rr.T, np.eye(3), atol=1e-9, err_msg=str(d))
+    assert len(cases) == 7  # every case above is run (a list product once dropped one silently)
 
 
 def test_quaternion_matrix_round_trip():
