@@ -12,7 +12,8 @@ import re
 PACKAGE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SYMBOL = re.compile(r"\b(GEOPOSE_[A-Z_]+)\b")
 # Symbols set by the asmdefs' versionDefines; anything else GEOPOSE_* would be a typo.
-KNOWN = {"GEOPOSE_INFERENCE_ENGINE", "GEOPOSE_SENTIS", "GEOPOSE_XR_CORE_UTILS", "GEOPOSE_NETCODE"}
+KNOWN = {"GEOPOSE_INFERENCE_ENGINE", "GEOPOSE_SENTIS", "GEOPOSE_XR_CORE_UTILS", "GEOPOSE_NETCODE",
+         "GEOPOSE_HAS_INFERENCE_ENGINE", "GEOPOSE_HAS_SENTIS"}  # the last two: any version (Editor/PackageCheck)
 
 
 def _asmdefs():
@@ -107,3 +108,19 @@ def test_test_assemblies_use_the_test_framework_settings():
         assert asm.get("autoReferenced") is False, f
         assert "UNITY_INCLUDE_TESTS" in asm.get("defineConstraints", []), f
         assert "UnityEngine.TestRunner" in asm["references"] and "UnityEditor.TestRunner" in asm["references"], f
+
+
+def test_assemblies_using_netcode_reference_unity_collections():
+    # FastBufferWriter.WriteBytesSafe has an overload taking Unity.Collections.NativeList<byte>:
+    # any call resolves against it, so Unity fails with CS0012 without the reference.
+    for _, (f, asm) in _asmdefs().items():
+        if "Unity.Netcode.Runtime" in asm["references"]:
+            assert "Unity.Collections" in asm["references"], f
+
+
+def test_the_package_check_compiles_whatever_is_installed():
+    # It must speak when the GeoPose assemblies do not compile: no references, no constraints.
+    check = [a for _, a in _asmdefs().values() if a["name"] == "GeoPose.Avatar.Editor.PackageCheck"]
+    assert check, "Editor/PackageCheck asmdef missing"
+    assert check[0]["references"] == [] and check[0]["defineConstraints"] == []
+    assert check[0]["includePlatforms"] == ["Editor"]
