@@ -9,7 +9,7 @@ namespace GeoPose.Core
     /// x_a, y_a, z_a). p_a = M (p_w - a), R_a = M R_w; back: p_w = M^T p_a + a, R_w = M^T R_a.
     /// </summary>
     [Serializable]
-    public struct AvatarFrame
+    internal struct AvatarFrame
     {
         /// <summary>Threshold below which a horizontal heading is considered degenerate.</summary>
         public const float HeadingEpsilon = 1e-3f;

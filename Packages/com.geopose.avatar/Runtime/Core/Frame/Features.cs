@@ -7,7 +7,7 @@ namespace GeoPose.Core
     /// Python twin is Training~'s features module, held equal by the golden vectors): for each tracker
     /// s = head, left, right: p_a(s) (3) then 6D(R_a(s)) (6).
     /// </summary>
-    public static class Features
+    internal static class Features
     {
         /// <summary>Floats per frame.</summary>
         public const int Size = 27;

@@ -21,7 +21,7 @@ namespace GeoPose.Core
     }
 
     /// <summary>Indices of the three trackers (conventions.md): 0 head (HMD), 1 left, 2 right controller.</summary>
-    public static class TrackerIndex
+    internal static class TrackerIndex
     {
         /// <summary>The HMD.</summary>
         public const int Head = 0;

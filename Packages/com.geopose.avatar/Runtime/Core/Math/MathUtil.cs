@@ -5,7 +5,7 @@ using System.Runtime.InteropServices;
 namespace GeoPose.Core
 {
     /// <summary>Small scalar helpers shared by the math types.</summary>
-    public static class MathUtil
+    internal static class MathUtil
     {
         /// <summary>True when f is neither NaN nor infinite (float.IsFinite is not in every Unity profile).</summary>
         public static bool IsFinite(float f) => !float.IsNaN(f) && !float.IsInfinity(f);

@@ -6,7 +6,7 @@ namespace GeoPose.Core
     /// The 6D rotation representation (Zhou et al. 2019) as settled in conventions.md: the first two
     /// <b>columns</b> of R, [R00, R10, R20, R01, R11, R21], decoded by Gram-Schmidt.
     /// </summary>
-    public static class SixD
+    internal static class SixD
     {
         /// <summary>Floats per rotation.</summary>
         public const int Size = 6;

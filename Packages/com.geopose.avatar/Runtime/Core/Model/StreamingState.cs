@@ -8,7 +8,7 @@ namespace GeoPose.Core
     /// <see cref="Commit"/> copies back only the avatars that really stepped (the others were padding
     /// in a batched call and keep their state).
     /// </summary>
-    public sealed class StreamingState
+    internal sealed class StreamingState
     {
         /// <summary>Batch size.</summary>
         public int Batch { get; }

@@ -8,7 +8,7 @@ namespace GeoPose.Core
     /// newest frame repeated (a person standing still) rather than zeros, which the model never saw
     /// in training.
     /// </summary>
-    public sealed class WindowedHistory
+    internal sealed class WindowedHistory
     {
         readonly float[] _ring;
         readonly int _window, _size;

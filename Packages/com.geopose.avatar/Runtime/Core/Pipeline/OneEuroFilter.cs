@@ -7,7 +7,7 @@ namespace GeoPose.Core
     /// rises with speed, so the output is smooth at rest and lags little in fast motion. Rotations
     /// are filtered by slerp with the same adaptive alpha, their speed being the angular speed.
     /// </summary>
-    public static class OneEuro
+    internal static class OneEuro
     {
         /// <summary>Smoothing factor of a first-order low-pass of cutoffHz over dt seconds.</summary>
         public static float Alpha(float cutoffHz, float dt)
@@ -29,7 +29,7 @@ namespace GeoPose.Core
     }
 
     /// <summary>One-euro state of a 3-vector.</summary>
-    public struct OneEuroVec3
+    internal struct OneEuroVec3
     {
         Vec3 _value;
         float _speed;
@@ -49,7 +49,7 @@ namespace GeoPose.Core
     }
 
     /// <summary>One-euro state of a rotation (speed in radians per second).</summary>
-    public struct OneEuroQuat
+    internal struct OneEuroQuat
     {
         Quat _value;
         float _speed;

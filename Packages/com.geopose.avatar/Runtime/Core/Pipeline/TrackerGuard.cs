@@ -3,7 +3,7 @@ using System;
 namespace GeoPose.Core
 {
     /// <summary>What <see cref="TrackerGuard.Process"/> made of a raw frame.</summary>
-    public enum GuardVerdict
+    internal enum GuardVerdict
     {
         /// <summary>Usable (possibly with held trackers substituted).</summary>
         Accepted,
@@ -32,7 +32,7 @@ namespace GeoPose.Core
     /// discontinuity.</item>
     /// </list>
     /// </summary>
-    public sealed class TrackerGuard
+    internal sealed class TrackerGuard
     {
         readonly PipelineSettings _settings;
         readonly TrackerSample[] _lastGood = new TrackerSample[3];

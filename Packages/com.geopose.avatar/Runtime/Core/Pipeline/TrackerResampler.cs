@@ -18,7 +18,7 @@ namespace GeoPose.Core
     /// 60 Hz features within a few millimetres.
     /// </para>
     /// </summary>
-    public sealed class TrackerResampler
+    internal sealed class TrackerResampler
     {
         readonly double _period;
         TrackerFrame _prev;

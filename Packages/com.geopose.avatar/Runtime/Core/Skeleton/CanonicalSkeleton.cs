@@ -29,34 +29,36 @@ namespace GeoPose.Core
         };
 
         /// <summary>
-        /// Default rest offsets of an adult of about 1.75 m (metres, parent frame, T-pose facing +Z;
-        /// left is -X). Pelvis height at rest is 0.92 m and the HMD point 1.60 m: only used until a
-        /// rig or a clip supplies its own, and by tests.
+        /// Default rest offsets (metres, parent frame, T-pose facing +Z; left is -X): the reference adult
+        /// of the training data, about 1.70 m standing, pelvis 0.966 m and the HMD point 1.60 m above
+        /// the toes. The same numbers as Training~'s skeleton.REFERENCE_OFFSETS, which
+        /// golden-frame.json carries and GoldenFrameTests compares with these: one definition, copied
+        /// here so the runtime reads no file. Only used until a rig or a clip supplies its own, and by tests.
         /// </summary>
         public static readonly Vec3[] DefaultOffsets =
         {
-            new Vec3(0f, 0f, 0f),          // pelvis (root, unused)
-            new Vec3(0f, 0.11f, 0f),       // spine1
-            new Vec3(0f, 0.13f, 0f),       // spine2
-            new Vec3(0f, 0.06f, 0f),       // spine3
-            new Vec3(0f, 0.21f, 0f),       // neck
-            new Vec3(0f, 0.09f, 0.01f),    // head
-            new Vec3(-0.08f, 0.11f, 0f),   // left_collar
-            new Vec3(-0.12f, 0.03f, 0f),   // left_shoulder
-            new Vec3(-0.26f, 0f, 0f),      // left_elbow
-            new Vec3(0.08f, 0.11f, 0f),    // right_collar
-            new Vec3(0.12f, 0.03f, 0f),    // right_shoulder
-            new Vec3(0.26f, 0f, 0f),       // right_elbow
-            new Vec3(-0.09f, -0.08f, 0f),  // left_hip
-            new Vec3(0f, -0.38f, 0f),      // left_knee
-            new Vec3(0.09f, -0.08f, 0f),   // right_hip
-            new Vec3(0f, -0.38f, 0f),      // right_knee
-            new Vec3(0f, -0.40f, 0f),      // left_ankle
-            new Vec3(0f, -0.40f, 0f),      // right_ankle
-            new Vec3(-0.25f, 0f, 0f),      // left_wrist
-            new Vec3(0.25f, 0f, 0f),       // right_wrist
-            new Vec3(0f, -0.06f, 0.13f),   // left_toe
-            new Vec3(0f, -0.06f, 0.13f),   // right_toe
+            new Vec3(0f, 0f, 0f),              // pelvis (root, unused)
+            new Vec3(0f, 0.123f, 0.027f),      // spine1
+            new Vec3(0f, 0.132f, 0f),          // spine2
+            new Vec3(0f, 0.112f, 0f),          // spine3
+            new Vec3(0f, 0.093f, 0f),          // neck
+            new Vec3(0f, 0.091f, 0f),          // head
+            new Vec3(0f, 0.002f, 0f),          // left_collar
+            new Vec3(-0.218f, 0f, 0f),         // left_shoulder
+            new Vec3(-0.283f, 0f, 0f),         // left_elbow
+            new Vec3(0f, 0.002f, 0f),          // right_collar
+            new Vec3(0.218f, 0f, 0f),          // right_shoulder
+            new Vec3(0.283f, 0f, 0f),          // right_elbow
+            new Vec3(-0.086f, -0.1f, 0.041f),  // left_hip
+            new Vec3(0f, -0.405f, 0f),         // left_knee
+            new Vec3(0.086f, -0.1f, 0.041f),   // right_hip
+            new Vec3(0f, -0.405f, 0f),         // right_knee
+            new Vec3(0f, -0.434f, 0f),         // left_ankle
+            new Vec3(0f, -0.434f, 0f),         // right_ankle
+            new Vec3(-0.186f, 0f, 0f),         // left_wrist
+            new Vec3(0.186f, 0f, 0f),          // right_wrist
+            new Vec3(0f, -0.027f, 0.136f),     // left_toe
+            new Vec3(0f, -0.027f, 0.136f),     // right_toe
         };
     }
 }

@@ -6,7 +6,7 @@ namespace GeoPose.Core
     /// Forward kinematics over a <see cref="Skeleton"/>: p(j) = p(parent) + R(parent) offset(j),
     /// R(j) = R(parent) R_local(j). End points take their parent's global rotation.
     /// </summary>
-    public static class ForwardKinematics
+    internal static class ForwardKinematics
     {
         /// <summary>
         /// Fills globalRotations (RotationJointCount, end points not included) and positions

@@ -7,7 +7,7 @@ namespace GeoPose.Core
     /// 6D(R_local(j)) for j = 1..17. The pelvis is carried out of the avatar frame
     /// (p_w = M^T p_a + a, R_w = M^T R_a); the other joints go through FK.
     /// </summary>
-    public static class PoseDecoder
+    internal static class PoseDecoder
     {
         /// <summary>Floats in Y.</summary>
         public const int OutputSize = 111;

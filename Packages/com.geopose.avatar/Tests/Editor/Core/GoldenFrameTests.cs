@@ -68,6 +68,22 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void Skeleton_DefaultOffsetsAreThePythonReference()
+        {
+            // One default skeleton: Python's skeleton.REFERENCE_OFFSETS, written to the golden file,
+            // and the C# copy the runtime uses without reading a file.
+            Skeleton s = GoldenSkeleton();
+            Assert.That(s.PointCount, Is.EqualTo(CanonicalSkeleton.DefaultOffsets.Length));
+            for (int i = 0; i < s.PointCount; i++)
+            {
+                Vec3 py = s.Offset(i), cs = CanonicalSkeleton.DefaultOffsets[i];
+                Near(cs.X, py.X, s.Name(i) + ".x");
+                Near(cs.Y, py.Y, s.Name(i) + ".y");
+                Near(cs.Z, py.Z, s.Name(i) + ".z");
+            }
+        }
+
+        [Test]
         public void FrameCases_OriginRotationAndX()
         {
             int n = 0;

@@ -16,7 +16,7 @@ namespace GeoPose.Core
     /// Outputs are written in whole panels: an output row must hold <see cref="PaddedOut"/> floats
     /// (the padding columns hold W = 0, b = 0, so they come out 0).
     /// </summary>
-    public sealed class PackedLinear
+    internal sealed class PackedLinear
     {
         /// <summary>Input size.</summary>
         public int In { get; }

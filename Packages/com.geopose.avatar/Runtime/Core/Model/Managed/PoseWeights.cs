@@ -6,7 +6,7 @@ using System.Text;
 namespace GeoPose.Core
 {
     /// <summary>One named float32 tensor of a weights file, row-major.</summary>
-    public sealed class WeightTensor
+    internal sealed class WeightTensor
     {
         /// <summary>PyTorch's parameter name, e.g. "units.3.lstm.weight_ih_l0".</summary>
         public string Name { get; }

@@ -11,7 +11,7 @@ namespace GeoPose.Core
     /// vector, no exp, no integer tricks. Inputs are clamped to the fit's range first, so huge or
     /// infinite pre-activations saturate (tanh to +-0.9999998, sigmoid to 1.2e-7 / 0.9999999). Only <see cref="System.Numerics"/> operations, so it runs wherever Vector&lt;T&gt; does.
     /// </summary>
-    public static class VectorMath
+    internal static class VectorMath
     {
         static readonly Vector<float> Limit = new Vector<float>(7.90531110763549805f), NegLimit = new Vector<float>(-7.90531110763549805f);
         static readonly Vector<float> A1 = new Vector<float>(4.89352455891786e-03f), A3 = new Vector<float>(6.37261928875436e-04f),
