@@ -84,7 +84,8 @@ REST_SAME_AS = {"left_wrist": "left_elbow", "right_wrist": "right_elbow"}
 
 # A reference adult (about 1.70 m standing), the mean of the prepared CMU + HDM05 clips rounded and
 # made symmetric: offsets in the parent's canonical frame, metres. Used by the golden vectors and
-# as the default skeleton where no rig or clip gives one.
+# as the default skeleton where no rig or clip gives one; golden-frame.json carries it and the C#
+# default (Runtime/Core CanonicalSkeleton.DefaultOffsets) is tested equal to it.
 REFERENCE_OFFSETS = np.array([
     [0.0, 0.0, 0.0],
     [0.0, 0.123, 0.027], [0.0, 0.132, 0.0], [0.0, 0.112, 0.0], [0.0, 0.093, 0.0], [0.0, 0.091, 0.0],

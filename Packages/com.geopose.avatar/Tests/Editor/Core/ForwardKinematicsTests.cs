@@ -31,9 +31,11 @@ namespace GeoPose.Core.Tests
             Skeleton s = Skeleton.Canonical();
             var locals = new Mat3[18]; for (int i = 0; i < 18; i++) locals[i] = Mat3.Identity;
             var g = new Mat3[18]; var p = new Vec3[22];
-            ForwardKinematics.Solve(s, new Vec3(0, 0.92f, 0), Mat3.Identity, locals, g, p);
+            // default skeleton: pelvis 0.100 + 0.405 + 0.434 + 0.027 = 0.966 above the toes; head
+            // 0.123 + 0.132 + 0.112 + 0.093 + 0.091 = 0.551 above the pelvis; HMD 0.08 above the head
+            ForwardKinematics.Solve(s, new Vec3(0, 0.966f, 0), Mat3.Identity, locals, g, p);
             Vec3 hmd = p[5] + g[5] * new Vec3(0f, 0.08f, 0.10f);
-            Assert.That(hmd.Y, Is.EqualTo(1.60f).Within(1e-5f));
+            Assert.That(hmd.Y, Is.EqualTo(1.597f).Within(1e-5f));
             Assert.That(p[20].Y, Is.EqualTo(0f).Within(1e-5f), "toes on the floor");
             Assert.That(p[18].X, Is.LessThan(0f), "left wrist is on -X");
         }

@@ -25,7 +25,9 @@ namespace GeoPose.Core.Tests
             Assert.That(TestMath.MaxAbsDiff(p[0], new Vec3(1f, 0.92f, 2f)), Is.LessThan(1e-6f));
             // Every global rotation is the frame's yaw; left wrist sits along the yawed -X axis.
             for (int j = 0; j < 18; j++) Assert.That(Mat3.MaxAbsDiff(g[j], TestMath.Yaw(90f).ToMat3()), Is.LessThan(1e-6f));
-            Vec3 expectedLeftWrist = new Vec3(1f, 0.92f, 2f) + TestMath.Yaw(90f) * new Vec3(-0.08f - 0.12f - 0.26f - 0.25f, 0.11f + 0.13f + 0.06f + 0.11f + 0.03f, 0f);
+            // pelvis to left wrist in the default skeleton: spine1..3 and the collar up, shoulder,
+            // elbow and wrist along -X, spine1's 0.027 forward
+            Vec3 expectedLeftWrist = new Vec3(1f, 0.92f, 2f) + TestMath.Yaw(90f) * new Vec3(-0.218f - 0.283f - 0.186f, 0.123f + 0.132f + 0.112f + 0.002f, 0.027f);
             Assert.That(TestMath.MaxAbsDiff(p[18], expectedLeftWrist), Is.LessThan(1e-5f));
         }
 
@@ -40,8 +42,8 @@ namespace GeoPose.Core.Tests
             var locals = new Mat3[18]; var g = new Mat3[18]; var p = new Vec3[22];
             PoseDecoder.Decode(y, AvatarFrame.Identity, s, locals, g, p);
             Vec3 elbow = p[8];
-            Assert.That(TestMath.MaxAbsDiff(p[18] - elbow, new Vec3(0f, 0f, 0.25f)), Is.LessThan(1e-5f));
-            Assert.That(TestMath.MaxAbsDiff(p[19], new Vec3(0.71f, 0.92f + 0.44f, 0f)), Is.LessThan(1e-5f));
+            Assert.That(TestMath.MaxAbsDiff(p[18] - elbow, new Vec3(0f, 0f, 0.186f)), Is.LessThan(1e-5f)); // the forearm's 0.186
+            Assert.That(TestMath.MaxAbsDiff(p[19], new Vec3(0.218f + 0.283f + 0.186f, 0.92f + 0.369f, 0.027f)), Is.LessThan(1e-5f));
         }
     }
 }

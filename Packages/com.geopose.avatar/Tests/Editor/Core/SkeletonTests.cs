@@ -39,7 +39,7 @@ namespace GeoPose.Core.Tests
             var offs = (Vec3[])CanonicalSkeleton.DefaultOffsets.Clone();
             Skeleton s = Skeleton.CanonicalWithOffsets(offs);
             offs[1] = new Vec3(9, 9, 9);
-            Assert.That(s.Offset(1).Y, Is.EqualTo(0.11f));
+            Assert.That(s.Offset(1).Y, Is.EqualTo(0.123f)); // spine1 of the default skeleton, not the 9 written after
         }
     }
 }
