@@ -56,8 +56,6 @@ namespace UnityEngine
         Sphere = 0, Capsule = 1, Cylinder = 2, Cube = 3, Plane = 4, Quad = 5,
     }
 
-    public class Collider : Component { }
-
     public class Transform : Component
     {
         protected Transform() => throw F.X();
@@ -130,6 +128,7 @@ namespace UnityEngine
         public static void Log(object message, Object context) => throw F.X();
         public static void LogWarning(object message) => throw F.X();
         public static void LogWarning(object message, Object context) => throw F.X();
+        public static void LogError(object message) => throw F.X();
         public static void LogError(object message, Object context) => throw F.X();
         public static void LogException(Exception exception, Object context) => throw F.X();
     }
@@ -196,6 +195,13 @@ namespace UnityEngine
 
 namespace Unity.Collections
 {
+    // NativeArray lives in UnityEngine.CoreModule (unlike NativeList): only in NGO overloads here.
+    public struct NativeArray<T> : System.IDisposable where T : struct
+    {
+        public int Length => throw new System.NotImplementedException("compile-only facade");
+        public void Dispose() => throw new System.NotImplementedException("compile-only facade");
+    }
+
     public enum Allocator
     {
         Invalid = 0, None = 1, Temp = 2, TempJob = 3, Persistent = 4, AudioKernel = 5, Domain = 6, FirstUserIndex = 64,

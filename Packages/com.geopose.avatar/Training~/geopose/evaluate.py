@@ -24,7 +24,7 @@ from . import skeleton as sk
 from .dataset import Dataset, prepare
 from .inference import run_streaming, run_windowed
 
-PAPER = {  # method.md section 9 (GeoPose, AvatarPoser; CMU and HDM05 test sets)
+PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
     "AvatarPoser (paper)": {"CMU": [8.37, 5.93, 2.88, 4.91], "HDM05": [8.05, 6.39, 3.87, 7.58]},
 }
