@@ -20,16 +20,33 @@ namespace GeoPose.Core
     /// Reads a tracker CSV row by row. A missing or bad header throws <see cref="TrackerCsvException"/>
     /// at construction (nothing can be read then); a bad row never throws: it is reported with line
     /// and column, and for replay comes back as a frame whose affected trackers are marked lost
-    /// (the pipeline then holds them), keeping the row's time when that parsed.
+    /// (the pipeline then holds them), keeping the row's time when that parsed. Lines are read
+    /// through a fixed buffer of <see cref="MaxLineLength"/> characters: a longer line (a binary
+    /// file, a file without line breaks) is skipped without being held in memory and reported as
+    /// <see cref="TrackerCsvErrorKind.LineTooLong"/>. Whole-file findings (times in milliseconds,
+    /// times going backwards, no good row) accumulate in <see cref="Warnings"/>.
     /// </summary>
     public sealed class TrackerCsvReader : IDisposable
     {
+        /// <summary>Longest line read, in characters (a 25-column row in round-trip format is under 500).</summary>
+        public const int MaxLineLength = 4096;
+        /// <summary>
+        /// Rows <see cref="ReadAll(TextReader, string, List{TrackerCsvError})"/> keeps by default: 2^22,
+        /// 12.9 h at 90 Hz, about 0.4 GB of frames. Stream longer files with <see cref="ReadRow"/>.
+        /// </summary>
+        public const int DefaultMaxRows = 1 << 22;
+
         readonly TextReader _reader;
         readonly bool _ownsReader;
         readonly string _source;
         readonly int _fieldCount;
+        readonly char[] _block = new char[4096];
+        readonly char[] _lineBuffer = new char[MaxLineLength];
+        int _blockPos, _blockLength, _lineLength;
+        bool _skipLineFeed, _atEnd;
         int _line;
         double _lastTime = double.NaN;
+        long _rows, _badRows, _steps, _millisecondSteps, _nonIncreasing;
 
         /// <summary>Starts reading; reads up to and including the header line.</summary>
         public TrackerCsvReader(TextReader reader, string source = "<tracker csv>", bool ownsReader = false)
@@ -37,21 +54,30 @@ namespace GeoPose.Core
             _reader = reader ?? throw new ArgumentNullException(nameof(reader));
             _source = source;
             _ownsReader = ownsReader;
-            string header;
+            bool tooLong;
             while (true)
             {
-                header = _reader.ReadLine();
-                _line++;
-                if (header == null) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.MissingHeader, null));
-                if (!IsSkippable(header)) break;
+                if (!NextLine(out tooLong)) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.MissingHeader, null));
+                if (tooLong) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.LineTooLong, LineText()));
+                if (!IsSkippable(LineSpan())) break;
             }
-            string[] names = header.Split(',');
-            if (names.Length != TrackerCsv.PoseColumnCount && names.Length != TrackerCsv.FullColumnCount)
-                throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.BadHeader, header));
-            for (int i = 0; i < names.Length; i++)
-                if (names[i].Trim() != TrackerCsv.Columns[i])
-                    throw new TrackerCsvException(Error(i + 1, TrackerCsvErrorKind.BadHeader, names[i]));
-            _fieldCount = names.Length;
+            ReadOnlySpan<char> header = LineSpan();
+            if (header.Length > 0 && header[0] == '\uFEFF') header = header.Slice(1); // a byte-order mark read as text
+            int count = 1;
+            foreach (char c in header) if (c == ',') count++;
+            if (count != TrackerCsv.PoseColumnCount && count != TrackerCsv.FullColumnCount)
+                throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.BadHeader, header.ToString()));
+            int field = 0, start = 0;
+            for (int i = 0; i <= header.Length; i++)
+            {
+                if (i < header.Length && header[i] != ',') continue;
+                ReadOnlySpan<char> name = header.Slice(start, i - start).Trim();
+                if (!name.SequenceEqual(TrackerCsv.Columns[field].AsSpan()))
+                    throw new TrackerCsvException(Error(field + 1, TrackerCsvErrorKind.BadHeader, name.ToString()));
+                start = i + 1;
+                field++;
+            }
+            _fieldCount = count;
         }
 
         /// <summary>Opens a file.</summary>
@@ -63,19 +89,44 @@ namespace GeoPose.Core
         public string Source => _source;
         /// <summary>Number of the last line read.</summary>
         public int Line => _line;
+        /// <summary>Rows read so far (good and bad; comments and blank lines not counted).</summary>
+        public long RowCount => _rows;
+        /// <summary>Bad rows read so far.</summary>
+        public long BadRowCount => _badRows;
+
+        /// <summary>Whole-file findings over the rows read so far (read them after the last row).</summary>
+        public TrackerCsvWarnings Warnings
+        {
+            get
+            {
+                var w = TrackerCsvWarnings.None;
+                if (_steps >= 2 && _millisecondSteps * 2 > _steps) w |= TrackerCsvWarnings.TimesLookLikeMilliseconds;
+                if (_nonIncreasing > 0) w |= TrackerCsvWarnings.TimesNotIncreasing;
+                if (_rows > 0 && _badRows == _rows) w |= TrackerCsvWarnings.NoGoodRows;
+                return w;
+            }
+        }
 
         /// <summary>Reads the next row (skipping comments and blank lines).</summary>
         public TrackerCsvRowStatus ReadRow(out TrackerFrame frame, out TrackerCsvError error)
         {
             frame = default(TrackerFrame);
             error = default(TrackerCsvError);
-            string line;
+            bool tooLong;
             do
             {
-                line = _reader.ReadLine();
-                if (line == null) return TrackerCsvRowStatus.End;
-                _line++;
-            } while (IsSkippable(line));
+                if (!NextLine(out tooLong)) return TrackerCsvRowStatus.End;
+            } while (!tooLong && IsSkippable(LineSpan()));
+            _rows++;
+            if (tooLong)
+            {
+                _badRows++;
+                error = Error(0, TrackerCsvErrorKind.LineTooLong, LineText());
+                frame.Time = _lastTime;
+                for (int s = 0; s < 3; s++) frame[s] = new TrackerSample(Vec3.Zero, Quat.Identity, false);
+                return TrackerCsvRowStatus.BadRow;
+            }
+            ReadOnlySpan<char> line = LineSpan();
 
             bool bad = false;
             int lostMask = 0;
@@ -86,7 +137,7 @@ namespace GeoPose.Core
             for (int i = 0; i <= line.Length; i++)
             {
                 if (i < line.Length && line[i] != ',') continue;
-                ReadOnlySpan<char> text = line.AsSpan(start, i - start).Trim();
+                ReadOnlySpan<char> text = line.Slice(start, i - start).Trim();
                 start = i + 1;
                 if (field < _fieldCount)
                 {
@@ -127,7 +178,17 @@ namespace GeoPose.Core
             }
             // A time that does not parse keeps the last good one: the pipeline drops it as a repeat.
             frame.Time = MathUtil.IsFinite(t) ? t : _lastTime;
-            if (MathUtil.IsFinite(t)) _lastTime = t;
+            if (MathUtil.IsFinite(t))
+            {
+                if (MathUtil.IsFinite(_lastTime))
+                {
+                    double dt = t - _lastTime;
+                    if (dt <= 0) _nonIncreasing++;
+                    else { _steps++; if (dt >= 2.0 && dt <= 200.0) _millisecondSteps++; }
+                }
+                _lastTime = t;
+            }
+            if (bad) _badRows++;
             for (int s = 0; s < 3; s++)
             {
                 int o = s * 7;
@@ -143,26 +204,80 @@ namespace GeoPose.Core
 
         /// <summary>
         /// Reads a whole file: every row becomes a frame (bad rows marked lost, for replay), and
-        /// every bad row's error is added to errors when given.
+        /// every bad row's error is added to errors when given. At most <see cref="DefaultMaxRows"/> rows.
         /// </summary>
-        public static List<TrackerFrame> ReadAll(TextReader reader, string source, List<TrackerCsvError> errors = null)
+        public static List<TrackerFrame> ReadAll(TextReader reader, string source, List<TrackerCsvError> errors = null) =>
+            ReadAll(reader, source, errors, out _, DefaultMaxRows);
+
+        /// <summary>
+        /// <see cref="ReadAll(TextReader, string, List{TrackerCsvError})"/>, also giving the whole-file
+        /// <paramref name="warnings"/>; a file with more than <paramref name="maxRows"/> rows throws
+        /// <see cref="TrackerCsvException"/> (<see cref="TrackerCsvErrorKind.TooManyRows"/>, at the first row over).
+        /// </summary>
+        public static List<TrackerFrame> ReadAll(TextReader reader, string source, List<TrackerCsvError> errors,
+            out TrackerCsvWarnings warnings, int maxRows = DefaultMaxRows)
         {
+            if (maxRows < 0) throw new ArgumentOutOfRangeException(nameof(maxRows));
             var frames = new List<TrackerFrame>();
             using (var r = new TrackerCsvReader(reader, source))
             {
                 TrackerFrame f; TrackerCsvError e; TrackerCsvRowStatus st;
                 while ((st = r.ReadRow(out f, out e)) != TrackerCsvRowStatus.End)
                 {
+                    if (frames.Count >= maxRows)
+                        throw new TrackerCsvException(r.Error(0, TrackerCsvErrorKind.TooManyRows, "more than " + maxRows + " rows"));
                     frames.Add(f);
                     if (st == TrackerCsvRowStatus.BadRow && errors != null) errors.Add(e);
                 }
+                warnings = r.Warnings;
             }
             return frames;
         }
 
+        // Fills _lineBuffer with the next line (without its '\n', '\r' or "\r\n"); false at the end of
+        // input. A line longer than the buffer is consumed to its end, only its start kept (tooLong).
+        bool NextLine(out bool tooLong)
+        {
+            tooLong = false;
+            _lineLength = 0;
+            if (_atEnd) return false;
+            bool any = false;
+            while (true)
+            {
+                if (_blockPos == _blockLength)
+                {
+                    _blockLength = _reader.Read(_block, 0, _block.Length);
+                    _blockPos = 0;
+                    if (_blockLength <= 0)
+                    {
+                        _blockLength = 0;
+                        _atEnd = true;
+                        if (!any) return false;
+                        _line++;
+                        return true;
+                    }
+                }
+                char c = _block[_blockPos++];
+                if (_skipLineFeed) { _skipLineFeed = false; if (c == '\n') continue; }
+                any = true;
+                if (c == '\n' || c == '\r')
+                {
+                    _skipLineFeed = c == '\r';
+                    _line++;
+                    return true;
+                }
+                if (_lineLength < _lineBuffer.Length) _lineBuffer[_lineLength++] = c;
+                else tooLong = true;
+            }
+        }
+
+        ReadOnlySpan<char> LineSpan() => new ReadOnlySpan<char>(_lineBuffer, 0, _lineLength);
+
+        string LineText() => new string(_lineBuffer, 0, Math.Min(_lineLength, 41));
+
         static int MaskOf(int field) => field == 0 ? 0 : 1 << ((field - 1) / 7);
 
-        static bool IsSkippable(string line)
+        static bool IsSkippable(ReadOnlySpan<char> line)
         {
             for (int i = 0; i < line.Length; i++)
             {
