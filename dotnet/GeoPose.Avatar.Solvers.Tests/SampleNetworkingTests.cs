@@ -34,12 +34,12 @@ namespace GeoPose.Tests.Sample
             var jb = new JitterBuffer { Delay = 0.05 };
             jb.Add(Frame(0.0, 0f), 0.0);
             jb.Add(Frame(0.1, 1f), 0.1);
-            jb.Add(Frame(0.1, 5f), 0.1);                 // duplicate
+            jb.Add(Frame(0.1, 1f), 0.1);                 // duplicate
             jb.Add(Frame(double.NaN, 9f), 0.1);          // garbage time
             Assert.That(jb.Late, Is.EqualTo(2));
             Assert.That(jb.TrySample(0.2, out var f), Is.True); // t = 0.15: past the newest, held
             Assert.That(f.Head.Position.X, Is.EqualTo(1f));
-            jb.Add(Frame(0.05, 7f), 0.2);                 // older than what was played: too late
+            jb.Add(Frame(0.05, 1.2f), 0.2);                // older than what was played: too late
             Assert.That(jb.Late, Is.EqualTo(3));
             Assert.That(jb.TrySample(2.0, out f), Is.True); // long silence: trackers reported lost
             Assert.That(f.Head.Tracked || f.Left.Tracked || f.Right.Tracked, Is.False);
@@ -51,13 +51,13 @@ namespace GeoPose.Tests.Sample
         {
             var jb = new JitterBuffer { Delay = 0.0 };
             jb.Add(Frame(0.00, 0f), 0.00);
-            jb.Add(Frame(0.04, 4f), 0.04);
-            jb.Add(Frame(0.02, 2f), 0.045); // late but still ahead of playout
+            jb.Add(Frame(0.04, 0.4f), 0.04);
+            jb.Add(Frame(0.02, 0.2f), 0.045); // late but still ahead of playout
             Assert.That(jb.Count, Is.EqualTo(3));
-            // The clock offset tracks the earliest arrival (0) and drifts 1 % towards later ones:
-            // 0.01 * 0.025 s, so t = 0.03 - 0.00025 between 0.02 and 0.04: x = 2.975.
+            // The clock offset is the median of the arrivals' offsets (0, 0, 0.025): 0, so t = 0.03,
+            // halfway between 0.02 and 0.04: x = 0.3.
             Assert.That(jb.TrySample(0.03, out var f), Is.True);
-            Assert.That(f.Head.Position.X, Is.EqualTo(2.975f).Within(1e-3f));
+            Assert.That(f.Head.Position.X, Is.EqualTo(0.3f).Within(1e-5f));
         }
 
         [Test]
@@ -127,11 +127,11 @@ namespace GeoPose.Tests.Sample
                 int n = rnd.Next(0, buf.Length + 1);
                 if (SamplePackets.TryDecode(new ReadOnlySpan<byte>(buf, 0, n), out var f))
                 {
-                    accepted++; // a random packet can pass the CRC by chance (1 in 256 with the right version); it must still be finite
+                    accepted++; // a random packet passes the CRC-32 by chance 1 in 2^32 with the right version; it must still be finite
                     Assert.That(f.Head.Position.IsFinite && f.Head.Rotation.IsFinite, Is.True);
                 }
             }
-            Assert.That(accepted, Is.LessThan(100));
+            Assert.That(accepted, Is.EqualTo(0));
         }
     }
 

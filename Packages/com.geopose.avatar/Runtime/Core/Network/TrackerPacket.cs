@@ -15,36 +15,51 @@ namespace GeoPose.Core
         WrongVersion,
         /// <summary>Reserved flag bits set: not a packet of this format.</summary>
         ReservedBitsSet,
-        /// <summary>The CRC-8 does not match: corrupted or not a packet.</summary>
+        /// <summary>The CRC-32 does not match: corrupted or not a packet.</summary>
         BadChecksum,
+        /// <summary>Time, poses and rotations are all zero bytes: a zeroed buffer, not a sender's pose ("everyone at the origin").</summary>
+        EmptyPayload,
+        /// <summary>A tracker flagged as tracked sits exactly at the origin (all position bytes zero): a zeroed field, not a pose.</summary>
+        TrackedAtOrigin,
     }
 
     /// <summary>
     /// The multiplayer wire format: a client sends its three tracker poses, time and tracked flags;
-    /// every receiver rebuilds the body locally with the same model. Version 1, 37 bytes, little-endian:
+    /// every receiver rebuilds the body locally with the same model. Version 2, 40 bytes, little-endian:
     /// <list type="table">
-    /// <item><term>0</term><description>version (1)</description></item>
+    /// <item><term>0</term><description>version (2)</description></item>
     /// <item><term>1</term><description>flags: bit 0 head, 1 left, 2 right tracked; bits 3-7 reserved (0)</description></item>
     /// <item><term>2-5</term><description>time, uint32 in 0.1 ms: wraps every 429,496.7296 s (~5 days); a receiver uses differences</description></item>
     /// <item><term>6-23</term><description>positions head, left, right (x, y, z): int16, +-16 m room (a step of 0.49 mm); clamped beyond</description></item>
     /// <item><term>24-35</term><description>rotations head, left, right: smallest-three, uint32 each: 2 bits index of the largest
     /// component (made positive), 3 x 10 bits for the others in [-1/sqrt2, 1/sqrt2]</description></item>
-    /// <item><term>36</term><description>CRC-8 (polynomial 0x07) of bytes 0-35</description></item>
+    /// <item><term>36-39</term><description>CRC-32 (IEEE 802.3, the zlib/PNG one: reflected polynomial 0xEDB88320,
+    /// initial value and final xor 0xFFFFFFFF) of bytes 0-35, little-endian</description></item>
     /// </list>
-    /// Non-finite poses are sent as untracked (origin, identity). Decoding never throws: a hostile
-    /// packet gives a status, and any packet that passes decodes to finite positions and unit
-    /// quaternions. Measured in the tests: round-trip error under 0.25 mm per axis and 0.25 deg (mean 0.08 deg).
+    /// Version 1 had a CRC-8 in byte 36 (37 bytes), which lets 1 in 256 random corruptions through;
+    /// the CRC-32 catches every burst of up to 32 bits and all but 1 in 2^32 of the rest, for 3 more
+    /// bytes a packet (180 B/s at 60 Hz, 270 B/s at 90 Hz per player). A payload of all zero bytes, or
+    /// a tracked tracker at exactly the origin, is refused even with a good CRC: that is a zeroed
+    /// buffer, not a pose. Non-finite poses are sent as untracked (origin, identity). Decoding never
+    /// throws: a hostile packet gives a status, and any packet that passes decodes to finite
+    /// positions and unit quaternions. Measured in the tests: round-trip error under 0.25 mm per axis
+    /// and 0.25 deg (mean 0.08 deg). Physically impossible jumps between packets are the
+    /// receiver's check (it knows the previous packet).
     /// </summary>
     public static class TrackerPacket
     {
         /// <summary>The format version written.</summary>
-        public const byte Version = 1;
+        public const byte Version = 2;
         /// <summary>Bytes per packet.</summary>
-        public const int Size = 37;
+        public const int Size = 40;
+        /// <summary>Bytes covered by the CRC (all but the CRC itself).</summary>
+        const int Body = Size - 4;
         /// <summary>Half-extent of the room positions are quantised in, metres.</summary>
         public const float RoomHalfExtent = 16f;
         /// <summary>Seconds per time tick.</summary>
         public const double TimeTick = 1e-4;
+        /// <summary>Seconds after which the time field wraps to 0 (2^32 ticks); receivers unwrap by differences.</summary>
+        public const double TimeWrap = 4294967296.0 * TimeTick;
 
         const float PosScale = 32767f / RoomHalfExtent;
         const float QuatRange = 0.70710678f;   // the three smallest components lie in [-1/sqrt2, 1/sqrt2]
@@ -73,7 +88,7 @@ namespace GeoPose.Core
             }
             dst[0] = Version;
             dst[1] = (byte)flags;
-            dst[Size - 1] = Crc8(dst.Slice(0, Size - 1));
+            WriteU32(dst, Body, Crc32(dst.Slice(0, Body)));
             return Size;
         }
 
@@ -85,8 +100,18 @@ namespace GeoPose.Core
             if (packet[0] != Version) return PacketStatus.WrongVersion;
             if (packet.Length > Size) return PacketStatus.TooLong;
             if ((packet[1] & 0xF8) != 0) return PacketStatus.ReservedBitsSet;
-            if (Crc8(packet.Slice(0, Size - 1)) != packet[Size - 1]) return PacketStatus.BadChecksum;
+            if (Crc32(packet.Slice(0, Body)) != ReadU32(packet, Body)) return PacketStatus.BadChecksum;
             int flags = packet[1];
+            bool empty = true;
+            for (int i = 2; i < Body && empty; i++) empty = packet[i] == 0;
+            if (empty) return PacketStatus.EmptyPayload;
+            for (int s = 0; s < 3; s++)
+            {
+                if ((flags & (1 << s)) == 0) continue;
+                bool zero = true;
+                for (int i = 6 + s * 6; i < 12 + s * 6 && zero; i++) zero = packet[i] == 0;
+                if (zero) return PacketStatus.TrackedAtOrigin;
+            }
             frame.Time = ReadU32(packet, 2) * TimeTick;
             for (int s = 0; s < 3; s++)
             {
@@ -150,7 +175,7 @@ namespace GeoPose.Core
 
         static float Component(Quat q, int i) => i == 0 ? q.X : i == 1 ? q.Y : i == 2 ? q.Z : q.W;
 
-        /// <summary>CRC-8, polynomial 0x07, initial value 0.</summary>
+        /// <summary>CRC-8, polynomial 0x07, initial value 0 (version 1's check; kept to measure it against the CRC-32).</summary>
         public static byte Crc8(ReadOnlySpan<byte> data)
         {
             int crc = 0;
@@ -160,6 +185,29 @@ namespace GeoPose.Core
                 for (int k = 0; k < 8; k++) crc = (crc & 0x80) != 0 ? ((crc << 1) ^ 0x07) & 0xFF : (crc << 1) & 0xFF;
             }
             return (byte)crc;
+        }
+
+        /// <summary>CRC-32 (IEEE 802.3 / zlib): reflected polynomial 0xEDB88320, initial value and final xor 0xFFFFFFFF.</summary>
+        public static uint Crc32(ReadOnlySpan<byte> data)
+        {
+            uint[] table = Crc32Table;
+            uint crc = 0xFFFFFFFFu;
+            for (int i = 0; i < data.Length; i++) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+            return ~crc;
+        }
+
+        static readonly uint[] Crc32Table = MakeCrc32Table();
+
+        static uint[] MakeCrc32Table()
+        {
+            var t = new uint[256];
+            for (uint n = 0; n < 256; n++)
+            {
+                uint c = n;
+                for (int k = 0; k < 8; k++) c = (c & 1) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+                t[n] = c;
+            }
+            return t;
         }
 
         static void WriteU32(Span<byte> d, int o, uint v) { d[o] = (byte)v; d[o + 1] = (byte)(v >> 8); d[o + 2] = (byte)(v >> 16); d[o + 3] = (byte)(v >> 24); }

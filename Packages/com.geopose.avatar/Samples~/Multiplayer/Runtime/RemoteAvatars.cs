@@ -31,6 +31,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         /// <summary>Remote players with a slot.</summary>
         public int Active { get; private set; }
 
+        /// <summary>A player whose packets stop for this long has left: its slot is freed for the next new player. Seconds.</summary>
+        public double LeaveSeconds = 5.0;
+
         /// <summary>
         /// Creates the crowd: <paramref name="rigs"/>[i] is driven in tracking space <paramref name="spaces"/>[i]
         /// (each remote player's room placed where the scene wants it).
@@ -67,8 +70,23 @@ namespace GeoPose.Avatar.Samples.Multiplayer
                 if (s.Used && s.Player == player) return s;
                 if (!s.Used && free == null) free = s;
             }
-            if (free != null) { free.Used = true; free.Player = player; Active++; }
+            if (free != null) { free.Used = true; free.Player = player; free.Buffer.Reset(); Active++; }
             return free;
+        }
+
+        /// <summary>Frees the slot of a player who left (a transport's disconnect event); false when the player has none.</summary>
+        public bool Leave(ulong player)
+        {
+            foreach (var s in _slots)
+                if (s.Used && s.Player == player) { Free(s); return true; }
+            return false;
+        }
+
+        void Free(Slot s)
+        {
+            s.Used = false;
+            s.Buffer.Reset();
+            Active--;
         }
 
         /// <summary>Plays every remote avatar out at local time <paramref name="now"/>: one batched model call, then the rigs.</summary>
@@ -77,6 +95,7 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             for (int i = 0; i < _slots.Length; i++)
             {
                 Slot s = _slots[i];
+                if (s.Used && s.Buffer.SilentFor(now, LeaveSeconds)) Free(s); // left without a goodbye
                 if (!s.Used || !s.Buffer.TrySample(now, out s.Frame)) continue;
                 _pipeline.Submit(i, in s.Frame);
             }

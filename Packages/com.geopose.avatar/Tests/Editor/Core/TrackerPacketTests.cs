@@ -7,11 +7,11 @@ namespace GeoPose.Core.Tests
     public class TrackerPacketTests
     {
         [Test]
-        public void PacketIs37Bytes_VersusAFullSkeleton()
+        public void PacketIs40Bytes_VersusAFullSkeleton()
         {
             var buf = new byte[64];
-            Assert.That(TrackerPacket.Encode(TestMotion.At(3.0), buf), Is.EqualTo(37));
-            Assert.That(TrackerPacket.Size, Is.EqualTo(37));
+            Assert.That(TrackerPacket.Encode(TestMotion.At(3.0), buf), Is.EqualTo(40));
+            Assert.That(TrackerPacket.Size, Is.EqualTo(40));
             // A skeleton quantised the same way: 22 positions (6 bytes) + 18 rotations (4 bytes) + time + version.
             int skeleton = 22 * 6 + 18 * 4 + 4 + 1;
             TestContext.WriteLine("tracker packet " + TrackerPacket.Size + " bytes (" + TrackerPacket.Size * 60 + " B/s at 60 Hz) vs " + skeleton + " bytes for a quantised 22-point skeleton");
@@ -80,10 +80,12 @@ namespace GeoPose.Core.Tests
             TrackerFrame f;
             Assert.That(TrackerPacket.Decode(ReadOnlySpan<byte>.Empty, out f), Is.EqualTo(PacketStatus.TooShort));
             Assert.That(TrackerPacket.Decode(new ReadOnlySpan<byte>(good, 0, 20), out f), Is.EqualTo(PacketStatus.TooShort));
-            var longer = new byte[40]; Array.Copy(good, longer, good.Length);
+            var longer = new byte[TrackerPacket.Size + 1]; Array.Copy(good, longer, good.Length);
             Assert.That(TrackerPacket.Decode(longer, out f), Is.EqualTo(PacketStatus.TooLong));
-            var v2 = (byte[])good.Clone(); v2[0] = 2;
-            Assert.That(TrackerPacket.Decode(v2, out f), Is.EqualTo(PacketStatus.WrongVersion));
+            var v3 = (byte[])good.Clone(); v3[0] = 3;
+            Assert.That(TrackerPacket.Decode(v3, out f), Is.EqualTo(PacketStatus.WrongVersion));
+            var v1 = new byte[37]; Array.Copy(good, v1, 36); v1[0] = 1; v1[36] = TrackerPacket.Crc8(new ReadOnlySpan<byte>(v1, 0, 36));
+            Assert.That(TrackerPacket.Decode(v1, out f), Is.EqualTo(PacketStatus.WrongVersion), "a version-1 sender is told apart, not misread");
             var reserved = (byte[])good.Clone(); reserved[1] |= 0x40;
             Assert.That(TrackerPacket.Decode(reserved, out f), Is.EqualTo(PacketStatus.ReservedBitsSet));
             var flipped = (byte[])good.Clone(); flipped[10] ^= 0x01;
@@ -93,7 +95,7 @@ namespace GeoPose.Core.Tests
             var rng = new Random(72);
             var buf = new byte[64];
             int accepted = 0, insane = 0, total = 200000;
-            var counts = new int[6];
+            var counts = new int[8];
             for (int i = 0; i < total; i++)
             {
                 int len = rng.Next(0, 64);
