@@ -69,10 +69,16 @@ namespace GeoPose.OnnxRuntime
             _bound = new Bound[maxBatch + 1];
         }
 
+        /// <summary>Whether the file matched its line in the folder's checksum file (<see cref="ModelIntegrity.ChecksumFileName"/>); false when there is none.</summary>
+        public bool ChecksumVerified { get; private set; }
+
         /// <summary>
         /// Loads a GeoPose ONNX model (windowed or streaming, told apart by its inputs) for batches up
         /// to maxBatch. Throws FileNotFoundException when the file is missing and InvalidDataException,
-        /// naming the file and the field, when it is not a loadable ONNX model or not a GeoPose graph.
+        /// naming the file and the field, when it is not a loadable ONNX model or not a GeoPose graph,
+        /// when it does not match the folder's checksum file (<see cref="ModelIntegrity.VerifyChecksum"/>),
+        /// or when an initializer holds a NaN, an infinity or a value beyond +-1e4
+        /// (<see cref="ModelIntegrity.CheckInitializers"/>).
         /// </summary>
         public static OrtPoseModel Load(string path, int maxBatch = 1, OrtPoseModelOptions options = null)
         {
@@ -83,6 +89,10 @@ namespace GeoPose.OnnxRuntime
             if (!File.Exists(full))
                 throw new FileNotFoundException("GeoPose model not found: " + full +
                     " (the shipped models are Packages/com.geopose.avatar/Runtime/Models/geopose-{windowed,streaming}.onnx)", full);
+            // Before ONNX Runtime sees it: a damaged graph would load silently and pose plausibly.
+            byte[] bytes = File.ReadAllBytes(full);
+            bool verified = ModelIntegrity.VerifyChecksum(full, bytes);
+            ModelIntegrity.CheckInitializers(full, bytes);
 
             var so = new SessionOptions
             {
@@ -106,7 +116,7 @@ namespace GeoPose.OnnxRuntime
             {
                 PoseModelKind kind = session.InputMetadata.ContainsKey(ModelShape.InputH) ? PoseModelKind.Streaming : PoseModelKind.Windowed;
                 Check(full, session, kind);
-                return new OrtPoseModel(full, session, kind, maxBatch, options);
+                return new OrtPoseModel(full, session, kind, maxBatch, options) { ChecksumVerified = verified };
             }
             catch
             {

@@ -7,6 +7,7 @@ Normalisation is baked into both graphs; metadata names joints, 6D convention, r
 """
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -102,9 +103,29 @@ def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed:
                  "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming"),
         write_weights(net, out / "geopose-weights.bytes"),
     ]
+    paths.append(write_checksums(paths))
     if golden is not None:
         paths.append(write_model_golden(net, golden, seed))
     return paths
+
+
+CHECKSUM_FILE = "geopose-models.sha256"
+
+
+def write_checksums(paths: list[Path]) -> Path:
+    """geopose-models.sha256 next to the model files, in `sha256sum` format ("<hex>  <name>" a
+    line): the runtimes check each model file against it on load, so a damaged or swapped graph
+    (a NaN in an initializer, a truncated copy) is refused by name instead of loading silently.
+    `sha256sum -c geopose-models.sha256` checks the folder by hand."""
+    folder = paths[0].parent
+    lines = []
+    for p in paths:
+        if p.parent != folder:
+            raise ValueError(f"{p}: not in {folder}; the checksum file lists one folder")
+        lines.append(f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}\n")
+    out = folder / CHECKSUM_FILE
+    out.write_bytes("".join(lines).encode("ascii"))
+    return out
 
 
 @torch.no_grad()

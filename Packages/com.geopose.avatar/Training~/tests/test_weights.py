@@ -83,3 +83,72 @@ def test_shipped_weights_are_the_shipped_checkpoint():
     assert set(t) <= set(state)
     for name, a in t.items():
         np.testing.assert_array_equal(a, state[name].numpy(), err_msg=name)
+
+
+def test_checksum_is_written_and_any_damage_is_refused(net, tmp_path):
+    import hashlib
+    path = write_weights(net, tmp_path / "w.bytes")
+    data = path.read_bytes()
+    assert data[4:8] == (2).to_bytes(4, "little")
+    assert data[-32:] == hashlib.sha256(data[:-32]).digest()
+    for at in (10, len(data) // 2, len(data) - 40, len(data) - 1):
+        bad = bytearray(data)
+        bad[at] ^= 0x40
+        (tmp_path / "bad.bytes").write_bytes(bytes(bad))
+        with pytest.raises(ValueError, match=r"bad.bytes: checksum mismatch: the SHA-256 of bytes 0-\d+ is [0-9a-f]{16}\.\.\."):
+            read_weights(tmp_path / "bad.bytes")
+    (tmp_path / "cut.bytes").write_bytes(data[:-100])
+    with pytest.raises(ValueError, match="cut.bytes: checksum mismatch"):
+        read_weights(tmp_path / "cut.bytes")
+
+
+def test_version_1_still_reads_and_its_values_are_checked(net, tmp_path):
+    import struct
+    data = write_weights(net, tmp_path / "w.bytes").read_bytes()
+    v1 = bytearray(data[:-32])
+    v1[4:8] = struct.pack("<i", 1)
+    (tmp_path / "v1.bytes").write_bytes(bytes(v1))
+    header, t = read_weights(tmp_path / "v1.bytes")
+    assert header["version"] == 1
+    _, t2 = read_weights(tmp_path / "w.bytes")
+    for name in t2:
+        np.testing.assert_array_equal(t[name], t2[name])
+    v1[-4:] = struct.pack("<f", 3e38)                 # last float of y_std
+    (tmp_path / "v1.bytes").write_bytes(bytes(v1))
+    with pytest.raises(ValueError, match=r"v1.bytes: y_std\[110\] is 3e\+38: beyond \+-10000"):
+        read_weights(tmp_path / "v1.bytes")
+
+
+@pytest.mark.parametrize("value, message", [(float("nan"), r"is nan: not finite"), (-3.5e37, r"is -3\.5e\+37: beyond \+-10000"),
+                                            (3e38, r"is 3e\+38: beyond \+-10000")])
+def test_writer_refuses_damaged_weights_by_name(tmp_path, value, message):
+    m = GeoPoseNet().eval()
+    with torch.no_grad():
+        m.units[2].fc[0].weight[1, 3] = value
+    with pytest.raises(ValueError, match=r"w.bytes: units\.2\.fc\.0\.weight\[" + str(1 * m.units[2].fc[0].weight.shape[1] + 3) + r"\] " + message):
+        write_weights(m, tmp_path / "w.bytes")
+    assert not (tmp_path / "w.bytes").exists()
+
+
+def test_export_checksum_file_lists_every_model_file(tmp_path):
+    import hashlib
+    from geopose.export import CHECKSUM_FILE, write_checksums
+    files = []
+    for name, content in (("geopose-windowed.onnx", b"graph one"), ("geopose-weights.bytes", b"weights")):
+        (tmp_path / name).write_bytes(content)
+        files.append(tmp_path / name)
+    out = write_checksums(files)
+    assert out.name == CHECKSUM_FILE
+    assert out.read_text() == "".join(f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {f.name}\n" for f in files)
+
+
+def test_shipped_checksum_file_matches_the_shipped_models():
+    import hashlib
+    sums = PACKAGE / "Runtime" / "Models" / "geopose-models.sha256"
+    if not sums.exists():
+        pytest.skip("no shipped checksum file yet")
+    lines = sums.read_text().splitlines()
+    assert {line.split("  ")[1] for line in lines} == {"geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes"}
+    for line in lines:
+        digest, name = line.split("  ")
+        assert hashlib.sha256((sums.parent / name).read_bytes()).hexdigest() == digest, name

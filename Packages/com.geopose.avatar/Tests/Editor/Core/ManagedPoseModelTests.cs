@@ -304,6 +304,15 @@ namespace GeoPose.Core.Tests
             StringAssert.Contains("x holds 5", a.Message);
         }
 
+        // The fields of a version-2 file followed by a fresh SHA-256 of them.
+        static byte[] Sealed(byte[] fields)
+        {
+            var file = new byte[fields.Length + 32];
+            fields.CopyTo(file, 0);
+            using (var sha = System.Security.Cryptography.SHA256.Create()) sha.ComputeHash(fields).CopyTo(file, fields.Length);
+            return file;
+        }
+
         // A one-unit network file holding the given tensors (zeros); only the header is real.
         static byte[] Tiny(params (string name, int[] shape)[] tensors)
         {
@@ -335,25 +344,29 @@ namespace GeoPose.Core.Tests
             StringAssert.Contains("model.onnx", e.Message);
             StringAssert.Contains("GPW1", e.Message);
 
+            // The structural checks behind the checksum: damaged files resealed with a fresh SHA-256.
             var cut = new byte[good.Length / 2];
             Array.Copy(good, cut, cut.Length);
-            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(cut, "cut.bytes"));
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Sealed(cut), "cut.bytes"));
             StringAssert.Contains("cut.bytes", e.Message);
             StringAssert.Contains("past the end", e.Message);
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(cut, "cut.bytes"));
+            StringAssert.Contains("cut.bytes: checksum mismatch", e.Message);
 
-            var longer = new byte[good.Length + 3];
-            good.CopyTo(longer, 0);
-            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(longer, "long.bytes"));
+            var longer = new byte[good.Length - 32 + 3];
+            Array.Copy(good, longer, good.Length - 32);
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Sealed(longer), "long.bytes"));
             StringAssert.Contains("3 bytes left", e.Message);
 
             var version = (byte[])good.Clone();
             version[4] = 9;
             e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(version, "v.bytes"));
-            StringAssert.Contains("format version 9", e.Message);
+            StringAssert.Contains("format version 9, this runtime reads 1 to 2", e.Message);
 
-            var nan = (byte[])good.Clone();
+            var nan = new byte[good.Length - 32];
+            Array.Copy(good, nan, nan.Length);
             BitConverter.GetBytes(float.NaN).CopyTo(nan, nan.Length - 4);     // last float of y_std
-            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(nan, "nan.bytes"));
+            e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Sealed(nan), "nan.bytes"));
             StringAssert.Contains("y_std[110] is NaN", e.Message);
 
             e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(Tiny(("a", new[] { 1 }), ("a", new[] { 1 })), "dup.bytes"));

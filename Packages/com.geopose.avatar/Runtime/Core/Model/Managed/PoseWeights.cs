@@ -1,6 +1,8 @@
 using System;
 using System.Collections.Generic;
+using System.Globalization;
 using System.IO;
+using System.Security.Cryptography;
 using System.Text;
 
 namespace GeoPose.Core
@@ -27,13 +29,25 @@ namespace GeoPose.Core
     /// geopose-weights.bytes parsed: the network's sizes, its cue topology and every tensor by name
     /// (format: Documentation~/conventions.md, "Managed weights file"; written by Training~'s
     /// <c>geopose/weights.py</c> from the same checkpoint as the ONNX graphs). Reading checks the
-    /// magic, version, every length, and that nothing is left over; a bad file throws
-    /// <see cref="InvalidDataException"/> naming the file and the field or tensor.
+    /// magic, version, the SHA-256 of the whole file (version 2), every length, that nothing is
+    /// left over, and every value: a NaN, an infinity or a magnitude over
+    /// <see cref="MaxAbsWeight"/> (a flipped exponent bit, a tensor scaled by 1e30) is refused. A
+    /// bad file throws <see cref="InvalidDataException"/> naming the file and the field or tensor.
     /// </summary>
     public sealed class PoseWeights
     {
-        /// <summary>The format version this reader understands.</summary>
-        public const int FormatVersion = 1;
+        /// <summary>The format version written (with a SHA-256 trailer).</summary>
+        public const int FormatVersion = 2;
+        /// <summary>The oldest version still read: version 1 has no checksum (see <see cref="Warning"/>).</summary>
+        public const int OldestFormatVersion = 1;
+        /// <summary>Bytes of the SHA-256 trailer of a version-2 file.</summary>
+        public const int ChecksumLength = 32;
+        /// <summary>
+        /// Largest magnitude a weight may have. A trained GeoPose network's weights and
+        /// normalisation constants stay far below (the tests measure the shipped maximum); one
+        /// beyond is a damaged file, never a trained value.
+        /// </summary>
+        public const float MaxAbsWeight = 1e4f;
 
         /// <summary>Features per frame (27).</summary>
         public int XDim { get; private set; }
@@ -51,6 +65,14 @@ namespace GeoPose.Core
         public int[][] UnitCues { get; private set; }
         /// <summary>Where the weights came from (file name), for messages.</summary>
         public string Source { get; private set; }
+        /// <summary>The file's format version (1 or 2).</summary>
+        public int Version { get; private set; }
+        /// <summary>Lower-case hex SHA-256 the file records and that was verified (version 2), or null (version 1).</summary>
+        public string Checksum { get; private set; }
+        /// <summary>A problem that did not stop loading (a version-1 file has no checksum), for the caller to log; null when none.</summary>
+        public string Warning { get; private set; }
+        /// <summary>The largest |value| over all tensors.</summary>
+        public float MaxAbs { get; private set; }
 
         readonly Dictionary<string, WeightTensor> _tensors = new Dictionary<string, WeightTensor>(StringComparer.Ordinal);
 
@@ -74,8 +96,25 @@ namespace GeoPose.Core
                 throw r.Error("not a GeoPose weights file (no GPW1 magic); export one with `python3 -m geopose export`");
             r.Pos = 4;
             int version = r.Int("version");
-            if (version != FormatVersion) throw r.Error($"format version {version}, this runtime reads {FormatVersion}");
-            var w = new PoseWeights { Source = r.Source };
+            if (version < OldestFormatVersion || version > FormatVersion)
+                throw r.Error($"format version {version}, this runtime reads {OldestFormatVersion} to {FormatVersion}");
+            var w = new PoseWeights { Source = r.Source, Version = version };
+            if (version >= 2)
+            {
+                int body = bytes.Length - ChecksumLength;
+                if (body < r.Pos) throw r.Error("file ends inside the header (truncated)");
+                byte[] recorded = new byte[ChecksumLength];
+                Array.Copy(bytes, body, recorded, 0, ChecksumLength);
+                byte[] actual;
+                using (var sha = SHA256.Create()) actual = sha.ComputeHash(bytes, 0, body);
+                if (!Same(actual, recorded))
+                    throw new InvalidDataException($"{r.Source}: checksum mismatch: the SHA-256 of bytes 0-{body - 1} is {Hex(actual).Substring(0, 16)}..., " +
+                        $"the file records {Hex(recorded).Substring(0, 16)}...: the file is damaged (truncated or altered); export it again with `python3 -m geopose export`");
+                w.Checksum = Hex(recorded);
+                r.End = body;
+            }
+            else
+                w.Warning = $"{r.Source}: format version 1 has no checksum, so damage is caught only by the value checks; export it again with `python3 -m geopose export`";
             w.XDim = r.Positive("x_dim");
             w.YDim = r.Positive("y_dim");
             w.Hidden = r.Positive("lstm_hidden");
@@ -108,7 +147,7 @@ namespace GeoPose.Core
                 int rank = r.Int($"{name} rank");
                 if (rank < 0 || rank > 4) throw r.Error($"{name}: rank {rank}");
                 var shape = new int[rank];
-                long count = 1, room = (bytes.Length - r.Pos) / 4;
+                long count = 1, room = (r.End - r.Pos) / 4;
                 for (int d = 0; d < rank; d++)
                 {
                     shape[d] = r.Positive($"{name} dim {d}");
@@ -117,14 +156,41 @@ namespace GeoPose.Core
                 }
                 if (w._tensors.ContainsKey(name)) throw r.Error($"tensor {name} appears twice");
                 var data = new float[count];
-                Buffer.BlockCopy(bytes, r.Pos, data, 0, (int)count * 4);
+                int start = r.Pos;
+                Buffer.BlockCopy(bytes, start, data, 0, (int)count * 4);
                 r.Pos += (int)count * 4;
+                float maxAbs = w.MaxAbs;
                 for (int j = 0; j < data.Length; j++)
-                    if (float.IsNaN(data[j]) || float.IsInfinity(data[j])) throw r.Error($"{name}[{j}] is {data[j]}");
+                {
+                    float v = data[j];
+                    if (float.IsNaN(v) || float.IsInfinity(v)) throw r.ErrorAt(start + 4 * j, $"{name}[{j}] is {Text(v)}");
+                    float a = Math.Abs(v);
+                    if (a > MaxAbsWeight)
+                        throw r.ErrorAt(start + 4 * j, $"{name}[{j}] is {Text(v)}, beyond +-{Text(MaxAbsWeight)}: not a trained weight (a damaged file or a diverged checkpoint)");
+                    if (a > maxAbs) maxAbs = a;
+                }
+                w.MaxAbs = maxAbs;
                 w._tensors[name] = new WeightTensor(name, shape, data);
             }
-            if (r.Pos != bytes.Length) throw r.Error($"{bytes.Length - r.Pos} bytes left after the last tensor");
+            if (r.Pos != r.End) throw r.Error($"{r.End - r.Pos} bytes left after the last tensor");
             return w;
+        }
+
+        static string Text(float v) => v.ToString("R", CultureInfo.InvariantCulture);
+
+        static bool Same(byte[] a, byte[] b)
+        {
+            if (a.Length != b.Length) return false;
+            for (int i = 0; i < a.Length; i++) if (a[i] != b[i]) return false;
+            return true;
+        }
+
+        /// <summary>Lower-case hex of bytes (checksums in messages and sidecar files).</summary>
+        internal static string Hex(byte[] bytes)
+        {
+            var sb = new StringBuilder(bytes.Length * 2);
+            foreach (byte b in bytes) sb.Append(b.ToString("x2", CultureInfo.InvariantCulture));
+            return sb.ToString();
         }
 
         /// <summary>The tensor called <paramref name="name"/>, checked against the expected shape.</summary>
@@ -152,18 +218,22 @@ namespace GeoPose.Core
             readonly byte[] _b;
             public readonly string Source;
             public int Pos;
+            public int End;   // end of the fields: the file's length, or where the checksum starts
 
             public Reader(byte[] b, string source)
             {
                 _b = b;
                 Source = source;
+                End = b.Length;
             }
 
-            public InvalidDataException Error(string what) => new InvalidDataException($"{Source}: byte {Pos}: {what}");
+            public InvalidDataException Error(string what) => ErrorAt(Pos, what);
+
+            public InvalidDataException ErrorAt(int pos, string what) => new InvalidDataException($"{Source}: byte {pos}: {what}");
 
             public int Int(string field)
             {
-                if (Pos + 4 > _b.Length) throw Error($"file ends inside {field}");
+                if (Pos + 4 > End) throw Error($"file ends inside {field}");
                 int v = BitConverter.ToInt32(_b, Pos);
                 Pos += 4;
                 return v;
@@ -179,7 +249,7 @@ namespace GeoPose.Core
             public string String(string field)
             {
                 int n = Int(field + " length");
-                if (n <= 0 || n > 256 || Pos + n > _b.Length) throw Error($"{field}: length {n}");
+                if (n <= 0 || n > 256 || Pos + n > End) throw Error($"{field}: length {n}");
                 string s = Encoding.UTF8.GetString(_b, Pos, n);
                 Pos += n;
                 return s;
