@@ -301,6 +301,65 @@ namespace GeoPose.Tests.Sample
         }
 
         [Test]
+        public void OneHourAt90Hz_AcrossTheWrap_BoundedBuffer_NoClockDrift_NoAllocation()
+        {
+            // A sender at 90 Hz for an hour whose clock wraps half way, 30 ms +-10 ms latency, 1 % loss;
+            // the receiver samples at 90 Hz. The buffer stays small, the offset stays on the true
+            // latency, playout stays Delay behind, and nothing is allocated.
+            var jb = new JitterBuffer();
+            var rng = new Random(12);
+            var packet = new byte[TrackerPacket.Size];
+            const double rate = 90.0;
+            double clock0 = TrackerPacket.TimeWrap - 1800.0;
+            int packets = (int)(3600 * rate);
+            double worstLag = 0, minOffset = double.MaxValue, maxOffset = double.MinValue;
+            int maxCount = 0, notTracked = 0;
+            var flightAt = new double[16];
+            var flight = new TrackerFrame[16];
+            int head = 0, inFlight = 0;
+            long before = 0;
+            for (int i = 0; i < packets; i++)
+            {
+                if (i == 900) before = GC.GetAllocatedBytesForCurrentThread(); // after 10 s of warm-up
+                double local = i / rate;
+                if (rng.NextDouble() >= 0.01)
+                {
+                    flight[(head + inFlight) % 16] = Motion(clock0 + local);
+                    flightAt[(head + inFlight) % 16] = local + 0.03 + (rng.NextDouble() - 0.5) * 0.02;
+                    inFlight++;
+                }
+                // deliver, in send order, what has arrived (a link that keeps order)
+                while (inFlight > 0 && flightAt[head] <= local)
+                {
+                    TrackerPacket.Encode(flight[head], packet);
+                    if (TrackerPacket.Decode(packet, out TrackerFrame got) == PacketStatus.Ok) jb.Add(got, flightAt[head]);
+                    head = (head + 1) % 16;
+                    inFlight--;
+                }
+                if (jb.TrySample(local, out TrackerFrame played) && i > 900)
+                {
+                    if (!played.Head.Tracked) notTracked++;
+                    double senderNow = clock0 + local;               // unwrapped sender clock now
+                    worstLag = Math.Max(worstLag, Math.Abs(senderNow - played.Time - (0.03 + jb.Delay)));
+                    minOffset = Math.Min(minOffset, jb.ClockOffset + clock0);
+                    maxOffset = Math.Max(maxOffset, jb.ClockOffset + clock0);
+                }
+                maxCount = Math.Max(maxCount, jb.Count);
+            }
+            long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+            TestContext.WriteLine(string.Format(CultureInfo.InvariantCulture,
+                "1 h at 90 Hz across the wrap: buffer at most {0} frames, offset {1:F4}..{2:F4} s (true latency 0.03 +-0.01), playout lag error at most {3:F4} s, " +
+                "late {4}, outliers {5}, resyncs {6}, untracked frames {7}, {8} bytes allocated",
+                maxCount, minOffset, maxOffset, worstLag, jb.Late, jb.ClockOutliers, jb.Resyncs, notTracked, allocated));
+            Assert.That(allocated, Is.EqualTo(0));
+            Assert.That(maxCount, Is.LessThanOrEqualTo(8), "bounded: only the frames between playout and the newest");
+            Assert.That(jb.Resyncs + jb.ClockOutliers + jb.Implausible, Is.EqualTo(0));
+            Assert.That(minOffset, Is.GreaterThan(0.02)); Assert.That(maxOffset, Is.LessThan(0.04));
+            Assert.That(worstLag, Is.LessThan(0.02), "playout stays Delay behind the sender for the whole hour");
+            Assert.That(notTracked, Is.EqualTo(0));
+        }
+
+        [Test]
         public void HostileStreams_AllocateNothing()
         {
             var jb = new JitterBuffer();
