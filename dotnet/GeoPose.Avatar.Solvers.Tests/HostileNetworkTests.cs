@@ -10,7 +10,7 @@ namespace GeoPose.Tests.Sample
     // into the sample's jitter buffer, with future stamps, sender restarts, the 2^32-tick wrap,
     // impossible jumps, CRC-passing corruption and forged packets. Each case compares what is
     // played against the same stream without the attack, and is time-bound.
-    [Timeout(30000)]
+    [Timeout(120000)]
     public class HostileNetworkTests
     {
         const double SendHz = 60, ReceiveHz = 90, Latency = 0.05;

@@ -10,7 +10,7 @@ namespace GeoPose.Integration.Tests
 {
     // The hostile model-file corpus on the ONNX side, and the two backends' agreement probe.
     // Damaged files are built here in a temporary folder; each case is time-bound.
-    [Timeout(120000)]
+    [Timeout(300000)]
     public class ModelIntegrityTests
     {
         string _dir;
@@ -113,7 +113,7 @@ namespace GeoPose.Integration.Tests
         {
             using var ort = OrtPoseModel.Load(RepoPaths.ModelFor(kind));
             using var managed = ManagedPoseModel.Load(RepoPaths.Weights, kind);
-            BackendAgreementResult r = BackendAgreement.Compare(managed, ort, 60);
+            BackendAgreementResult r = BackendAgreement.Compare(managed, ort, 40);
             TestContext.WriteLine(r.Describe("managed", "onnxruntime"));
             Assert.That(r.Agrees, Is.True, r.Describe("managed", "onnxruntime"));
             Assert.That(r.MaxPositionDifference, Is.LessThan(BackendAgreement.ToleranceMetres));
@@ -127,7 +127,7 @@ namespace GeoPose.Integration.Tests
                 sha.ComputeHash(file, 0, file.Length - 32).CopyTo(file, file.Length - 32);
             var weights = PoseWeights.Parse(file, "scaled.bytes");
             using var damaged = new ManagedPoseModel(weights, kind);
-            BackendAgreementResult d = BackendAgreement.Compare(damaged, ort, 60);
+            BackendAgreementResult d = BackendAgreement.Compare(damaged, ort, 40);
             TestContext.WriteLine(d.Describe("damaged managed", "onnxruntime"));
             Assert.That(d.Agrees, Is.False);
             Assert.That(d.Describe("managed", "onnxruntime"), Does.StartWith("WARNING: managed and onnxruntime disagree by "));

@@ -28,7 +28,7 @@ namespace GeoPose.OnnxRuntime
         /// <summary>One line for a log: "a vs b: positions within 0.004 mm (y 1.2e-06) over 120 probe frames", or a WARNING line.</summary>
         public string Describe(string a, string b)
         {
-            string mm = (MaxPositionDifference * 1000.0).ToString("0.###", CultureInfo.InvariantCulture);
+            string mm = (MaxPositionDifference * 1000.0).ToString("0.######", CultureInfo.InvariantCulture);
             string y = MaxOutputDifference.ToString("0.##e+0", CultureInfo.InvariantCulture);
             return Agrees
                 ? $"{a} vs {b}: positions within {mm} mm (y {y}) over {Frames} probe frames"

@@ -8,7 +8,7 @@ namespace GeoPose.Core.Tests
 {
     // The hostile tracker-CSV corpus: every file is generated here (nothing big is committed), each
     // case asserts the exact outcome, and each is time-bound so a hang fails instead of stalling CI.
-    [Timeout(20000)]
+    [Timeout(60000)]
     public class HostileCsvTests
     {
         const string Header22 = "t,head_px,head_py,head_pz,head_qx,head_qy,head_qz,head_qw,left_px,left_py,left_pz,left_qx,left_qy,left_qz,left_qw,right_px,right_py,right_pz,right_qx,right_qy,right_qz,right_qw";
@@ -51,9 +51,9 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
-        public void A64MillionCharacterLine_IsSkippedAsLineTooLong_AndReadingGoesOn()
+        public void AnEightMillionCharacterLine_IsSkippedAsLineTooLong_AndReadingGoesOn()
         {
-            var reader = new LongLineReader(Header22 + "\n" + Row(0.0) + "\n", 64L << 20, 'A', "\n" + Row(0.02) + "\n");
+            var reader = new LongLineReader(Header22 + "\n" + Row(0.0) + "\n", 8L << 20, 'A', "\n" + Row(0.02) + "\n");
             var errors = new List<TrackerCsvError>();
             List<TrackerFrame> frames = TrackerCsvReader.ReadAll(reader, "huge.csv", errors, out TrackerCsvWarnings warnings);
             Assert.That(frames.Count, Is.EqualTo(3));

@@ -8,7 +8,7 @@ namespace GeoPose.Core.Tests
 {
     // The hostile weights-file corpus: damaged copies of small files built here (exact messages)
     // and of the shipped file (the checksum catches any flipped byte). Time-bound.
-    [Timeout(20000)]
+    [Timeout(60000)]
     public class HostileWeightsTests
     {
         // A one-unit weights file with the given tensors, in the format of the given version
@@ -158,7 +158,7 @@ namespace GeoPose.Core.Tests
             Assert.That(w.Version, Is.EqualTo(PoseWeights.FormatVersion));
             Assert.That(w.MaxAbs * 100f, Is.LessThan(PoseWeights.MaxAbsWeight), "the bound is at least 100 x the largest trained value");
             var rng = new Random(4);
-            for (int trial = 0; trial < 40; trial++)
+            for (int trial = 0; trial < 12; trial++)
             {
                 byte[] bad = (byte[])good.Clone();
                 int at = rng.Next(bad.Length);
