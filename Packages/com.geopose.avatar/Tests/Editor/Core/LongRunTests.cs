@@ -4,10 +4,11 @@ using NUnit.Framework;
 
 namespace GeoPose.Core.Tests
 {
-    // Long-run stability at a size CI can afford: 20 simulated minutes of a 90 Hz headset through the
-    // pipeline (an hour is the same loop, three times longer) (the fake model: the pipeline's own state is what is under test). Flat memory (no
-    // managed allocation after warm-up), bounded state (the model clock stays on 60 Hz, nothing
-    // dropped or reset), no drift (a periodic motion gives the same pose an hour later).
+    // Long-run stability at a size CI can afford: 20 simulated minutes of a 90 Hz headset through
+    // the pipeline (an hour is the same loop, three times longer), with the fake model: the
+    // pipeline's own state is what is under test. Flat memory (no managed allocation after
+    // warm-up), bounded state (the model clock stays on 60 Hz, nothing dropped or reset), no drift
+    // (a periodic motion gives the same pose every period to the end).
     [Timeout(600000)]
     public class LongRunTests
     {
