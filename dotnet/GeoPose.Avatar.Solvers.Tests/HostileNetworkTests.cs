@@ -352,7 +352,8 @@ namespace GeoPose.Tests.Sample
                 "late {4}, outliers {5}, resyncs {6}, untracked frames {7}, {8} bytes allocated",
                 maxCount, minOffset, maxOffset, worstLag, jb.Late, jb.ClockOutliers, jb.Resyncs, notTracked, allocated));
             Assert.That(allocated, Is.EqualTo(0));
-            Assert.That(maxCount, Is.LessThanOrEqualTo(8), "bounded: only the frames between playout and the newest");
+            // bounded: only the frames between playout and the newest, (Delay + latency) x 90 Hz = 12.6, plus the one kept before playout
+            Assert.That(maxCount, Is.LessThanOrEqualTo(15), "bounded: only the frames between playout and the newest");
             Assert.That(jb.Resyncs + jb.ClockOutliers + jb.Implausible, Is.EqualTo(0));
             Assert.That(minOffset, Is.GreaterThan(0.02)); Assert.That(maxOffset, Is.LessThan(0.04));
             Assert.That(worstLag, Is.LessThan(0.02), "playout stays Delay behind the sender for the whole hour");
