@@ -4,8 +4,8 @@ using NUnit.Framework;
 
 namespace GeoPose.Core.Tests
 {
-    // Long-run stability at a size CI can afford: 20 simulated minutes of a 90 Hz headset through
-    // the pipeline (an hour is the same loop, three times longer), with the fake model: the
+    // Long-run stability at a size CI can afford: one simulated hour of a 90 Hz headset through
+    // the pipeline (seconds of CPU: 20 minutes took 18 s on a machine loaded 17-fold), with the fake model: the
     // pipeline's own state is what is under test. Flat memory (no managed allocation after
     // warm-up), bounded state (the model clock stays on 60 Hz, nothing dropped or reset), no drift
     // (a periodic motion gives the same pose every period to the end).
@@ -24,9 +24,8 @@ namespace GeoPose.Core.Tests
             return new TrackerFrame(t, new TrackerSample(head, yaw), new TrackerSample(l, yaw), new TrackerSample(r, yaw));
         }
 
-        // The windowed mode does 35 times the feature work per model call: five minutes is its share.
-        [TestCase(PoseModelKind.Streaming, 1200)]
-        [TestCase(PoseModelKind.Windowed, 300)]
+        [TestCase(PoseModelKind.Streaming, 3600)]
+        [TestCase(PoseModelKind.Windowed, 3600)]
         public void LongRunAt90Hz_FlatMemory_BoundedState_NoDrift(PoseModelKind kind, int simulatedSeconds)
         {
             const double rate = 90.0, t0 = 5000.0; // starts at a large clock: precision of late times is part of the test
