@@ -5,8 +5,8 @@ using NUnit.Framework;
 namespace GeoPose.Core.Tests
 {
     // Long-run stability at a size CI can afford: one simulated hour of a 90 Hz headset through
-    // the pipeline (seconds of CPU: 20 minutes took 18 s on a machine loaded 17-fold), with the fake model: the
-    // pipeline's own state is what is under test. Flat memory (no managed allocation after
+    // the pipeline (seconds of CPU; 20 minutes took 18 s on a machine loaded 17-fold), with the
+    // fake model: the pipeline's own state is what is under test. Flat memory (no managed allocation after
     // warm-up), bounded state (the model clock stays on 60 Hz, nothing dropped or reset), no drift
     // (a periodic motion gives the same pose every period to the end).
     [Timeout(600000)]
