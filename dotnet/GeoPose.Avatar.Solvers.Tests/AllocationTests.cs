@@ -1,6 +1,5 @@
 using System;
 using GeoPose.Avatar.Samples.Multiplayer;
-using GeoPose.Avatar.Solvers;
 using GeoPose.Core;
 using NUnit.Framework;
 

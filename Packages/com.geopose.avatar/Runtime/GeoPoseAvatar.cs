@@ -1,6 +1,5 @@
 #if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
 using System;
-using GeoPose.Avatar.Solvers;
 using GeoPose.Core;
 using UnityEngine;
 

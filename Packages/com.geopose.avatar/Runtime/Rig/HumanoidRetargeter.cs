@@ -1,4 +1,3 @@
-using GeoPose.Avatar.Solvers;
 using GeoPose.Core;
 using UnityEngine;
 

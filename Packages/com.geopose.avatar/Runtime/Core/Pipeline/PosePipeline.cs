@@ -102,6 +102,17 @@ namespace GeoPose.Core
             else slot.TickCount += n;
         }
 
+        /// <summary>
+        /// Restarts an avatar's model history at its next tick (streaming: a zero state; windowed:
+        /// the window refilled), keeping its clock and guard: for when the input's meaning changed,
+        /// such as a new height calibration (the history holds the old scale).
+        /// </summary>
+        public void Restart(int avatar)
+        {
+            AvatarSlot slot = _slots[avatar];
+            slot.Restart = true;
+        }
+
         /// <summary>Submit for avatar 0 followed by Update: the single-player path. Returns avatar 0's pose.</summary>
         public AvatarPose Push(in TrackerFrame frame)
         {

@@ -93,7 +93,7 @@ namespace GeoPose.Core
             bool teleport = false;
             if (headOk)
             {
-                if (_haveGood[0] && Vec3.Distance(head.Position, _lastGood[0].Position) > _settings.TeleportDistance) teleport = true;
+                if (_haveGood[0] && _settings.TeleportDistance > 0f && Vec3.Distance(head.Position, _lastGood[0].Position) > _settings.TeleportDistance) teleport = true; // 0 = off
                 _lastGood[0] = head; _haveGood[0] = true;
             }
             else

@@ -1,6 +1,4 @@
-using GeoPose.Core;
-
-namespace GeoPose.Avatar.Solvers
+namespace GeoPose.Core
 {
     /// <summary>
     /// Retargeting from the canonical skeleton to any rig through the rig's own T-pose.

@@ -1,7 +1,6 @@
 using System;
-using GeoPose.Core;
 
-namespace GeoPose.Avatar.Solvers
+namespace GeoPose.Core
 {
     /// <summary>
     /// Small vector/rotation helpers on Runtime/Core's types that the solvers share. Pure C# (no

@@ -1,7 +1,6 @@
 using System;
-using GeoPose.Core;
 
-namespace GeoPose.Avatar.Solvers
+namespace GeoPose.Core
 {
     /// <summary>
     /// The user's standing eye height and the scale factors it implies. Inputs are scaled to the

@@ -1,9 +1,8 @@
 using System;
-using GeoPose.Avatar.Solvers;
 using GeoPose.Core;
 using NUnit.Framework;
 
-namespace GeoPose.Tests.Solvers
+namespace GeoPose.Core.Tests.Solvers
 {
     // Golden values are geometric facts (bone lengths are kept, a reachable target is reached,
     // the middle joint lands on the hint's side), checked independently of the solver's steps.

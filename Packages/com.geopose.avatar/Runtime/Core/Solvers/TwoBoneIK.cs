@@ -1,7 +1,6 @@
 using System;
-using GeoPose.Core;
 
-namespace GeoPose.Avatar.Solvers
+namespace GeoPose.Core
 {
     /// <summary>
     /// Analytic two-bone IK (upper/lower arm or leg): the chain root stays put, the lower bone bends
@@ -20,6 +19,8 @@ namespace GeoPose.Avatar.Solvers
         /// <param name="tip">The end (wrist / ankle) position.</param>
         /// <param name="target">Where the tip should go.</param>
         /// <param name="hint">A point the middle joint should bend towards.</param>
+        /// <param name="rootDelta">World rotation to pre-multiply onto the upper bone (and the lower one).</param>
+        /// <param name="midDelta">World rotation at the middle joint, applied under rootDelta to the lower bone.</param>
         public static bool Solve(Vec3 root, Vec3 mid, Vec3 tip, Vec3 target, Vec3 hint, out Quat rootDelta, out Quat midDelta)
         {
             rootDelta = Quat.Identity;
