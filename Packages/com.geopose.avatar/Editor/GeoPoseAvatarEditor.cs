@@ -96,7 +96,7 @@ namespace GeoPose.Avatar.Editor
                 {
                     if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);
                 }
-                if (GUILayout.Button("Capture the rig's current pose as its T-pose")) avatar.CaptureRestPose();
+                if (GUILayout.Button("Re-read the rig's Humanoid definition")) avatar.RebuildRig();
             }
         }
     }

@@ -1,4 +1,3 @@
-#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
 using System;
 using GeoPose.Core;
 using UnityEngine;
@@ -27,26 +26,25 @@ namespace GeoPose.Avatar
     {
         /// <summary>
         /// Unity's Inference Engine / Sentis on the .onnx graphs (default): Burst-compiled CPU
-        /// kernels or GPUCompute, in every player.
+        /// kernels or GPUCompute, in every player. Needs com.unity.ai.inference or com.unity.sentis.
         /// </summary>
         InferenceEngine,
         /// <summary>
         /// Runtime/Core's ManagedPoseModel on geopose-weights.bytes: plain C#, no inference package
-        /// needed at run time. Fast where System.Numerics vectors are hardware-accelerated (a .NET /
-        /// CoreCLR host such as a dedicated server); Unity's Mono and IL2CPP run them as ordinary
-        /// structs, so measure it in your player before choosing it there.
+        /// needed. Fast where System.Numerics vectors are hardware-accelerated (a .NET / CoreCLR host
+        /// such as a dedicated server); Unity's Mono and IL2CPP run them as ordinary structs, so
+        /// measure it in your player before choosing it there.
         /// </summary>
         Managed,
     }
 
     /// <summary>
     /// A full body for the user from the HMD and two controllers, on any Humanoid rig. This
-    /// component only wires the life cycle: the tracker source gives poses in tracking space,
-    /// Runtime/Core's <see cref="PosePipeline"/> runs the model (<see cref="InferencePoseModel"/>, or
-    /// <see cref="ManagedPoseModel"/> with <see cref="PoseBackend.Managed"/>),
-    /// and an <see cref="IPoseRetargeter"/> (default <see cref="HumanoidRetargeter"/>) writes the bones.
-    /// Put the rig in T-pose (facing its +Z) when the component first enables: that pose is the
-    /// retargeting reference.
+    /// component only wires the life cycle: it reads the tracker source, calls Runtime/Core's
+    /// <see cref="AvatarDriver"/> (calibration, scaling, the model, smoothing and the retarget solve:
+    /// head on the HMD, hands on the controllers, feet on the floor) and writes the result onto the
+    /// rig's Transforms through an <see cref="IPoseRetargeter"/> (default <see cref="HumanoidRetargeter"/>).
+    /// The rig's rest pose comes from its Avatar's human description, whatever pose it is in.
     /// </summary>
     [AddComponentMenu("GeoPose/GeoPose Avatar")]
     [DisallowMultipleComponent]
@@ -70,7 +68,7 @@ namespace GeoPose.Avatar
         public PoseModelKind mode = PoseModelKind.Streaming;
 
         /// <summary>Which implementation runs the network (same network and results either way).</summary>
-        [Tooltip("Inference Engine (default): Unity's runtime on the .onnx models. Managed: plain C# on geopose-weights.bytes (fast on .NET hosts with SIMD; measure it under Mono/IL2CPP).")]
+        [Tooltip("Inference Engine (default): Unity's runtime on the .onnx models (needs the Inference Engine or Sentis package). Managed: plain C# on geopose-weights.bytes, no package needed (fast on .NET hosts with SIMD; measure it under Mono/IL2CPP).")]
         public PoseBackend backend = PoseBackend.InferenceEngine;
 
         /// <summary>Inference Engine device. Never GPUPixel (no LSTM there).</summary>
@@ -85,50 +83,73 @@ namespace GeoPose.Avatar
         [Tooltip("Measure the user's standing eye height automatically while they stand and look ahead.")]
         public bool autoCalibrateHeight = true;
 
-        /// <summary>Robustness and smoothing (Runtime/Core).</summary>
-        public PipelineSettings pipeline = new PipelineSettings();
+        /// <summary>The input guard and the output smoothing.</summary>
+        [Tooltip("The input guard (teleports, lost and frozen trackers, broken clocks) and the output smoothing.")]
+        public PipelineOptions pipeline = new PipelineOptions();
 
-        /// <summary>IK, foot lock, floor clamp.</summary>
+        /// <summary>How the rig follows the trackers: scale, IK, ground contact, foot lock, floor.</summary>
+        [Tooltip("How the rig follows the trackers: scale to the user, head and arm IK, ground contact, foot lock, floor.")]
         public RigOptions rig = new RigOptions();
 
         /// <summary>Device-to-tracker rotations.</summary>
+        [Tooltip("Device-to-tracker rotations, applied when the source reports raw device poses.")]
         public DeviceOffsets deviceOffsets = new DeviceOffsets();
 
-        PosePipeline _pipeline;
-        HeightCalibration _height;
+        readonly AvatarDriverSettings _settings = new AvatarDriverSettings();
+        AvatarDriver _driver;
         IPoseRetargeter _retargeter;
         ITrackerSource _source;
-        TrackerFrame _frame, _scaled;
-        bool _subscribed, _loggedError;
-        double _lastTime = double.NaN;
+        TrackerFrame _frame;
+        bool _subscribed, _loggedError, _enabled;
 
-        /// <summary>The latest pose in tracking space at training scale (null before the first enable).</summary>
-        public AvatarPose Pose => _pipeline?.Pose(0);
+        /// <summary>The driver (null while not running): calibration, model, solve.</summary>
+        public AvatarDriver Driver => _driver;
+
+        /// <summary>The latest canonical pose in tracking space at the training scale (null while not running).</summary>
+        public AvatarPose Pose => _driver?.CanonicalPose(0);
+
+        /// <summary>The latest solved rig pose in tracking space (null while not running).</summary>
+        public RigPose RigPose => _driver?.Output(0);
 
         /// <summary>The latest tracker frame in tracking space (device offsets applied, user scale).</summary>
-        public TrackerFrame LastTrackers => _frame;
+        public TrackerFrame LastTrackers => _driver != null ? _driver.Trackers(0) : _frame;
 
-        /// <summary>The height calibration (null before the first enable).</summary>
-        public HeightCalibration Height => _height;
+        /// <summary>The height calibration (null while not running).</summary>
+        public HeightCalibration Height => _driver?.Height(0);
 
         /// <summary>True while the model and the rig are ready and frames are processed.</summary>
-        public bool IsRunning => _pipeline != null && _retargeter != null && _retargeter.IsReady;
+        public bool IsRunning => _driver != null && _retargeter != null;
 
         /// <summary>Why the component is not running (null when it is).</summary>
         public string Problem { get; private set; }
 
-        /// <summary>The tracker source in use: the inspector's, or one set from code (a plain C# source).</summary>
+        /// <summary>
+        /// The tracker source in use: one set from code (a plain C# source or a component), else the
+        /// inspector's. A destroyed component counts as none (Unity's null check, which a plain
+        /// interface comparison would bypass).
+        /// </summary>
         public ITrackerSource Source
         {
-            get => _source ?? trackerSource;
+            get
+            {
+                if (IsAlive(_source)) return _source;
+                return trackerSource != null ? trackerSource : null;
+            }
             set => _source = value;
+        }
+
+        /// <summary>True for a live source: a destroyed UnityEngine.Object compares equal to null only through its own operator.</summary>
+        public static bool IsAlive(object source)
+        {
+            if (source is UnityEngine.Object o) return o != null;
+            return source != null;
         }
 
         /// <summary>The retargeter (default: <see cref="HumanoidRetargeter"/> on <see cref="animator"/>). Set before enabling to replace it.</summary>
         public IPoseRetargeter Retargeter
         {
             get => _retargeter;
-            set { _retargeter = value; if (_retargeter != null && !_retargeter.IsReady) _retargeter.CaptureRestPose(); }
+            set => _retargeter = value;
         }
 
         void Reset()
@@ -139,6 +160,7 @@ namespace GeoPose.Avatar
 
         void OnEnable()
         {
+            _enabled = true;
             Problem = Initialize();
             if (Problem != null)
             {
@@ -152,9 +174,35 @@ namespace GeoPose.Avatar
 
         void OnDisable()
         {
+            _enabled = false;
             if (_subscribed) { Application.onBeforeRender -= OnBeforeRender; _subscribed = false; }
-            _pipeline?.Dispose(); // owns the model: disposes the worker and its tensors
-            _pipeline = null;
+            _driver?.Dispose(); // owns the model: disposes the worker and its tensors
+            _driver = null;
+        }
+
+        // Inspector edits in Play mode reach the running driver (it reads its settings every frame).
+        void OnValidate()
+        {
+            if (_driver == null) return;
+            string problem = ApplySettings();
+            if (problem != null) Debug.LogWarning("GeoPoseAvatar on '" + name + "': " + problem + " (kept the previous value)", this);
+        }
+
+        // Copies the Inspector's values into the driver's settings when they are all valid.
+        string ApplySettings()
+        {
+            var check = new AvatarDriverSettings();
+            pipeline.CopyTo(check.Pipeline);
+            rig.CopyTo(check.Rig);
+            deviceOffsets.CopyTo(check.DeviceOffsets);
+            check.TrainingEyeHeight = resources != null ? resources.trainingEyeHeight : _settings.TrainingEyeHeight;
+            string problem = check.Validate();
+            if (problem != null) return problem;
+            pipeline.CopyTo(_settings.Pipeline);
+            rig.CopyTo(_settings.Rig);
+            deviceOffsets.CopyTo(_settings.DeviceOffsets);
+            _settings.AutoCalibrateHeight = autoCalibrateHeight;
+            return null;
         }
 
         string Initialize()
@@ -162,35 +210,57 @@ namespace GeoPose.Avatar
             if (animator == null) animator = GetComponent<Animator>();
             if (animator == null) return "no Animator";
             if (resources == null) return "no GeoPoseResourceSet assigned";
-            var asset = resources.ModelFor(mode);
-            if (backend == PoseBackend.InferenceEngine && asset == null) return "the resource set has no " + mode + " model";
-            if (backend == PoseBackend.Managed && resources.managedWeights == null) return "the resource set has no managed weights (geopose-weights.bytes)";
             if (Source == null) return "no tracker source";
+            if (_driver != null) { _driver.Dispose(); _driver = null; }
+            if (_settings.Pipeline == null) return "internal: no pipeline settings";
+            _settings.TrainingEyeHeight = resources.trainingEyeHeight;
+            string problem = ApplySettings();
+            if (problem != null) return problem;
             if (_retargeter == null)
             {
-                var humanoid = new HumanoidRetargeter(animator, rig);
-                humanoid.CaptureRestPose(); // first enable only: later enables keep the T-pose reference
+                var humanoid = new HumanoidRetargeter(animator);
+                if (humanoid.Rig == null) return humanoid.Problem;
                 _retargeter = humanoid;
-                if (!humanoid.IsReady) { _retargeter = null; return humanoid.Problem; }
             }
-            if (_height == null)
-            {
-                try { _height = new HeightCalibration(resources.trainingEyeHeight); }
-                catch (ArgumentOutOfRangeException e) { return e.Message; }
-            }
+            if (_retargeter.Rig == null) return _retargeter.Problem ?? "the retargeter has no rig";
+            IPoseModel model;
             try
             {
-                IPoseModel model = backend == PoseBackend.Managed
-                    ? new ManagedPoseModel(resources.ManagedWeights(), mode, 1)
-                    : new InferencePoseModel(asset, mode, device, 1, resources.window);
-                _pipeline = new PosePipeline(model, Skeleton.Canonical(), 1, pipeline, ownsModel: true);
+                model = CreateModel(out problem);
+                if (model == null) return problem;
             }
             catch (Exception e)
             {
                 return "the model could not be loaded: " + e.Message;
             }
-            _lastTime = double.NaN;
+            try
+            {
+                _driver = new AvatarDriver(model, _retargeter.Rig, _settings, 1, ownsModel: true);
+            }
+            catch (ArgumentException e)
+            {
+                model.Dispose();
+                return e.Message;
+            }
             return null;
+        }
+
+        IPoseModel CreateModel(out string problem)
+        {
+            problem = null;
+            if (backend == PoseBackend.Managed)
+            {
+                if (resources.managedWeights == null) { problem = "the resource set has no managed weights (geopose-weights.bytes)"; return null; }
+                return new ManagedPoseModel(resources.ManagedWeights(), mode, 1);
+            }
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
+            var asset = resources.ModelFor(mode);
+            if (asset == null) { problem = "the resource set has no " + mode + " model"; return null; }
+            return new InferencePoseModel(asset, mode, device, 1, resources.window);
+#else
+            problem = "the Inference Engine backend needs com.unity.ai.inference (or com.unity.sentis); install it or choose the Managed backend";
+            return null;
+#endif
         }
 
         void LateUpdate()
@@ -212,27 +282,10 @@ namespace GeoPose.Avatar
             try
             {
                 if (!source.TryGetFrame(ref _frame)) return; // a user's source may throw too
-                if (source.ReportsDevicePoses) deviceOffsets.Apply(ref _frame);
-                float dt = double.IsNaN(_lastTime) ? 0f : (float)(_frame.Time - _lastTime);
-                _lastTime = _frame.Time;
-                if (autoCalibrateHeight && _frame.Head.Tracked)
-                    _height.AddSample(_frame.Head.Position.Y, _frame.Head.Rotation * Vec3.UnitZ, dt);
-                float s = _height.InputScale;
-                _scaled = _frame;
-                _scaled.Head.Position = _frame.Head.Position * s;
-                _scaled.Left.Position = _frame.Left.Position * s;
-                _scaled.Right.Position = _frame.Right.Position * s;
-                AvatarPose pose = _pipeline.Push(in _scaled);
-                var input = new RetargetInput
-                {
-                    Pose = pose,
-                    Trackers = _frame,
-                    TrackingSpace = source.TrackingSpace,
-                    UserScale = 1f / s,
-                    RigScale = _retargeter.RigEyeHeight / _height.TrainingEyeHeight,
-                    DeltaTime = dt > 0f && dt < 1f ? dt : 0f,
-                };
-                _retargeter.Apply(in input);
+                _settings.ApplyDeviceOffsets = source.ReportsDevicePoses;
+                _settings.AutoCalibrateHeight = autoCalibrateHeight;
+                RigPose pose = _driver.Step(in _frame);
+                _retargeter.Apply(pose, source.TrackingSpace);
             }
             catch (Exception e)
             {
@@ -242,20 +295,24 @@ namespace GeoPose.Avatar
         }
 
         /// <summary>Sets the user's standing eye height from the HMD now (the user stands straight, looking ahead). Returns false when implausible.</summary>
-        public bool CalibrateHeight()
-        {
-            if (_height == null) return false;
-            return _height.Calibrate(_frame.Head.Position.Y);
-        }
+        public bool CalibrateHeight() => _driver != null && _driver.CalibrateHeight(0);
 
-        /// <summary>Sets the user's standing eye height explicitly, metres.</summary>
-        public bool CalibrateHeight(float eyeHeight) => _height != null && _height.Calibrate(eyeHeight);
+        /// <summary>Sets the user's standing eye height explicitly, metres. Returns false when implausible.</summary>
+        public bool CalibrateHeight(float eyeHeight) => _driver != null && _driver.CalibrateHeight(eyeHeight, 0);
 
         /// <summary>Forgets the height calibration.</summary>
-        public void ResetHeight() => _height?.Reset();
+        public void ResetHeight() => _driver?.Height(0).Reset();
 
-        /// <summary>Re-captures the rig's current pose as its T-pose reference.</summary>
-        public void CaptureRestPose() => _retargeter?.CaptureRestPose();
+        /// <summary>
+        /// Re-reads the rig (its Humanoid definition) and restarts the driver: after the Avatar or
+        /// the rig's hierarchy changed. A retargeter set from code is replaced by the default one.
+        /// </summary>
+        public void RebuildRig()
+        {
+            _retargeter = null;
+            if (!_enabled) return;
+            OnDisable();
+            OnEnable();
+        }
     }
 }
-#endif

@@ -1,4 +1,3 @@
-#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
 using GeoPose.Core;
 using UnityEngine;
 #if GEOPOSE_INFERENCE_ENGINE
@@ -12,10 +11,13 @@ namespace GeoPose.Avatar
     /// <summary>
     /// The model files and the constants they were trained with (keijiro-style resource set).
     /// The inspector creates one, "Assets/GeoPose Resources.asset", pointing at Runtime/Models/.
+    /// The .onnx fields exist only with an inference package (Inference Engine or Sentis); the
+    /// managed weights and the constants work without one.
     /// </summary>
     [CreateAssetMenu(fileName = "GeoPoseResourceSet", menuName = "GeoPose/Resource Set")]
     public sealed class GeoPoseResourceSet : ScriptableObject
     {
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
         /// <summary>geopose-windowed.onnx: x [B, 35, 27] -> y [B, 111].</summary>
         [Tooltip("geopose-windowed.onnx (x [B,35,27] -> y [B,111]).")]
         public ModelAsset windowedModel;
@@ -23,6 +25,7 @@ namespace GeoPose.Avatar
         /// <summary>geopose-streaming.onnx: x [B, 27], h, c [9, B, 100] -> y, h_out, c_out.</summary>
         [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out).")]
         public ModelAsset streamingModel;
+#endif
 
         /// <summary>
         /// geopose-weights.bytes: the same network as plain float32 tensors, for the
@@ -66,8 +69,9 @@ namespace GeoPose.Avatar
             return _weights;
         }
 
+#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
         /// <summary>The model asset for a mode (null when not assigned).</summary>
         public ModelAsset ModelFor(PoseModelKind kind) => kind == PoseModelKind.Streaming ? streamingModel : windowedModel;
+#endif
     }
 }
-#endif

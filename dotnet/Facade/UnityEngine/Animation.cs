@@ -25,6 +25,8 @@ namespace UnityEngine
     {
         public bool isValid => throw F.X();
         public bool isHuman => throw F.X();
+        // avatar driver (rest pose from the Humanoid definition)
+        public HumanDescription humanDescription => throw F.X();
     }
 
     public class Animator : Behaviour

@@ -139,6 +139,8 @@ namespace UnityEngine
         public static event Events.UnityAction onBeforeRender;
         public static event Action quitting;
         public static string persistentDataPath => throw F.X();
+        // avatar driver tests (Destroy in Play mode, DestroyImmediate in Edit mode)
+        public static bool isPlaying => throw F.X();
     }
 
     public abstract class PropertyAttribute : Attribute { }

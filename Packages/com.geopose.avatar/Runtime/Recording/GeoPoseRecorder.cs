@@ -1,4 +1,3 @@
-#if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
 using System;
 using System.IO;
 using GeoPose.Core;
@@ -109,4 +108,3 @@ namespace GeoPose.Avatar
         }
     }
 }
-#endif

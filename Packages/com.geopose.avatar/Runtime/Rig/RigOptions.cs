@@ -1,46 +1,75 @@
 using System;
+using GeoPose.Core;
 using UnityEngine;
 
 namespace GeoPose.Avatar
 {
-    /// <summary>How the rig follows the trackers after retargeting. Defaults suit a seated or standing user.</summary>
+    /// <summary>
+    /// The Inspector's face of <see cref="RigSettings"/> (the retarget solve). Lengths and speeds
+    /// are at the training eye height and scale with the user, except the floor height.
+    /// </summary>
     [Serializable]
     public sealed class RigOptions
     {
+        /// <summary>Scale the rig uniformly so its eye height is the user's (the Animator's transform is scaled).</summary>
+        [Tooltip("Scale the rig so its eye height is the user's: head, hands and feet can all meet their targets. Off: the rig keeps its size and follows at its own heights.")]
+        public bool scaleToUser = true;
+
         /// <summary>Two-bone arm IK so the hands sit on the controllers.</summary>
         [Tooltip("Two-bone arm IK so the hands sit on the controllers.")]
         public bool armIK = true;
 
-        /// <summary>Rotate the hands to the controllers' rotation.</summary>
+        /// <summary>Rotate the hands to the controllers.</summary>
         [Tooltip("Rotate the hands to the controllers.")]
         public bool handRotation = true;
 
-        /// <summary>Rotate the head to the HMD's rotation.</summary>
+        /// <summary>Rotate the head to the HMD.</summary>
         [Tooltip("Rotate the head to the HMD.")]
         public bool headRotation = true;
 
-        /// <summary>Shift the hips (at most this far, metres) so the eyes land on the HMD; 0 turns it off.</summary>
-        [Tooltip("Max hips shift so the eyes land on the HMD, metres (0 = off).")]
-        [Range(0f, 0.5f)] public float headPositionMaxShift = 0.15f;
+        /// <summary>Max hips shift so the eyes land on the HMD, metres; 0 turns it off.</summary>
+        [Tooltip("Max hips shift so the eyes land on the HMD, metres at the training height (0 = off).")]
+        [Range(0f, 1f)] public float headPositionMaxShift = 0.25f;
 
-        /// <summary>Keep the feet above the floor (y = 0 of the tracking space) by lifting the hips.</summary>
+        /// <summary>Put the lower foot on the floor while the user stands (leg IK).</summary>
+        [Tooltip("Put the lower foot on the floor (leg IK) while it is near it: no floating, no sinking.")]
+        public bool groundContact = true;
+
+        /// <summary>Height under which the lower foot counts as standing, metres.</summary>
+        [Tooltip("Height above the floor under which the lower foot counts as standing, metres at the training height (higher: a jump).")]
+        [Range(0f, 1f)] public float groundContactRange = 0.15f;
+
+        /// <summary>Lift the hips so no foot goes below the floor.</summary>
         [Tooltip("Lift the hips so no foot goes below the floor.")]
         public bool floorClamp = true;
 
-        /// <summary>Pin a foot that is (nearly) still on the floor, with two-bone leg IK, to stop foot sliding.</summary>
-        [Tooltip("Pin a foot that is still on the floor (leg IK), to stop foot sliding.")]
+        /// <summary>Pin a foot that stands still on the floor, to stop foot sliding.</summary>
+        [Tooltip("Pin a foot that stands still on the floor (leg IK), to stop foot sliding.")]
         public bool footLock = true;
 
         /// <summary>Horizontal foot speed below which a foot on the floor locks, m/s.</summary>
-        [Tooltip("Horizontal foot speed below which a foot on the floor locks, m/s.")]
-        public float footLockSpeed = 0.25f;
+        [Tooltip("Horizontal foot speed below which a foot on the floor locks, m/s at the training height.")]
+        [Range(0f, 10f)] public float footLockSpeed = 0.25f;
 
         /// <summary>How far the predicted foot may drift from its lock before it is released, metres.</summary>
-        [Tooltip("How far the predicted foot may drift from its lock before it is released, metres.")]
-        public float footLockRelease = 0.12f;
+        [Tooltip("How far the predicted foot may drift from its lock before it is released, metres at the training height.")]
+        [Range(0f, 1f)] public float footLockRelease = 0.12f;
 
-        /// <summary>Distance from the wrist to the controller's tracked point along the hand, metres (conventions.md: 0.08).</summary>
-        [Tooltip("Wrist to controller distance along the hand, metres (training: 0.08).")]
-        public float controllerToWrist = 0.08f;
+        /// <summary>Wrist to the controller's tracked point along the hand, metres.</summary>
+        [Tooltip("Wrist to the controller's tracked point along the hand, metres at the training height (training data: 0.08).")]
+        [Range(0f, 0.3f)] public float controllerToWrist = 0.08f;
+
+        /// <summary>Height of the floor in tracking space, metres.</summary>
+        [Tooltip("Height of the floor in tracking space, metres (0: the XR origin's floor).")]
+        [Range(-10f, 10f)] public float floorHeight = 0f;
+
+        /// <summary>Copies the values into the driver's settings (validate them with <see cref="RigSettings.Validate"/>).</summary>
+        public void CopyTo(RigSettings s)
+        {
+            s.ScaleToUser = scaleToUser; s.ArmIK = armIK; s.HandRotation = handRotation; s.HeadRotation = headRotation;
+            s.HeadPositionMaxShift = headPositionMaxShift; s.GroundContact = groundContact; s.GroundContactRange = groundContactRange;
+            s.FloorClamp = floorClamp; s.FootLock = footLock; s.FootLockSpeed = footLockSpeed; s.FootLockRelease = footLockRelease;
+            s.ControllerToWrist = controllerToWrist; s.FloorHeight = floorHeight;
+        }
     }
 }

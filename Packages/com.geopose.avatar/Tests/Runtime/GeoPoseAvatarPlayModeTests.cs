@@ -16,7 +16,8 @@ namespace GeoPose.Tests.Unity
 {
     /// <summary>
     /// PlayMode: a Humanoid built at run time (AvatarBuilder on a procedural hierarchy) driven by
-    /// GeoPoseAvatar from a bundled tracker recording, and from hostile frames.
+    /// GeoPoseAvatar (and so by the engine-free AvatarDriver) from a bundled tracker recording, and
+    /// from hostile frames; measured on the Transforms Unity ends up with.
     /// </summary>
     public class GeoPoseAvatarPlayModeTests
     {
@@ -24,7 +25,6 @@ namespace GeoPose.Tests.Unity
         static readonly string[] RecordingCandidates =
         {
             PackageRoot + "/Tests/Data~/replay.csv",
-            PackageRoot + "/Samples~/Multiplayer/Recordings/player1.csv",
         };
 
         Animator _rig;
@@ -59,20 +59,30 @@ namespace GeoPose.Tests.Unity
         [TearDown]
         public void TearDown()
         {
-            if (_rig != null) Object.Destroy(_rig.gameObject);
-            if (_space != null) Object.Destroy(_space);
-            if (_resources != null) Object.Destroy(_resources);
+            UnityEngine.Avatar avatar = _rig != null ? _rig.avatar : null;
+            Kill(_rig != null ? _rig.gameObject : null);
+            Kill(avatar); // AvatarBuilder's Avatar is an object of its own
+            Kill(_space);
+            Kill(_resources);
         }
 
-        GeoPoseAvatar AddAvatar(ITrackerSource source, PoseBackend backend = PoseBackend.InferenceEngine)
+        // Destroy only schedules (and in Edit mode never runs); DestroyImmediate outside Play mode.
+        static void Kill(Object o)
+        {
+            if (o == null) return;
+            if (Application.isPlaying) Object.Destroy(o);
+            else Object.DestroyImmediate(o);
+        }
+
+        GeoPoseAvatar AddAvatar(ITrackerSource source, PoseBackend backend = PoseBackend.InferenceEngine, System.Action<GeoPoseAvatar> configure = null)
         {
             _rig.gameObject.SetActive(false); // configure before OnEnable
             var avatar = _rig.gameObject.AddComponent<GeoPoseAvatar>();
             avatar.animator = _rig;
             avatar.resources = _resources;
             avatar.backend = backend;
-            avatar.autoCalibrateHeight = false;
             avatar.Source = source;
+            configure?.Invoke(avatar);
             _rig.gameObject.SetActive(true);
             Assert.That(avatar.Problem, Is.Null);
             Assert.That(avatar.IsRunning, Is.True);
@@ -90,73 +100,114 @@ namespace GeoPose.Tests.Unity
         }
 
         [UnityTest]
-        public IEnumerator ReplayedRecordingPutsHipsAtTheTrueHeightAndHandsOnTheControllers() => Replay(PoseBackend.InferenceEngine);
+        public IEnumerator ReplayPutsHandsOnTheControllersTheEyesOnTheHmdAndTheFeetOnTheFloor() => Replay(PoseBackend.InferenceEngine);
 
         [UnityTest]
-        public IEnumerator ReplayedRecordingWithTheManagedBackendDoesTheSame() => Replay(PoseBackend.Managed);
+        public IEnumerator ReplayWithTheManagedBackendDoesTheSame() => Replay(PoseBackend.Managed);
 
+        // The component's defaults (automatic calibration included) on the bundled 60 Hz recording.
+        // The engine-free driver measures, on a rig of this layout (Tests/Editor/Core/Avatar): hands
+        // 0.05 cm, eyes 0.01 cm from their targets, the lower sole 0.4 cm above the floor on average
+        // and on it (2 cm) in 94 % of the frames; these bounds leave room for the Transform round trip.
         IEnumerator Replay(PoseBackend backend)
         {
             string path = FindRecording();
             if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
             TrackerFrame[] frames = TrackerCsvFile.ReadFrames(path);
-            Assert.That(frames.Length, Is.GreaterThan(60), path);
-            // Ground truth of the same clip (replay-truth.json: positions[frame][point][xyz], point 0 = pelvis).
-            string truthPath = Path.Combine(Path.GetDirectoryName(path), "replay-truth.json");
-            float[] truthPelvisY = File.Exists(truthPath) ? TruthPelvisHeights(File.ReadAllText(truthPath), frames.Length) : null;
-
+            Assert.That(frames.Length, Is.GreaterThan(120), path);
             var source = new PlaybackSource(frames, _space.transform);
             var avatar = AddAvatar(source, backend);
-            // The subject's standing eye height: the highest HMD sample of the recording.
-            float userEye = 0f;
-            foreach (var f in frames) if (f.Head.Tracked && f.Head.Position.Y > userEye) userEye = f.Head.Position.Y;
-            Assert.That(avatar.CalibrateHeight(userEye), Is.True, "eye height " + userEye);
             var humanoid = (HumanoidRetargeter)avatar.Retargeter;
-            float toRig = humanoid.RigEyeHeight / userEye; // the subject's heights on the rig
-            float restHips = _rig.GetBoneTransform(HumanBodyBones.Hips).position.y;
+            RigDescription rig = humanoid.Rig;
             Transform leftHand = _rig.GetBoneTransform(HumanBodyBones.LeftHand);
             Transform rightHand = _rig.GetBoneTransform(HumanBodyBones.RightHand);
+            Transform head = _rig.GetBoneTransform(HumanBodyBones.Head);
+            Transform leftFoot = _rig.GetBoneTransform(HumanBodyBones.LeftFoot);
+            Transform rightFoot = _rig.GetBoneTransform(HumanBodyBones.RightFoot);
+            Quat headRest = rig.RestRotation(rig.BoneOf(5));
 
-            int counted = 0, handsOk = 0;
-            double hipsError = 0, hipsSum = 0;
+            int counted = 0, hands = 0, heads = 0, contact = 0;
+            double handError = 0, headError = 0, sole = 0;
             while (!source.Done)
             {
                 yield return null; // LateUpdate steps one recorded frame
-                int i = source.Index;
-                if (i < 35) continue; // the window fills
-                TrackerFrame f = source.Current;
-                float hips = _rig.GetBoneTransform(HumanBodyBones.Hips).position.y;
-                hipsSum += hips;
-                if (truthPelvisY != null) hipsError += System.Math.Abs(hips - truthPelvisY[i] * toRig);
+                if (source.Index < 60) continue; // the automatic calibration settles (0.5 s of a level head)
+                RigPose pose = avatar.RigPose;
                 counted++;
-                if (f.Left.Tracked && f.Right.Tracked)
+                if (pose.LeftTracked) { handError += Vector3.Distance(leftHand.position, UnityConvert.ToUnity(pose.LeftWristTarget)); hands++; }
+                if (pose.RightTracked) { handError += Vector3.Distance(rightHand.position, UnityConvert.ToUnity(pose.RightWristTarget)); hands++; }
+                if (pose.HeadTracked)
                 {
-                    float el = Vector3.Distance(leftHand.position, Wrist(f.Left, -1f, 1f / avatar.Height.InputScale));
-                    float er = Vector3.Distance(rightHand.position, Wrist(f.Right, 1f, 1f / avatar.Height.InputScale));
-                    if (el < 0.05f && er < 0.05f) handsOk++;
+                    Quat canonicalHead = UnityConvert.ToCore(head.rotation) * headRest.Conjugate;
+                    Vec3 eye = UnityConvert.ToCore(head.position) + canonicalHead * (rig.EyeOffset * pose.Scale);
+                    headError += Vec3.Distance(eye, pose.HeadTarget);
+                    heads++;
                 }
+                float lowest = System.Math.Min(leftFoot.position.y, rightFoot.position.y) - rig.AnkleHeight * pose.Scale;
+                sole += lowest;
+                if (System.Math.Abs(lowest) <= 0.02f) contact++;
             }
             Assert.That(counted, Is.GreaterThan(0));
-            if (truthPelvisY != null)
-            {
-                // The shipped model's root error on this clip is ~9 cm (replay-truth.json "expected"); on the rig's scale, a margin.
-                Assert.That(hipsError / counted, Is.LessThan(0.15), "mean |hips height - true pelvis height on the rig's scale|, m");
-            }
-            else
-            {
-                Assert.That(hipsSum / counted, Is.EqualTo(restHips).Within(0.25), "mean hips height");
-            }
-            // Arm IK: hands within 5 cm of the controllers' wrist point whenever the arm can reach.
-            Assert.That(handsOk, Is.GreaterThan(counted * 7 / 10), "frames with both hands within 5 cm");
+            Assert.That(handError / hands, Is.LessThan(0.01), "mean |hand - wrist target implied by the controller|, m");
+            Assert.That(headError / heads, Is.LessThan(0.01), "mean |eye point - HMD|, m");
+            Assert.That(System.Math.Abs(sole / counted), Is.LessThan(0.03), "mean lowest sole height, m");
+            Assert.That(contact, Is.GreaterThanOrEqualTo(counted * 8 / 10), "frames with the lower foot within 2 cm of the floor");
         }
 
-        /// <summary>Pelvis heights from replay-truth.json without a JSON library: the numbers after "positions", 66 per frame.</summary>
-        static float[] TruthPelvisHeights(string json, int frames)
+        // With the head shift and the foot logic off the hips are the model's pelvis on the user's
+        // scale: the engine-free driver puts them 3.2 cm from the recording's true pelvis on average.
+        [UnityTest]
+        public IEnumerator WithoutHeadAndFootFittingTheHipsFollowTheTruePelvis()
+        {
+            string path = FindRecording();
+            if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
+            TrackerFrame[] frames = TrackerCsvFile.ReadFrames(path);
+            string truthPath = Path.Combine(Path.GetDirectoryName(path), "replay-truth.json");
+            if (!File.Exists(truthPath)) Assert.Ignore("no replay-truth.json next to " + path);
+            Vector3[] truth = TruthPelvis(File.ReadAllText(truthPath), frames.Length);
+            Assert.That(truth, Is.Not.Null, truthPath);
+            var source = new PlaybackSource(frames, _space.transform);
+            var avatar = AddAvatar(source, PoseBackend.Managed, a =>
+            {
+                a.rig.headPositionMaxShift = 0f; a.rig.groundContact = false; a.rig.floorClamp = false; a.rig.footLock = false;
+            });
+            Transform hips = _rig.GetBoneTransform(HumanBodyBones.Hips);
+            int counted = 0;
+            double error = 0;
+            while (!source.Done)
+            {
+                yield return null;
+                int i = source.Index;
+                if (i < 60) continue;
+                error += Vector3.Distance(hips.position, truth[i]);
+                counted++;
+            }
+            Assert.That(counted, Is.GreaterThan(0));
+            Assert.That(error / counted, Is.LessThan(0.04), "mean |hips - true pelvis|, m");
+        }
+
+        [UnityTest]
+        public IEnumerator ADestroyedTrackerComponentIsNoSource()
+        {
+            var frames = new TrackerFrame[4];
+            var avatar = AddAvatar(new PlaybackSource(frames, _space.transform), PoseBackend.Managed);
+            var component = new GameObject("Transform Source").AddComponent<TransformTrackerSource>();
+            avatar.Source = component;
+            Assert.That(avatar.Source, Is.SameAs(component));
+            Kill(component.gameObject);
+            yield return null;
+            Assert.That(avatar.Source, Is.Null, "a destroyed component still counted as a source");
+            Assert.That(GeoPoseAvatar.IsAlive(component), Is.False);
+        }
+
+        /// <summary>Pelvis positions from replay-truth.json without a JSON library: the numbers after "positions", 66 per frame.</summary>
+        static Vector3[] TruthPelvis(string json, int frames)
         {
             int at = json.IndexOf("\"positions\"", System.StringComparison.Ordinal);
             if (at < 0) return null;
             at = json.IndexOf('[', at);
-            var y = new float[frames];
+            var p = new Vector3[frames];
+            var v = new float[3];
             int number = 0, n = frames * 66;
             for (int i = at; i < json.Length && number < n; i++)
             {
@@ -164,18 +215,13 @@ namespace GeoPose.Tests.Unity
                 if (c != '-' && (c < '0' || c > '9')) continue;
                 int j = i;
                 while (j < json.Length && "+-.eE0123456789".IndexOf(json[j]) >= 0) j++;
-                float v = float.Parse(json.Substring(i, j - i), System.Globalization.CultureInfo.InvariantCulture);
-                if (number % 66 == 1) y[number / 66] = v;
+                float x = float.Parse(json.Substring(i, j - i), System.Globalization.CultureInfo.InvariantCulture);
+                int k = number % 66;
+                if (k < 3) { v[k] = x; if (k == 2) p[number / 66] = new Vector3(v[0], v[1], v[2]); }
                 number++;
                 i = j - 1;
             }
-            return number == n ? y : null;
-        }
-
-        static Vector3 Wrist(TrackerSample c, float side, float userScale)
-        {
-            Vec3 w = c.Position - c.Rotation * new Vec3(side * 0.08f * userScale, 0f, 0f);
-            return UnityConvert.ToUnity(w);
+            return number == n ? p : null;
         }
 
         [UnityTest]

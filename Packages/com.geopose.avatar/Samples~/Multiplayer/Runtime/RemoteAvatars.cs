@@ -6,8 +6,10 @@ namespace GeoPose.Avatar.Samples.Multiplayer
 {
     /// <summary>
     /// Every remote player's avatar, rebuilt locally: one jitter buffer and one rig per player, and
-    /// ONE <see cref="PosePipeline"/> for all of them, so all remote avatars share one batched model
-    /// call per frame (Runtime/Core's batch path) instead of one call each.
+    /// ONE <see cref="AvatarDriver"/> for all of them, so all remote avatars share one batched model
+    /// call per frame (Runtime/Core's batch path) instead of one call each. Each remote player gets
+    /// the same per-frame product as the local avatar: its own height calibration (from its HMD
+    /// stream), input scaling, smoothing and the retarget solve.
     /// </summary>
     public sealed class RemoteAvatars : IDisposable
     {
@@ -22,33 +24,39 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         }
 
         readonly Slot[] _slots;
-        readonly PosePipeline _pipeline;
-        readonly float _trainingEyeHeight;
+        readonly AvatarDriver _driver;
 
         /// <summary>Model calls made so far (one per frame with due ticks, whatever the number of avatars).</summary>
-        public long ModelCalls { get; private set; }
+        public long ModelCalls => _driver.Pipeline.Stats.ModelCalls;
 
         /// <summary>Remote players with a slot.</summary>
         public int Active { get; private set; }
 
+        /// <summary>The driver of all remote avatars (avatar i is rig i).</summary>
+        public AvatarDriver Driver => _driver;
+
         /// <summary>
         /// Creates the crowd: <paramref name="rigs"/>[i] is driven in tracking space <paramref name="spaces"/>[i]
-        /// (each remote player's room placed where the scene wants it).
+        /// (each remote player's room placed where the scene wants it). Senders send tracker poses
+        /// (device offsets applied), so the driver applies none.
         /// </summary>
-        public RemoteAvatars(IPoseModel model, Animator[] rigs, Transform[] spaces, float trainingEyeHeight, PipelineSettings settings = null)
+        public RemoteAvatars(IPoseModel model, Animator[] rigs, Transform[] spaces, float trainingEyeHeight, AvatarDriverSettings settings = null)
         {
             if (rigs == null || spaces == null || rigs.Length != spaces.Length || rigs.Length == 0)
                 throw new ArgumentException("one tracking space per rig, at least one rig");
             _slots = new Slot[rigs.Length];
+            var descriptions = new RigDescription[rigs.Length];
             for (int i = 0; i < rigs.Length; i++)
             {
-                var rig = new HumanoidRetargeter(rigs[i], new RigOptions());
-                rig.CaptureRestPose();
-                if (!rig.IsReady) throw new ArgumentException("rig " + i + " ('" + rigs[i].name + "'): " + rig.Problem);
+                var rig = new HumanoidRetargeter(rigs[i]);
+                if (rig.Rig == null) throw new ArgumentException("rig " + i + " ('" + (rigs[i] != null ? rigs[i].name : "null") + "'): " + rig.Problem);
+                descriptions[i] = rig.Rig;
                 _slots[i] = new Slot { Rig = rig, Space = spaces[i] };
             }
-            _trainingEyeHeight = trainingEyeHeight;
-            _pipeline = new PosePipeline(model, Skeleton.Canonical(), rigs.Length, settings, ownsModel: true);
+            settings = settings ?? new AvatarDriverSettings();
+            settings.ApplyDeviceOffsets = false;
+            settings.TrainingEyeHeight = trainingEyeHeight;
+            _driver = new AvatarDriver(model, descriptions, settings, ownsModel: true);
         }
 
         /// <summary>Queues a decoded frame of a remote player (a new player takes a free slot; none free: ignored).</summary>
@@ -62,43 +70,40 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         Slot Find(ulong player)
         {
             Slot free = null;
-            foreach (var s in _slots)
+            int freeIndex = -1;
+            for (int i = 0; i < _slots.Length; i++)
             {
+                Slot s = _slots[i];
                 if (s.Used && s.Player == player) return s;
-                if (!s.Used && free == null) free = s;
+                if (!s.Used && free == null) { free = s; freeIndex = i; }
             }
-            if (free != null) { free.Used = true; free.Player = player; Active++; }
+            if (free != null)
+            {
+                free.Used = true; free.Player = player; Active++;
+                _driver.ResetAvatar(freeIndex); // a new player: its own calibration and history
+            }
             return free;
         }
 
-        /// <summary>Plays every remote avatar out at local time <paramref name="now"/>: one batched model call, then the rigs.</summary>
+        /// <summary>Plays every remote avatar out at local time <paramref name="now"/>: one batched model call, the solves, then the rigs.</summary>
         public void Step(double now, float deltaTime)
         {
             for (int i = 0; i < _slots.Length; i++)
             {
                 Slot s = _slots[i];
                 if (!s.Used || !s.Buffer.TrySample(now, out s.Frame)) continue;
-                _pipeline.Submit(i, in s.Frame);
+                _driver.Submit(i, in s.Frame);
             }
-            ModelCalls += _pipeline.Update();
+            _driver.Update();
             for (int i = 0; i < _slots.Length; i++)
             {
                 Slot s = _slots[i];
                 if (!s.Used) continue;
-                var input = new RetargetInput
-                {
-                    Pose = _pipeline.Pose(i),
-                    Trackers = s.Frame,
-                    TrackingSpace = s.Space,
-                    UserScale = 1f, // senders send tracker poses at their own scale; no per-remote calibration in the sample
-                    RigScale = s.Rig.RigEyeHeight / _trainingEyeHeight,
-                    DeltaTime = deltaTime,
-                };
-                s.Rig.Apply(in input);
+                s.Rig.Apply(_driver.Output(i), s.Space);
             }
         }
 
-        /// <summary>Disposes the pipeline and the model it owns.</summary>
-        public void Dispose() => _pipeline.Dispose();
+        /// <summary>Disposes the driver and the model it owns.</summary>
+        public void Dispose() => _driver.Dispose();
     }
 }

@@ -22,6 +22,22 @@ namespace GeoPose.Core.Tests.Avatar
         }
 
         [Test]
+        public void ProbeProcedural()
+        {
+            var frames = DriverRun.Replay();
+            var truth = DriverRun.TruthPelvis();
+            using (var d = DriverRun.Driver(null, TestRigs.Procedural()))
+                TestContext.WriteLine("procedural: " + DriverRun.Measure(d, frames, Settle, null, truth));
+            using (var d = DriverRun.Driver())
+                TestContext.WriteLine("canonical: " + DriverRun.Measure(d, frames, Settle, null, truth));
+            using (var d = DriverRun.Driver(null, DriverRun.TruthRig()))
+                TestContext.WriteLine("truth rig: " + DriverRun.Measure(d, frames, Settle, null, truth));
+            var noIk = DriverRun.RecordingSettings(); noIk.Rig.HeadPositionMaxShift = 0f;
+            using (var d = DriverRun.Driver(noIk))
+                TestContext.WriteLine("canonical, no head shift: " + DriverRun.Measure(d, frames, Settle, null, truth));
+        }
+
+        [Test]
         public void ProbeContact()
         {
             var frames = DriverRun.Replay();

@@ -9,14 +9,14 @@ namespace GeoPose.Core.Tests.Avatar
     sealed class DriverStats
     {
         public int Frames, NaNFrames, StandingFrames, ContactFrames;
-        public double HandErrorMean, HandErrorMax, HeadErrorMean, HeadErrorMax, LowestSoleMeanStanding, PenetrationMax;
+        public double HipsErrorMean, HandErrorMean, HandErrorMax, HeadErrorMean, HeadErrorMax, LowestSoleMeanStanding, PenetrationMax;
         public float EyeHeight;
 
         public override string ToString() =>
             "frames " + Frames + ", NaN " + NaNFrames + ", hand error mean " + Cm(HandErrorMean) + " max " + Cm(HandErrorMax) +
             ", head error mean " + Cm(HeadErrorMean) + " max " + Cm(HeadErrorMax) +
             ", standing " + StandingFrames + " frames: contact " + (StandingFrames > 0 ? (100.0 * ContactFrames / StandingFrames).ToString("0.#") : "-") +
-            " %, lowest sole mean " + Cm(LowestSoleMeanStanding) + ", penetration max " + Cm(PenetrationMax) + ", eye height " + EyeHeight.ToString("0.###") + " m";
+            " %, lowest sole mean " + Cm(LowestSoleMeanStanding) + ", penetration max " + Cm(PenetrationMax) + ", eye height " + EyeHeight.ToString("0.###") + " m, hips vs truth pelvis " + Cm(HipsErrorMean);
 
         static string Cm(double m) => (m * 100.0).ToString("0.##") + " cm";
     }
@@ -32,6 +32,46 @@ namespace GeoPose.Core.Tests.Avatar
             string path = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
             if (path == null) Assert.Ignore("Runtime/Models/geopose-weights.bytes not found (run `make ship`)");
             return _weights = PoseWeights.Read(path);
+        }
+
+        /// <summary>replay-truth.json's pelvis position per frame (60 Hz, the recording's frames).</summary>
+        public static Vec3[] TruthPelvis()
+        {
+            string path = TestData.Find("replay-truth.json");
+            if (path == null) Assert.Ignore("Tests/Data~/replay-truth.json not found");
+            var root = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "replay-truth.json");
+            var frames = MiniJson.Arr(MiniJson.Get(root, "positions"), "positions");
+            var o = new Vec3[frames.Count];
+            for (int i = 0; i < o.Length; i++)
+            {
+                double[] p = MiniJson.Numbers(MiniJson.Arr(frames[i], "positions[" + i + "]")[0], "pelvis");
+                o[i] = new Vec3((float)p[0], (float)p[1], (float)p[2]);
+            }
+            return o;
+        }
+
+        /// <summary>The recorded player's own skeleton (replay-truth.json offsets) as a rig.</summary>
+        public static RigDescription TruthRig()
+        {
+            string path = TestData.Find("replay-truth.json");
+            if (path == null) Assert.Ignore("Tests/Data~/replay-truth.json not found");
+            var root = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "replay-truth.json");
+            var list = MiniJson.Arr(MiniJson.Get(root, "offsets"), "offsets");
+            var offsets = new Vec3[list.Count];
+            for (int i = 0; i < offsets.Length; i++) { double[] a = MiniJson.Numbers(list[i], "offsets[" + i + "]"); offsets[i] = new Vec3((float)a[0], (float)a[1], (float)a[2]); }
+            return RigDescription.FromSkeleton(Skeleton.CanonicalWithOffsets(offsets));
+        }
+
+        /// <summary>The truth's head height per frame (point 5), for "standing".</summary>
+        public static float[] TruthHeadHeight()
+        {
+            string path = TestData.Find("replay-truth.json");
+            if (path == null) Assert.Ignore("Tests/Data~/replay-truth.json not found");
+            var root = MiniJson.Obj(MiniJson.Parse(File.ReadAllText(path)), "replay-truth.json");
+            var frames = MiniJson.Arr(MiniJson.Get(root, "positions"), "positions");
+            var o = new float[frames.Count];
+            for (int i = 0; i < o.Length; i++) o[i] = (float)MiniJson.Numbers(MiniJson.Arr(frames[i], "positions[" + i + "]")[5], "head")[1];
+            return o;
         }
 
         public static List<TrackerFrame> Replay()
@@ -76,12 +116,12 @@ namespace GeoPose.Core.Tests.Avatar
         /// Replays frames through a driver, measuring from frame <paramref name="skip"/> on (the
         /// calibration settles first). standing[i]: whether frame i counts for the floor metrics.
         /// </summary>
-        public static DriverStats Measure(AvatarDriver d, IList<TrackerFrame> frames, int skip, Func<int, bool> standing = null)
+        public static DriverStats Measure(AvatarDriver d, IList<TrackerFrame> frames, int skip, Func<int, bool> standing = null, Vec3[] truthPelvis = null)
         {
             var st = new DriverStats();
             RigDescription rig = d.Rig(0);
             int lh = rig.BoneOf(RigDescription.LeftHandSlot), rh = rig.BoneOf(RigDescription.RightHandSlot);
-            int handN = 0, headN = 0;
+            int handN = 0, headN = 0, hipsN = 0;
             for (int i = 0; i < frames.Count; i++)
             {
                 RigPose p = d.Step(frames[i]);
@@ -92,6 +132,7 @@ namespace GeoPose.Core.Tests.Avatar
                 if (p.RightTracked) { double e = Vec3.Distance(p.Positions[rh], p.RightWristTarget); st.HandErrorMean += e; st.HandErrorMax = Math.Max(st.HandErrorMax, e); handN++; }
                 if (p.HeadTracked) { double e = Vec3.Distance(p.EyePoint, p.HeadTarget); st.HeadErrorMean += e; st.HeadErrorMax = Math.Max(st.HeadErrorMax, e); headN++; }
                 st.PenetrationMax = Math.Max(st.PenetrationMax, -p.LowestSoleHeight);
+                if (truthPelvis != null && i < truthPelvis.Length) { st.HipsErrorMean += Vec3.Distance(p.HipsPosition, truthPelvis[i]); hipsN++; }
                 if (standing == null || standing(i))
                 {
                     st.StandingFrames++;
@@ -100,6 +141,7 @@ namespace GeoPose.Core.Tests.Avatar
                 }
             }
             if (handN > 0) st.HandErrorMean /= handN;
+            if (hipsN > 0) st.HipsErrorMean /= hipsN;
             if (headN > 0) st.HeadErrorMean /= headN;
             if (st.StandingFrames > 0) st.LowestSoleMeanStanding /= st.StandingFrames;
             st.EyeHeight = d.Height(0).UserEyeHeight;
