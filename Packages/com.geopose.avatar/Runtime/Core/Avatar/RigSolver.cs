@@ -139,7 +139,7 @@ namespace GeoPose.Core
             float lSole = p[_lAnkle].Y - ankle - floor, rSole = p[_rAnkle].Y - ankle - floor;
             float lower = Math.Min(lSole, rSole);
             float dy = 0f;
-            bool keepAbove = set.GroundContact || set.FloorClamp;
+            bool keepAbove = set.GroundContact; // without it the floor clamp lifts the hips instead
             if (set.GroundContact && lower < set.GroundContactRange / s) dy = -lower;
             Vec3 lTarget = p[_lAnkle] + new Vec3(0f, dy, 0f), rTarget = p[_rAnkle] + new Vec3(0f, dy, 0f);
             if (keepAbove)

@@ -5,67 +5,76 @@ using NUnit.Framework;
 namespace GeoPose.Core.Tests.Avatar
 {
     /// <summary>
-    /// The driver on the bundled 60 Hz recording and on scaled copies of it (players of other
-    /// heights): hands on the controllers' wrist targets and the eye point on the HMD (IK on), feet
-    /// on the floor while the player stands, the calibrated eye height, no NaN.
+    /// The driver with the component's defaults on the bundled 60 Hz recording and on scaled copies
+    /// of it (players of 1.50, 1.75 and 2.00 m eye height): hands on the controllers' wrist targets
+    /// and the eye point on the HMD (IK on), feet on the floor while the player stands upright, the
+    /// calibrated eye height against the truth, no NaN. What each case measured is printed.
     /// </summary>
     public class AvatarDriverReplayTests
     {
         const int Settle = 60; // 1 s: the automatic calibration needs 0.5 s of a level head
 
-        static AvatarDriverSettings Mode(int m)
+        static IEnumerable<TestCaseData> Players()
         {
+            yield return new TestCaseData(0f).SetName("TheRecordedPlayer");
+            yield return new TestCaseData(1.50f).SetName("APlayerOf1_50m");
+            yield return new TestCaseData(1.75f).SetName("APlayerOf1_75m");
+            yield return new TestCaseData(2.00f).SetName("APlayerOf2_00m");
+        }
+
+        [TestCaseSource(nameof(Players))]
+        public void HandsHeadAndFeetMeetTheirTargets(float eyeHeight)
+        {
+            var recorded = DriverRun.Replay();
+            float trueEye = DriverRun.TrueEyeHeight(recorded);
+            float k = eyeHeight > 0f ? eyeHeight / trueEye : 1f;
+            var frames = DriverRun.Scaled(recorded, k);
+            bool[] upright = DriverRun.Upright(0.9f);
+            var rigs = new[] { RigDescription.Canonical(), TestRigs.Procedural() };
+            var rigNames = new[] { "canonical rig", "procedural rig" };
+            for (int r = 0; r < rigs.Length; r++)
+            {
+                RigDescription rig = rigs[r];
+                DriverStats st;
+                using (var d = DriverRun.Driver(null, rig)) st = DriverRun.Measure(d, frames, Settle, i => i < upright.Length && upright[i]);
+                TestContext.WriteLine(rigNames[r] + ", true eye height " + (trueEye * k).ToString("0.000") + " m: " + st);
+                Assert.That(st.NaNFrames, Is.EqualTo(0));
+                Assert.That(st.HandErrorMean, Is.LessThan(0.01), "hand to wrist target, mean m");
+                Assert.That(st.HeadErrorMean, Is.LessThan(0.01), "eye point to HMD, mean m");
+                Assert.That(st.StandingFrames, Is.GreaterThan(100));
+                Assert.That((double)st.ContactFrames / st.StandingFrames, Is.GreaterThanOrEqualTo(0.8), "upright frames with the lower sole within 2 cm of the floor");
+                Assert.That(Math.Abs(st.LowestSoleMeanStanding), Is.LessThanOrEqualTo(0.03), "lowest sole height while upright, mean m");
+                Assert.That(st.PenetrationMax, Is.LessThan(0.005), "no sinking");
+                Assert.That(st.EyeHeight, Is.EqualTo(trueEye * k).Within(0.03), "calibrated eye height, m");
+            }
+        }
+
+        [Test]
+        public void TheWindowedModelMeetsTheSameTargets()
+        {
+            var frames = DriverRun.Replay();
+            DriverStats st;
+            using (var d = DriverRun.Driver(kind: PoseModelKind.Windowed)) st = DriverRun.Measure(d, frames, Settle);
+            TestContext.WriteLine("windowed: " + st);
+            Assert.That(st.NaNFrames, Is.EqualTo(0));
+            Assert.That(st.HandErrorMean, Is.LessThan(0.01));
+            Assert.That(st.HeadErrorMean, Is.LessThan(0.01));
+        }
+
+        [Test]
+        public void OffTheHeadShiftTheHipsAreTheModelsPelvisOnTheUsersScale()
+        {
+            // The head shift moves the body to the HMD; without it (and without the foot logic) the
+            // hips are the model's pelvis scaled back to the user: the shipped model's root error on
+            // this clip is ~2 cm (replay-truth.json "expected"), the calibration adds a little.
+            var frames = DriverRun.Replay();
+            Vec3[] truth = DriverRun.TruthPelvis();
             var s = DriverRun.RecordingSettings();
-            if (m >= 1) { s.Rig.FloorClamp = false; s.Rig.GroundContact = false; s.Rig.FootLock = false; }
-            if (m >= 2) s.AutoCalibrateHeight = false;
-            return s;
-        }
-
-        [Test]
-        public void ProbeProcedural()
-        {
-            var frames = DriverRun.Replay();
-            var truth = DriverRun.TruthPelvis();
-            using (var d = DriverRun.Driver(null, TestRigs.Procedural()))
-                TestContext.WriteLine("procedural: " + DriverRun.Measure(d, frames, Settle, null, truth));
-            using (var d = DriverRun.Driver())
-                TestContext.WriteLine("canonical: " + DriverRun.Measure(d, frames, Settle, null, truth));
-            using (var d = DriverRun.Driver(null, DriverRun.TruthRig()))
-                TestContext.WriteLine("truth rig: " + DriverRun.Measure(d, frames, Settle, null, truth));
-            var noIk = DriverRun.RecordingSettings(); noIk.Rig.HeadPositionMaxShift = 0f;
-            using (var d = DriverRun.Driver(noIk))
-                TestContext.WriteLine("canonical, no head shift: " + DriverRun.Measure(d, frames, Settle, null, truth));
-        }
-
-        [Test]
-        public void ProbeContact()
-        {
-            var frames = DriverRun.Replay();
-            foreach (float k in new[] { 1f, 2.0f / 1.45f })
-                using (var d = DriverRun.Driver())
-                {
-                    var sc = DriverRun.Scaled(frames, k);
-                    string line = "";
-                    for (int i = 0; i < sc.Count; i++)
-                    {
-                        RigPose p = d.Step(sc[i]);
-                        if (i >= Settle && Math.Abs(p.LowestSoleHeight) > 0.02f) line += i + ":" + (p.LowestSoleHeight * 100).ToString("0.#") + " ";
-                    }
-                    TestContext.WriteLine(k + " " + line);
-                }
-        }
-
-        [Test]
-        public void Probe()
-        {
-            var frames = DriverRun.Replay();
-            foreach (float k in new[] { 1f, 2.0f / 1.45f })
-            foreach (int mode in new[] { 0, 1, 2 })
-                using (var d = DriverRun.Driver(Mode(mode)))
-                {
-                    if (mode == 2) d.CalibrateHeight(1.4413f * k);
-                    TestContext.WriteLine(k + ": " + DriverRun.Measure(d, DriverRun.Scaled(frames, k), Settle));
-                }
+            s.Rig.HeadPositionMaxShift = 0f; s.Rig.GroundContact = false; s.Rig.FloorClamp = false; s.Rig.FootLock = false;
+            DriverStats st;
+            using (var d = DriverRun.Driver(s)) st = DriverRun.Measure(d, frames, Settle, null, truth);
+            TestContext.WriteLine("no head shift, no foot logic: " + st);
+            Assert.That(st.HipsErrorMean, Is.LessThan(0.04), "hips to the true pelvis, mean m");
         }
     }
 }

@@ -62,7 +62,7 @@ namespace GeoPose.Core.Tests.Avatar
             return RigDescription.FromSkeleton(Skeleton.CanonicalWithOffsets(offsets));
         }
 
-        /// <summary>The truth's head height per frame (point 5), for "standing".</summary>
+        /// <summary>The truth's head height per frame (point 5).</summary>
         public static float[] TruthHeadHeight()
         {
             string path = TestData.Find("replay-truth.json");
@@ -72,6 +72,31 @@ namespace GeoPose.Core.Tests.Avatar
             var o = new float[frames.Count];
             for (int i = 0; i < o.Length; i++) o[i] = (float)MiniJson.Numbers(MiniJson.Arr(frames[i], "positions[" + i + "]")[5], "head")[1];
             return o;
+        }
+
+        /// <summary>Frames where the recorded player stands upright: the true head at least this fraction of its highest.</summary>
+        public static bool[] Upright(float fraction)
+        {
+            float[] head = TruthHeadHeight();
+            float max = 0f;
+            foreach (float h in head) max = Math.Max(max, h);
+            var o = new bool[head.Length];
+            for (int i = 0; i < o.Length; i++) o[i] = head[i] >= fraction * max;
+            return o;
+        }
+
+        /// <summary>
+        /// The recorded player's standing eye height, from the truth and the recording but not from
+        /// the calibration's method: the median HMD height over the frames where the true head is
+        /// within 2 % of its highest.
+        /// </summary>
+        public static float TrueEyeHeight(List<TrackerFrame> frames)
+        {
+            bool[] up = Upright(0.98f);
+            var h = new List<float>();
+            for (int i = 0; i < frames.Count && i < up.Length; i++) if (up[i] && frames[i].Head.Tracked) h.Add(frames[i].Head.Position.Y);
+            h.Sort();
+            return h[h.Count / 2];
         }
 
         public static List<TrackerFrame> Replay()

@@ -52,8 +52,9 @@ namespace GeoPose.Core.Tests.Solvers
             var target = new Vec3(0f, 0f, 2f);
             Assert.That(TwoBoneIK.Solve(root, mid, tip, target, new Vec3(0f, -1f, 0f), out var rd, out var md), Is.True);
             Vec3 newTip = Apply(rd, md, root, mid, tip, out _);
-            Assert.That(newTip.Z, Is.GreaterThan(0.59f));
-            Assert.That(Vec3.Distance(newTip, new Vec3(0f, 0f, 0.6f)), Is.LessThan(0.1f)); // degrees; float acos near 1 resolves ~0.03
+            // The chain stretches straight at the target; the solver clamps the reach 0.1 mm short of
+            // 0.6 m (so the bend stays defined), which is all it misses by.
+            Assert.That(Vec3.Distance(newTip, new Vec3(0f, 0f, 0.6f)), Is.LessThan(2e-4f));
         }
 
         [Test]
