@@ -23,10 +23,36 @@ namespace GeoPose.Benchmarks
     /// </summary>
     static class Program
     {
+        static List<Row> Rows(Summary[] summaries)
+        {
+            var results = new List<Row>();
+            foreach (var s in summaries)
+                foreach (BenchmarkReport r in s.Reports)
+                {
+                    if (r.ResultStatistics == null) continue;
+                    var p = r.BenchmarkCase.Parameters;
+                    var type = r.BenchmarkCase.Descriptor.Type;
+                    bool batched = type == typeof(BatchBenchmarks);
+                    bool driver = type == typeof(DriverBenchmarks);
+                    results.Add(new Row
+                    {
+                        Method = r.BenchmarkCase.Descriptor.WorkloadMethodDisplayInfo,
+                        Kind = driver ? nameof(GeoPose.Core.PoseModelKind.Streaming) : p["Kind"].ToString(),
+                        Backend = batched ? p["Backend"].ToString()
+                            : type == typeof(ManagedFrameBenchmarks) || driver ? nameof(Backend.Managed) : nameof(Backend.OnnxRuntime),
+                        Avatars = batched ? (int)p["Avatars"] : 1,
+                        MeanNs = r.ResultStatistics.Median,
+                        ErrorNs = r.ResultStatistics.StandardError,
+                        AllocBytes = r.GcStats.GetBytesAllocatedPerOperation(r.BenchmarkCase) ?? -1,
+                    });
+                }
+            return results;
+        }
+
         static int Main(string[] args)
         {
             CultureInfo.CurrentCulture = CultureInfo.InvariantCulture;
-            bool quick = false, profileOnly = false;
+            bool quick = false, profileOnly = false, driverOnly = false;
             string summaryPath = null, artifacts = null;
             for (int i = 0; i < args.Length; i++)
             {
@@ -36,8 +62,9 @@ namespace GeoPose.Benchmarks
                     case "--summary": summaryPath = args[++i]; break;
                     case "--artifacts": artifacts = args[++i]; break;
                     case "--profile-only": profileOnly = true; break;
+                    case "--driver-only": driverOnly = true; break;
                     default:
-                        Console.Error.WriteLine("unknown argument '" + args[i] + "'\nusage: GeoPose.Benchmarks [--quick] [--summary FILE.md] [--artifacts DIR] [--profile-only]");
+                        Console.Error.WriteLine("unknown argument '" + args[i] + "'\nusage: GeoPose.Benchmarks [--quick] [--summary FILE.md] [--artifacts DIR] [--profile-only] [--driver-only]");
                         return 2;
                 }
             }
@@ -67,33 +94,27 @@ namespace GeoPose.Benchmarks
                 .WithOptions(ConfigOptions.JoinSummary);
 
             var started = DateTime.UtcNow;
+            if (driverOnly)
+            {
+                // The avatar driver's rows alone (its section of the summary), without the ORT tables.
+                var rows = Rows(BenchmarkRunner.Run(new[] { typeof(DriverBenchmarks) }, config));
+                Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
+                string dmd = "# GeoPose avatar driver per-frame time (C#, one thread)\n\nCommand: `dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- " + string.Join(" ", args) + "`" +
+                    (quick ? " (quick: ShortRun, 5 iterations, numbers are indicative)" : "") + "; took " + (DateTime.UtcNow - started).TotalSeconds.ToString("F0") + " s.\n\n" + SummaryWriter.DriverMarkdown(rows);
+                File.WriteAllText(summaryPath, dmd);
+                Console.WriteLine();
+                Console.WriteLine(dmd);
+                Console.WriteLine("summary written to " + summaryPath);
+                return rows.Count == 0 ? 1 : 0;
+            }
             // Interleaved and profiler tables first: they also take the process's first ORT sessions
             // (which measured several times slower inside BenchmarkDotNet when they came first).
             Roofline.Result roof = Roofline.Measure();
             string interleaved = Interleaved.Markdown(quick ? 15 : 40, 5.0);
             string profile = OrtProfile.Markdown(quick ? 200 : 1000, Path.Combine(artifacts, "ort-profile"));
-            Summary[] summaries = BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(ManagedFrameBenchmarks), typeof(BatchBenchmarks) }, config);
-            var results = new List<Row>();
-            foreach (var s in summaries)
-                foreach (BenchmarkReport r in s.Reports)
-                {
-                    if (r.ResultStatistics == null) continue;
-                    var p = r.BenchmarkCase.Parameters;
-                    bool batched = r.BenchmarkCase.Descriptor.Type == typeof(BatchBenchmarks);
-                    results.Add(new Row
-                    {
-                        Method = r.BenchmarkCase.Descriptor.WorkloadMethodDisplayInfo,
-                        Kind = p["Kind"].ToString(),
-                        Backend = batched ? p["Backend"].ToString()
-                            : r.BenchmarkCase.Descriptor.Type == typeof(ManagedFrameBenchmarks) ? nameof(Backend.Managed) : nameof(Backend.OnnxRuntime),
-                        Avatars = batched ? (int)p["Avatars"] : 1,
-                        MeanNs = r.ResultStatistics.Median,
-                        ErrorNs = r.ResultStatistics.StandardError,
-                        AllocBytes = r.GcStats.GetBytesAllocatedPerOperation(r.BenchmarkCase) ?? -1,
-                    });
-                }
+            var results = Rows(BenchmarkRunner.Run(new[] { typeof(FrameBenchmarks), typeof(ManagedFrameBenchmarks), typeof(BatchBenchmarks), typeof(DriverBenchmarks) }, config));
             Directory.CreateDirectory(Path.GetDirectoryName(summaryPath));
-            string md = SummaryWriter.Markdown(results, roof, quick, args, DateTime.UtcNow - started) + Environment.NewLine + interleaved + profile;
+            string md = SummaryWriter.Markdown(results, roof, quick, args, DateTime.UtcNow - started) + Environment.NewLine + SummaryWriter.DriverMarkdown(results) + Environment.NewLine + interleaved + profile;
             File.WriteAllText(summaryPath, md);
             Console.WriteLine();
             Console.WriteLine(md);

@@ -126,6 +126,28 @@ namespace GeoPose.Benchmarks
             return sb.ToString();
         }
 
+        /// <summary>The avatar driver's section: targets, the ratio to the model alone, allocation.</summary>
+        public static string DriverMarkdown(List<Row> rows)
+        {
+            double Get(string m) => rows.FirstOrDefault(r => r.Method == m && r.Backend == Managed)?.MeanNs / 1e6 ?? double.NaN;
+            long Alloc(string m) => rows.FirstOrDefault(r => r.Method == m && r.Backend == Managed)?.AllocBytes ?? -1;
+            double one = Get("DriverStreaming"), model = Get("DriverModelAlone"), solve = Get("DriverSolveAlone");
+            double crowd = Get("DriverCrowd32"), crowdModel = Get("DriverCrowd32ModelAlone");
+            var sb = new StringBuilder();
+            sb.AppendLine("## The avatar driver (managed backend, streaming, one thread)");
+            sb.AppendLine();
+            sb.AppendLine("AvatarDriver with the component's defaults: calibration, input scaling, guard, resampler, model, decode, smoothing, FK and the retarget solve (head shift, arm IK, ground contact, foot lock, floor clamp) on the canonical rig; DriverBenchmarks.");
+            sb.AppendLine();
+            sb.AppendLine("| case | ms per frame | target | met | model alone, ms | driver / model | allocated B/op |");
+            sb.AppendLine("|---|---|---|---|---|---|---|");
+            sb.AppendLine("| 1 avatar | " + F(one) + " | <= 0.1 | " + Met(one, 0.1) + " | " + F(model) + " | " + R(one / model) + " | " + Alloc("DriverStreaming") + " |");
+            sb.AppendLine("| " + DriverBenchmarks.Crowd + " avatars (one batched call + " + DriverBenchmarks.Crowd + " solves) | " + F(crowd) + " | <= 2 | " + Met(crowd, 2.0) + " | " + F(crowdModel) + " | " + R(crowd / crowdModel) + " | " + Alloc("DriverCrowd32") + " |");
+            sb.AppendLine("| the retarget solve alone (1 avatar) | " + F(solve) + " | | | | | " + Alloc("DriverSolveAlone") + " |");
+            return sb.ToString();
+        }
+
+        static string Met(double ms, double limit) => double.IsNaN(ms) ? "not measured" : ms <= limit ? "yes" : "no (" + R(ms / limit) + "x)";
+
         static void Target(StringBuilder sb, string what, double ort, double managed, double limit, double floor)
         {
             double best = Math.Min(double.IsNaN(ort) ? double.MaxValue : ort, double.IsNaN(managed) ? double.MaxValue : managed);
