@@ -5,8 +5,8 @@ namespace GeoPose.Avatar.Editor
 {
     /// <summary>
     /// Reports a broken inference-package setup in the Console after every script reload. Its own
-    /// assembly, with no references and no define constraints, so it compiles and speaks even when
-    /// the GeoPose assemblies do not (no supported package) or import nothing (both installed).
+    /// assembly, with no references and no define constraints, so it compiles and speaks whatever is
+    /// installed: no supported package (a warning: Managed backend only) or both (an error: nothing imports).
     /// </summary>
     [InitializeOnLoad]
     public static class InferencePackageCheck
@@ -17,7 +17,8 @@ namespace GeoPose.Avatar.Editor
         static InferencePackageCheck()
         {
             string problem = Problem;
-            if (problem != null) Debug.LogError(problem);
+            if (problem == InferencePackages.BothInstalled) Debug.LogError(problem);
+            else if (problem != null) Debug.LogWarning(problem);
         }
 
         // The asmdef's versionDefines, as values (static readonly rather than const: every branch

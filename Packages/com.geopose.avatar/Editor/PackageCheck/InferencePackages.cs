@@ -18,11 +18,15 @@ namespace GeoPose.Avatar.Editor
             "(the GeoPose resource set's models stay empty). Fix: Window > Package Manager > In Project > Sentis > Remove. " +
             "GeoPose Avatar depends on Inference Engine, which replaces Sentis (its upgrade guide removes Sentis first).";
 
-        /// <summary>Neither a supported Inference Engine nor a supported Sentis: the GeoPose scripts are not compiled.</summary>
+        /// <summary>
+        /// Neither a supported Inference Engine nor a supported Sentis: the GeoPose scripts compile, but
+        /// only the Managed backend runs and the .onnx models do not import.
+        /// </summary>
         public const string NoneSupported =
-            "GeoPose Avatar: its scripts need com.unity.ai.inference 2.2 or newer (or com.unity.sentis 2.0 to 2.1) and are " +
-            "not compiled without it, so GeoPose components are missing. Fix: Window > Package Manager > Unity Registry > " +
-            "Inference Engine > Install (or update), and remove an older Sentis.";
+            "GeoPose Avatar: no supported inference package is installed (com.unity.ai.inference 2.2 or newer, or " +
+            "com.unity.sentis 2.0 to 2.1), so the .onnx models do not import and only the Managed backend runs " +
+            "(GeoPoseAvatar > Backend = Managed). Fix: Window > Package Manager > Unity Registry > Inference Engine > " +
+            "Install (or update), and remove an older Sentis.";
 
         /// <summary>
         /// The problem with this set of packages, or null when there is none. <paramref name="hasInferenceEngine"/>
