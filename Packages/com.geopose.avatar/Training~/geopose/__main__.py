@@ -63,10 +63,25 @@ def _render(a):
     return 0
 
 
+def _lost(v):
+    if not v:
+        return None
+    try:
+        return float(v[0]), float(v[1]), v[2]
+    except ValueError:
+        raise SystemExit(f"recording: --lost AT SECONDS TRACKER: AT and SECONDS must be numbers, got {v[0]!r} {v[1]!r}")
+
+
 def _recording(a):
-    from .recording import write_recording
+    from .recording import HeadsetOptions, write_recording
+    headset = HeadsetOptions(eye_height=a.eye_height, floor_offset=a.floor_offset, time_jitter=a.time_jitter,
+                             zero_first_frame=a.zero_first_frame,
+                             time_step_back=tuple(a.time_step_back) if a.time_step_back else None,
+                             grip_offset=tuple(a.grip_offset) if a.grip_offset else (0.0, 0.0),
+                             lost=_lost(a.lost),
+                             seed=a.seed, decimals=a.decimals, truth_positions=not a.no_truth_positions)
     for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate,
-                             model=Path(a.model) if a.model else None, name=a.name):
+                             model=Path(a.model) if a.model else None, name=a.name, headset=headset):
         print(p)
     return 0
 
@@ -128,6 +143,21 @@ def main(argv=None) -> int:
     s.add_argument("--rate", type=float, default=60.0, help="rate of the recording (Hz); 60 = exact model ticks")
     s.add_argument("--model", help="checkpoint whose metrics on this recording go into the truth file")
     s.add_argument("--name", default="replay")
+    s.add_argument("--eye-height", type=float, help="scale the clip to a player of this standing eye height (m)")
+    s.add_argument("--floor-offset", type=float, default=0.0,
+                   help="the tracking floor lies this far below the real one (m): every height reads this much higher")
+    s.add_argument("--time-jitter", type=float, default=0.0, help="move each stamp by up to +- this (s); poses follow")
+    s.add_argument("--zero-first-frame", action="store_true", help="first row: every device at the origin, identity")
+    s.add_argument("--time-step-back", type=float, nargs=2, metavar=("AT", "BY"),
+                   help="from AT seconds on, the clock reads BY seconds early (a backwards step)")
+    s.add_argument("--grip-offset", type=float, nargs=2, metavar=("CM", "DEG"),
+                   help="controllers held CM off the wrist and tilted DEG about their x axis")
+    s.add_argument("--lost", nargs=3, metavar=("AT", "SECONDS", "TRACKER"),
+                   help="tracking lost (tracked = 0, pose frozen) for TRACKER: head, left, right, controllers, all")
+    s.add_argument("--seed", type=int, default=0, help="seed of the time jitter")
+    s.add_argument("--decimals", type=int, default=6, help="decimals of positions and quaternions in the CSV")
+    s.add_argument("--no-truth-positions", action="store_true",
+                   help="truth file without per-frame positions (only the recording's facts; small)")
     s.set_defaults(fn=_recording)
 
     a = p.parse_args(argv)

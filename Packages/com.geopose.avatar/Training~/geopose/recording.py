@@ -1,13 +1,19 @@
-"""`recording`: a tracker CSV (the runtime's recording contract, Documentation~/tracker-csv.md) made
+"""`recording`: a tracker CSV (the runtime's recording contract, Documentation~/tracker-formats.md) made
 from a mocap clip's imaginary trackers, plus its ground truth for the C# replay parity and the demo.
 
 The CSV is in tracking space (Unity axes, metres, seconds, floor y = 0). At rate 60 the timestamps
 are exact model ticks; another rate (a headset's 72/90/120 Hz) interpolates the trackers
 (positions linearly, rotations by slerp) at that rate.
+
+`HeadsetOptions` turns the clean clip into what a real headset session looks like: a player of
+another eye height (the clip scaled), a floor calibrated wrong, irregular frame times, a zero first
+frame, a clock stepping backwards, controllers held with a grip offset, tracking lost for a while.
+Every choice is written into the truth file's "recording" object so a test can read what to expect.
 """
 from __future__ import annotations
 
 import json
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,57 +28,192 @@ from .geometry import slerp
 HEADER = ["t"] + [f"{t}_{c}" for t in sk.TRACKERS for c in ("px", "py", "pz", "qx", "qy", "qz", "qw")] + \
          [f"{t}_tracked" for t in sk.TRACKERS]
 
+# What counts as standing when the eye height of a clip is measured: the HMD moving slower than
+# this horizontally (m/s) while the head is within 20 degrees of level (the height calibration's
+# condition in the runtime).
+STANDING_SPEED = 0.15
+LEVEL_SIN = np.sin(np.radians(20.0))
+TRACKER_NAMES = {"head": (0,), "left": (1,), "right": (2,), "controllers": (1, 2), "all": (0, 1, 2)}
+
+
+@dataclass
+class HeadsetOptions:
+    """How a real headset session differs from the clean clip (all off by default)."""
+    eye_height: float | None = None        # scale the clip so its standing eye height is this (m)
+    floor_offset: float = 0.0              # the tracking floor lies this far below the real one (m): every y reads this much higher
+    time_jitter: float = 0.0               # each stamp moves by up to +- this (s, uniform); poses are sampled at the moved stamp
+    zero_first_frame: bool = False         # the first row reports every device at the origin with identity rotation (tracked)
+    time_step_back: tuple[float, float] | None = None   # (at s, by s): from time `at` on, the stamps are `by` seconds early
+    grip_offset: tuple[float, float] = (0.0, 0.0)       # (cm, deg): controllers held that far off the wrist, tilted that much
+    lost: tuple[float, float, str] | None = None        # (at s, for s, head|left|right|controllers|all): tracked = 0, pose frozen
+    seed: int = 0
+    decimals: int = 6
+    truth_positions: bool = True           # False: the truth file holds the recording's facts only (small)
+
+    def __post_init__(self):
+        if self.eye_height is not None and not (0.9 <= self.eye_height <= 2.3):
+            raise SystemExit(f"recording: --eye-height {self.eye_height} m is outside 0.9-2.3 m")
+        if not (0.0 <= self.time_jitter < 0.1):
+            raise SystemExit(f"recording: --time-jitter {self.time_jitter} s must be in [0, 0.1)")
+        if self.lost is not None and self.lost[2] not in TRACKER_NAMES:
+            raise SystemExit(f"recording: --lost tracker '{self.lost[2]}' is not one of {', '.join(TRACKER_NAMES)}")
+        if not (3 <= self.decimals <= 9):
+            raise SystemExit(f"recording: --decimals {self.decimals} must be 3-9")
+
 
 def _interp(tp, tq, times, fps):
+    """Trackers at arbitrary times (s) from per-frame positions (T, 3, 3) and quaternions (T, 3, 4)."""
     u = times * fps
     i0 = np.clip(np.floor(u).astype(int), 0, len(tp) - 1)
     i1 = np.clip(i0 + 1, 0, len(tp) - 1)
-    a = (u - i0)[:, None, None]
+    a = np.clip(u - i0, 0.0, 1.0)[:, None, None]
     p = tp[i0] * (1 - a) + tp[i1] * a
-    q = slerp(tq[i0], tq[i1], a[..., 0])
+    q = slerp(tq[i0], tq[i1], a)   # a (T, 1, 1) broadcasts over the 3 trackers and the 4 components
     return p, q
 
 
-def write_csv(path: Path, times, pos, quat, comment: str):
-    rows = np.concatenate([times[:, None], np.concatenate([pos, quat], axis=-1).reshape(len(times), -1),
-                           np.ones((len(times), 3))], axis=1)
+def standing_eye_height(tp, tr, fps) -> tuple[float, np.ndarray]:
+    """The clip's standing eye height and the standing frames: the 90th percentile of the HMD height over
+    frames where the player stands still with the head level (upright standing: a slouch later in the
+    clip lowers the median, not this). Falls back to the 95th percentile over all frames when the
+    clip never stands still for 0.25 s."""
+    head = tp[:, 0]
+    speed = np.linalg.norm(np.gradient(head[:, [0, 2]], axis=0), axis=1) * fps
+    k = max(1, int(round(0.25 * fps)))
+    speed = np.convolve(speed, np.ones(k) / k, mode="same")
+    level = np.abs(tr[:, 0, 1, 2]) < LEVEL_SIN      # forward (third column) y component
+    mask = (speed < STANDING_SPEED) & level
+    if mask.sum() < k:
+        return float(np.percentile(head[:, 1], 95)), mask
+    return float(np.percentile(head[mask, 1], 90)), mask
+
+
+def _scaled(clip: F.Clip, s: float, floor_offset: float) -> F.Clip:
+    """The clip of a player s times as large (about the floor origin), seen through a floor offset."""
+    pos = clip.positions * s
+    pos[..., 1] += floor_offset
+    return replace(clip, positions=pos, offsets=clip.offsets * s)
+
+
+def scale_for_eye_height(clip: F.Clip, target: float) -> float:
+    """The scale that gives the clip this standing eye height (the HMD offset itself does not scale,
+    so the relation is affine: solved by a few fixed-point steps to well under a millimetre)."""
+    s = 1.0
+    for _ in range(6):
+        tp, tr = F.trackers(_scaled(clip, s, 0.0))
+        e, _ = standing_eye_height(tp, tr, clip.fps)
+        if abs(e - target) < 1e-5:
+            break
+        s *= target / e
+    return s
+
+
+def write_csv(path: Path, times, pos, quat, comment: str, tracked=None, decimals: int = 6):
+    n = len(times)
+    tracked = np.ones((n, 3)) if tracked is None else tracked
+    rows = np.concatenate([times[:, None], np.concatenate([pos, quat], axis=-1).reshape(n, -1), tracked], axis=1)
+    fmt = f"{{:.{decimals}f}}"
     with open(path, "w", newline="\n") as fh:
-        fh.write(f"# {comment}\n")
+        for line in comment.splitlines():
+            fh.write(f"# {line}\n")
         fh.write(",".join(HEADER) + "\n")
         for r in rows:
-            fh.write(",".join([f"{r[0]:.6f}"] + [f"{v:.6f}" for v in r[1:22]] + [str(int(v)) for v in r[22:]]) + "\n")
+            vals = [fmt.format(v) for v in r[1:22]]
+            vals = [(v[1:] if v.startswith("-") and v.strip("-0.") == "" else v) for v in vals]   # no "-0.0000"
+            fh.write(",".join([f"{r[0]:.6f}"] + vals + [str(int(v)) for v in r[22:]]) + "\n")
+
+
+def headset_session(tp, tq, fps: float, rate: float, o: HeadsetOptions):
+    """(stamps, motion times, positions (n, 3, 3), quaternions (n, 3, 4), tracked (n, 3)) of a session at `rate`."""
+    rng = np.random.default_rng(o.seed)
+    n_src = len(tp)
+    if abs(rate - fps) < 1e-6 and o.time_jitter == 0.0:
+        times = np.arange(n_src) / fps
+        pos, quat = tp.copy(), tq.copy()
+    else:
+        times = np.arange(0.0, (n_src - 1) / fps, 1.0 / rate)
+        if o.time_jitter > 0:
+            times[1:] += rng.uniform(-o.time_jitter, o.time_jitter, len(times) - 1)
+            times = np.sort(np.clip(times, 0.0, (n_src - 1) / fps))
+        pos, quat = _interp(tp, tq, times, fps)
+    n = len(times)
+    tracked = np.ones((n, 3))
+    cm, deg = o.grip_offset
+    if cm or deg:
+        # The player holds each controller a little off the wrist and tilted: the device pose is the
+        # tracker pose moved along its own (0, -1, 1)/sqrt 2 and turned about its own x axis.
+        r = g.quat_to_mat(quat[:, 1:])
+        d = np.array([0.0, -1.0, 1.0]) / np.sqrt(2.0) * (cm / 100.0)
+        pos[:, 1:] += np.einsum("tkij,j->tki", r, d)
+        tilt = g.axis_angle(np.array([1.0, 0.0, 0.0]), np.radians(deg))
+        quat[:, 1:] = g.mat_to_quat(r @ tilt)
+    if o.lost is not None:
+        at, dur, which = o.lost
+        idx = list(TRACKER_NAMES[which])
+        rows = np.nonzero((times >= at) & (times < at + dur))[0]
+        if len(rows):
+            keep = max(rows[0] - 1, 0)
+            pos[rows[:, None], idx] = pos[keep, idx]
+            quat[rows[:, None], idx] = quat[keep, idx]
+            tracked[rows[:, None], idx] = 0
+    stamps = times.copy()
+    if o.time_step_back is not None:
+        at, by = o.time_step_back
+        stamps[times >= at] -= by
+    if o.zero_first_frame:
+        pos[0] = 0.0
+        quat[0] = np.array([0.0, 0.0, 0.0, 1.0])
+    return stamps, times, pos, quat, tracked
 
 
 def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 0.0, rate: float = 60.0,
-                    model: Path | None = None, name: str = "replay") -> list[Path]:
+                    model: Path | None = None, name: str = "replay",
+                    headset: HeadsetOptions | None = None) -> list[Path]:
+    o = headset or HeadsetOptions()
+    if not (1.0 <= rate <= 1000.0):
+        raise SystemExit(f"recording: --rate {rate} Hz must be within 1-1000")
     clip = F.canonicalize(load_motion(str(file)))
     f0 = int(round(start * clip.fps))
     n = min(int(round(seconds * clip.fps)), clip.frames - f0)
     if n < 35:
         raise SystemExit(f"recording: {file} has only {clip.frames - f0} frames after {start} s")
+    clip = replace(clip, rotations=clip.rotations[f0:f0 + n], positions=clip.positions[f0:f0 + n])
+    tp0, tr0 = F.trackers(clip)
+    source_eye, _ = standing_eye_height(tp0, tr0, clip.fps)
+    scale = scale_for_eye_height(clip, o.eye_height) if o.eye_height is not None else 1.0
+    clip = _scaled(clip, scale, o.floor_offset)
     tp, tr = F.trackers(clip)
+    eye, standing = standing_eye_height(tp, tr, clip.fps)
+    eye -= o.floor_offset      # above the real floor
     x, y, origin, m = F.features(clip)
-    sl = slice(f0, f0 + n)
-    tq = g.mat_to_quat(tr[sl])
+    tq = g.mat_to_quat(tr)
     out.mkdir(parents=True, exist_ok=True)
-    if abs(rate - clip.fps) < 1e-6:
-        times, pos, quat = np.arange(n) / clip.fps, tp[sl], tq
-    else:
-        times = np.arange(0.0, (n - 1) / clip.fps, 1.0 / rate)
-        pos, quat = _interp(tp[sl], tq, times, clip.fps)
+    stamps, times, pos, quat, tracked = headset_session(tp, tq, clip.fps, rate, o)
+    facts = {"rate_hz": rate, "rows": len(stamps), "eye_height_m": round(eye, 5),
+             "floor_offset_m": o.floor_offset, "tracking_eye_height_m": round(eye + o.floor_offset, 5),
+             "scale": round(scale, 6), "source_eye_height_m": round(source_eye, 5),
+             "standing_seconds": round(float(standing.sum()) / clip.fps, 3),
+             "options": {k: v for k, v in asdict(o).items() if k not in ("decimals", "truth_positions")}}
     csv_path = out / f"{name}.csv"
-    write_csv(csv_path, times, pos, quat, f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} "
-                                          f"({n} frames), {rate:g} Hz, Unity tracking space, metres, seconds")
-    true_p, true_r = F.decode_y(y[sl], origin[sl], m[sl], clip.offsets)
+    comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames), {rate:g} Hz, "
+               f"Unity tracking space, metres, seconds\n"
+               f"player eye height {eye:.3f} m (clip scaled by {scale:.4f}); tracking floor {o.floor_offset:+.3f} m "
+               f"below the real one; {json.dumps(facts['options'], separators=(',', ':'))}")
+    write_csv(csv_path, stamps, pos, quat, comment, tracked, o.decimals)
     truth = {"schema": "offsets [22][3] canonical skeleton of the clip (parent frame, m); positions [frames][22][3] "
-                       "ground-truth world positions at the 60 Hz ticks t = i/60 (FK of the true pose over offsets); "
-                       "expected: Python's metrics for this recording with the shipped model (windowed: first frame "
-                       "repeated to fill the window; streaming: zero state at frame 0; MPJPE root-aligned over 22 "
-                       "points, all frames).",
+                       "ground-truth world positions (tracking space) at the 60 Hz ticks t = i/60 of motion time, which "
+                       "is the recording's time unless its clock stepped (recording.options); recording: how the "
+                       "session was made (eye_height_m above the real floor, tracking_eye_height_m above the tracking "
+                       "floor y = 0); expected: Python's metrics for this recording with the shipped model (windowed: "
+                       "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE root-aligned "
+                       "over 22 points, all frames).",
              "source": Path(file).name, "start_frame": f0, "frames": n, "rate_hz": clip.fps, "points": list(sk.POINTS),
-             "offsets": np.round(clip.offsets, 6).tolist(), "positions": np.round(true_p, 5).tolist()}
+             "offsets": np.round(clip.offsets, 6).tolist(), "recording": facts}
+    if o.truth_positions:
+        true_p, _ = F.decode_y(y, origin, m, clip.offsets)
+        truth["positions"] = np.round(true_p, 5).tolist()
     if model is not None:
-        truth["expected"] = expected_metrics(model, x[sl], y[sl], origin[sl], m[sl], clip.offsets)
+        truth["expected"] = expected_metrics(model, x, y, origin, m, clip.offsets)
     truth_path = out / f"{name}-truth.json"
     truth_path.write_text(json.dumps(truth))
     return [csv_path, truth_path]

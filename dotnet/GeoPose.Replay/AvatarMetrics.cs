@@ -1,0 +1,251 @@
+using System;
+using System.Collections.Generic;
+using GeoPose.Core;
+
+namespace GeoPose.Replay
+{
+    /// <summary>
+    /// The replay summary's measures of the avatar as the user sees it, accumulated frame by frame in
+    /// constant memory (a recording of any length). Targets (the HMD's eye point, the wrist each
+    /// controller implies) and the eye point are recomputed here from the tracker frame, the rig
+    /// description and the settings, not read from the solver. Definitions: tracker-formats.md
+    /// "Replay summary".
+    /// </summary>
+    public sealed class AvatarMetrics
+    {
+        /// <summary>A sole within this of the floor (either side) is in contact, metres.</summary>
+        public const double ContactDistance = 0.02;
+        /// <summary>Standing: the HMD moves slower than this horizontally over <see cref="StandingWindow"/>, m/s.</summary>
+        public const double StandingSpeed = 0.2;
+        /// <summary>Window of the standing speed, seconds.</summary>
+        public const double StandingWindow = 0.25;
+        /// <summary>Standing: the HMD is at least this fraction of the calibrated eye height (not crouching).</summary>
+        public const double StandingHeightFraction = 0.85;
+        const int Reservoir = 1 << 16;
+
+        readonly RigDescription _rig;
+        readonly RigSettings _settings;
+        readonly int _head, _lHand, _rHand, _lAnkle, _rAnkle, _hips;
+        readonly int[] _body;
+        // the last four body samples (positions per bone, real time) for jitter; a ring, no growth
+        readonly Vec3[][] _hist = new Vec3[4][];
+        readonly double[] _histT = new double[4];
+        int _histCount, _histHead;
+        // HMD samples of the last StandingWindow seconds
+        readonly Queue<(double t, Vec3 p)> _hmd = new Queue<(double, Vec3)>();
+        Vec3 _prevL, _prevR; bool _prevLContact, _prevRContact, _hasPrev; double _prevTime;
+        readonly List<double> _ms = new List<double>();
+        readonly Random _rng = new Random(7);
+
+        /// <summary>Frames measured.</summary>
+        public long Frames;
+        /// <summary>Frames with a non-finite value anywhere in the output (rig or canonical pose).</summary>
+        public long NanFrames;
+        /// <summary>Frames whose model pose was held.</summary>
+        public long HeldFrames;
+        double _handSum, _handMax; long _handN;
+        double _headSum, _headMax; long _headN;
+        long _contact; double _lowestSum, _lowestMin = double.PositiveInfinity;
+        double _skateSum; long _skateN;
+        long _pelvisBelowHead;
+        double _pelvisSum, _pelvisMin = double.PositiveInfinity, _pelvisMax = double.NegativeInfinity;
+        double _jitterSum; long _jitterN;
+        long _standing, _standingContact; double _standingLowestSum;
+        double _msSum; long _msN;
+
+        /// <summary>Measures avatars of this rig solved with these settings.</summary>
+        public AvatarMetrics(RigDescription rig, RigSettings settings)
+        {
+            _rig = rig; _settings = settings;
+            _head = rig.BoneOf(5); _lHand = rig.BoneOf(RigDescription.LeftHandSlot); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
+            _lAnkle = rig.BoneOf(16); _rAnkle = rig.BoneOf(17); _hips = rig.Hips;
+            var body = new List<int>();
+            for (int b = 0; b < rig.BoneCount; b++)
+            {
+                bool under = false;
+                for (int x = b; x >= 0; x = rig.Parent(x)) if (x == _hips) { under = true; break; }
+                if (under) body.Add(b);
+            }
+            _body = body.ToArray();
+            for (int i = 0; i < 4; i++) _hist[i] = new Vec3[_body.Length];
+        }
+
+        /// <summary>
+        /// Adds one output frame. time: the replay clock (seconds); advanced: whether it moved since
+        /// the last frame (derivatives skip frames that did not); trackers: the driver's tracker frame
+        /// (tracking space, user scale); userEyeHeight / inputScale: the calibration now.
+        /// </summary>
+        public void Add(RigPose o, AvatarPose canonical, in TrackerFrame trackers, float userEyeHeight, float inputScale,
+                        double time, bool advanced, double frameSeconds)
+        {
+            Frames++;
+            AddTime(frameSeconds);
+            if (canonical != null && canonical.Held) HeldFrames++;
+            if (!Finite(o) || (canonical != null && !AllFinite(canonical.Positions)))
+            {
+                NanFrames++;
+                _hasPrev = false; _histCount = 0;
+                return;
+            }
+            float f = o.Scale;
+            float floor = _settings.FloorHeight;
+            float heightMap = _rig.EyeHeight * f / userEyeHeight;   // 1 when the rig is scaled to the user
+            Vec3[] p = o.Positions;
+
+            // head: the rig's eye point (head bone plus its eye offset at the rig's scale) vs the HMD
+            if (o.HeadTracked)
+            {
+                Quat headFrame = o.Rotations[_head] * _rig.RestRotation(_head).Conjugate;
+                Vec3 eye = p[_head] + headFrame * (_rig.EyeOffset * f);
+                Vec3 hmd = MapHeight(trackers.Head.Position, floor, heightMap);
+                double e = Vec3.Distance(eye, hmd);
+                _headSum += e; _headN++; _headMax = Math.Max(_headMax, e);
+            }
+            // hands: the wrist each controller implies (its tracked point minus the controller-to-wrist
+            // distance along the T-pose hand, at the user's scale) vs the rig's hand bone
+            float toWrist = _settings.ControllerToWrist / inputScale;
+            Hand(o.LeftTracked, trackers.Left, -toWrist, p[_lHand], floor, heightMap);
+            Hand(o.RightTracked, trackers.Right, toWrist, p[_rHand], floor, heightMap);
+
+            // feet: each sole is its ankle bone minus the rig's rest ankle height (at the rig's scale)
+            double ankle = _rig.AnkleHeight * f;
+            double lSole = p[_lAnkle].Y - ankle - floor, rSole = p[_rAnkle].Y - ankle - floor;
+            double lowest = Math.Min(lSole, rSole);
+            bool contact = Math.Abs(lowest) <= ContactDistance;
+            if (contact) _contact++;
+            _lowestSum += lowest; _lowestMin = Math.Min(_lowestMin, lowest);
+            bool lC = Math.Abs(lSole) <= ContactDistance, rC = Math.Abs(rSole) <= ContactDistance;
+            if (_hasPrev && time > _prevTime)
+            {
+                double dt = time - _prevTime;
+                if (lC && _prevLContact) { _skateSum += Horizontal(p[_lAnkle] - _prevL) / dt; _skateN++; }
+                if (rC && _prevRContact) { _skateSum += Horizontal(p[_rAnkle] - _prevR) / dt; _skateN++; }
+            }
+            if (!_hasPrev || time > _prevTime)
+            {
+                _prevL = p[_lAnkle]; _prevR = p[_rAnkle]; _prevLContact = lC; _prevRContact = rC; _prevTime = time; _hasPrev = true;
+            }
+
+            double pelvis = p[_hips].Y - floor;
+            _pelvisSum += pelvis; _pelvisMin = Math.Min(_pelvisMin, pelvis); _pelvisMax = Math.Max(_pelvisMax, pelvis);
+            if (p[_hips].Y < p[_head].Y) _pelvisBelowHead++;
+
+            // standing: the HMD slow over the last quarter second and near the standing eye height
+            if (trackers.Head.Tracked && trackers.Head.Position.IsFinite)
+            {
+                _hmd.Enqueue((time, trackers.Head.Position));
+                while (_hmd.Count > 1 && time - _hmd.Peek().t > StandingWindow) _hmd.Dequeue();
+                var (t0, p0) = _hmd.Peek();
+                double span = time - t0;
+                bool slow = span >= 0.5 * StandingWindow && Horizontal(trackers.Head.Position - p0) / span < StandingSpeed;
+                bool tall = trackers.Head.Position.Y - floor >= StandingHeightFraction * userEyeHeight;
+                if (slow && tall)
+                {
+                    _standing++;
+                    _standingLowestSum += lowest;
+                    if (contact) _standingContact++;
+                }
+            }
+
+            // jitter: third derivative of the body bones' positions over real time
+            if (advanced || _histCount == 0)
+            {
+                int slot = _histHead;
+                for (int i = 0; i < _body.Length; i++) _hist[slot][i] = p[_body[i]];
+                _histT[slot] = time;
+                _histHead = (_histHead + 1) % 4;
+                if (_histCount < 4) _histCount++;
+                if (_histCount == 4) Jitter();
+            }
+        }
+
+        void Jitter()
+        {
+            // oldest to newest: k = head, head+1, ... (mod 4); divided differences for uneven steps:
+            // f''' ~ 6 f[t0, t1, t2, t3]
+            int a = _histHead, b = (a + 1) % 4, c = (a + 2) % 4, d = (a + 3) % 4;
+            double t0 = _histT[a], t1 = _histT[b], t2 = _histT[c], t3 = _histT[d];
+            if (!(t1 > t0 && t2 > t1 && t3 > t2)) return;
+            double sum = 0;
+            for (int i = 0; i < _body.Length; i++)
+            {
+                Vec3 p0 = _hist[a][i], p1 = _hist[b][i], p2 = _hist[c][i], p3 = _hist[d][i];
+                Vec3 d01 = (p1 - p0) * (float)(1 / (t1 - t0)), d12 = (p2 - p1) * (float)(1 / (t2 - t1)), d23 = (p3 - p2) * (float)(1 / (t3 - t2));
+                Vec3 d012 = (d12 - d01) * (float)(1 / (t2 - t0)), d123 = (d23 - d12) * (float)(1 / (t3 - t1));
+                Vec3 d0123 = (d123 - d012) * (float)(1 / (t3 - t0));
+                sum += 6.0 * d0123.Length;
+            }
+            _jitterSum += sum / _body.Length; _jitterN++;
+        }
+
+        void Hand(bool tracked, TrackerSample c, float signedToWrist, Vec3 hand, float floor, float heightMap)
+        {
+            if (!tracked || !Quat.TryNormalize(c.Rotation, out Quat r)) return;
+            Vec3 wrist = MapHeight(c.Position - r * new Vec3(signedToWrist, 0f, 0f), floor, heightMap);
+            double e = Vec3.Distance(hand, wrist);
+            _handSum += e; _handN++; _handMax = Math.Max(_handMax, e);
+        }
+
+        void AddTime(double seconds)
+        {
+            double ms = seconds * 1000.0;
+            _msSum += ms; _msN++;
+            if (_ms.Count < Reservoir) _ms.Add(ms);
+            else { long k = (long)(_rng.NextDouble() * _msN); if (k < Reservoir) _ms[(int)k] = ms; }
+        }
+
+        static Vec3 MapHeight(Vec3 v, float floor, float heightMap) => new Vec3(v.X, floor + (v.Y - floor) * heightMap, v.Z);
+        static double Horizontal(Vec3 d) => Math.Sqrt((double)d.X * d.X + (double)d.Z * d.Z);
+        static bool AllFinite(Vec3[] v) { foreach (var x in v) if (!x.IsFinite) return false; return true; }
+        static bool Finite(RigPose o)
+        {
+            if (!AllFinite(o.Positions) || !o.HipsPosition.IsFinite || !o.EyePoint.IsFinite || !MathUtil.IsFinite(o.Scale)) return false;
+            foreach (var q in o.Rotations) if (!q.IsFinite) return false;
+            return true;
+        }
+
+        static double? Mean(double sum, long n) => n > 0 ? sum / n : (double?)null;
+
+        /// <summary>Mean hand-to-controller-target distance over tracked hand samples, metres (null: none).</summary>
+        public double? HandErrorMean => Mean(_handSum, _handN);
+        /// <summary>Largest hand error, metres.</summary>
+        public double? HandErrorMax => _handN > 0 ? _handMax : (double?)null;
+        /// <summary>Mean eye-point-to-HMD distance over tracked frames, metres.</summary>
+        public double? HeadErrorMean => Mean(_headSum, _headN);
+        /// <summary>Largest head error, metres.</summary>
+        public double? HeadErrorMax => _headN > 0 ? _headMax : (double?)null;
+        /// <summary>Fraction of measured frames with the lower sole within 2 cm of the floor.</summary>
+        public double? FootContactFraction => Mean(_contact, Finite());
+        /// <summary>Mean signed height of the lower sole above the floor, metres.</summary>
+        public double? LowestFootPointMean => Mean(_lowestSum, Finite());
+        /// <summary>Deepest the lower sole went below the floor, metres (0 if never).</summary>
+        public double? FloorPenetrationMax => Finite() > 0 ? Math.Max(0, -_lowestMin) : (double?)null;
+        /// <summary>Mean horizontal speed of a sole while it stays in contact, m/s.</summary>
+        public double? FootSkate => Mean(_skateSum, _skateN);
+        /// <summary>Fraction of frames with the hips below the head bone.</summary>
+        public double? PelvisBelowHeadFraction => Mean(_pelvisBelowHead, Finite());
+        /// <summary>Hips height above the floor: mean, min, max.</summary>
+        public (double? mean, double? min, double? max) PelvisHeight => Finite() > 0 ? (_pelvisSum / Finite(), _pelvisMin, _pelvisMax) : (null, null, null);
+        /// <summary>Jitter of the body bones, m/s^3 (null with fewer than four advancing frames).</summary>
+        public double? Jitter => Mean(_jitterSum, _jitterN);
+        /// <summary>Frames judged standing.</summary>
+        public long StandingFrames => _standing;
+        /// <summary>Foot contact over standing frames.</summary>
+        public double? StandingFootContactFraction => Mean(_standingContact, _standing);
+        /// <summary>Lowest foot point mean over standing frames, metres.</summary>
+        public double? StandingLowestFootPointMean => Mean(_standingLowestSum, _standing);
+        /// <summary>Mean driver time per frame, milliseconds.</summary>
+        public double? MsMean => Mean(_msSum, _msN);
+        /// <summary>A percentile (0-100) of the driver time per frame, milliseconds (from a bounded sample).</summary>
+        public double? MsPercentile(double pct)
+        {
+            if (_ms.Count == 0) return null;
+            var s = _ms.ToArray();
+            Array.Sort(s);
+            int k = (int)Math.Ceiling(pct / 100.0 * s.Length) - 1;
+            return s[Math.Clamp(k, 0, s.Length - 1)];
+        }
+
+        long Finite() => Frames - NanFrames;
+    }
+}

@@ -1,0 +1,52 @@
+using System.Collections.Generic;
+using GeoPose.Core;
+
+namespace GeoPose.Replay
+{
+    /// <summary>What one replay run does (the command line of `GeoPose.Demo replay`, or a test's).</summary>
+    public sealed class ReplayOptions
+    {
+        /// <summary>The tracker CSV (plain or gzip).</summary>
+        public string Recording;
+        /// <summary>Output folder (created; must not be a file).</summary>
+        public string OutDir;
+        /// <summary>Optional ground truth (replay-truth.json as `geopose recording` writes it).</summary>
+        public string TruthPath;
+        /// <summary>Folder of the models (default: the package's Runtime/Models).</summary>
+        public string ModelDir;
+        /// <summary>Backend whose results are written: "managed" or "onnxruntime".</summary>
+        public string Backend = Backends.Managed;
+        /// <summary>Also run the other backend in lockstep and report the difference and its time.</summary>
+        public bool Compare = true;
+        /// <summary>Modes to replay, in order.</summary>
+        public List<PoseModelKind> Modes = new List<PoseModelKind> { PoseModelKind.Streaming, PoseModelKind.Windowed };
+        /// <summary>A BVH file whose hierarchy and rest pose is the rig (null: the canonical skeleton, or the truth's).</summary>
+        public string RigPath;
+        /// <summary>Metres per unit of the rig BVH (0: recognised from its height).</summary>
+        public double RigUnit;
+        /// <summary>Output smoothing as the component ships it (on).</summary>
+        public bool Smoothing = true;
+        /// <summary>Automatic height calibration as the component ships it (on).</summary>
+        public bool Calibration = true;
+        /// <summary>An explicit eye height, metres (the API call); NaN: none.</summary>
+        public float EyeHeight = float.NaN;
+        /// <summary>Arm IK (on).</summary>
+        public bool ArmIK = true;
+        /// <summary>Ground contact, foot lock and floor clamp (on).</summary>
+        public bool Feet = true;
+        /// <summary>Scale the rig to the user (on, the component's default).</summary>
+        public bool ScaleRigToUser = true;
+        /// <summary>The floor's height in tracking space, metres.</summary>
+        public float FloorHeight;
+        /// <summary>BVH sample rate, Hz (0: the recording's rate).</summary>
+        public double BvhRate;
+        /// <summary>Warm the code up before timing (JIT, ONNX Runtime's first calls).</summary>
+        public bool Warmup = true;
+        /// <summary>Write the PNGs.</summary>
+        public bool Pictures = true;
+        /// <summary>Seconds between progress lines on the error stream (0: none).</summary>
+        public double ProgressSeconds = 2.0;
+        /// <summary>Longest line read from the recording, characters.</summary>
+        public int MaxLineChars = CappedLineReader.DefaultMaxLineChars;
+    }
+}

@@ -1,0 +1,198 @@
+using System;
+using System.Diagnostics;
+using System.IO;
+using GeoPose.Core;
+
+namespace GeoPose.Replay
+{
+    /// <summary>What one mode of a replay measured.</summary>
+    public sealed class ModeResult
+    {
+        /// <summary>The mode.</summary>
+        public PoseModelKind Kind;
+        /// <summary>The avatar measures (summary keys).</summary>
+        public AvatarMetrics Metrics;
+        /// <summary>Pipeline counters at the end.</summary>
+        public PipelineStats Stats;
+        /// <summary>The calibrated eye height at the end, metres, and whether it was measured or set.</summary>
+        public float EyeHeight; /** <summary>See <see cref="EyeHeight"/>.</summary> */ public bool EyeHeightCalibrated;
+        /// <summary>The other backend: mean ms per frame and the largest difference of the model's points, metres (NaN when not run).</summary>
+        public double OtherMs = double.NaN, OtherMaxDifference = double.NaN;
+        /// <summary>Ground-truth comparison (NaN without positions): the model's pose and the rig's, cm, and frames compared.</summary>
+        public double MpjpeCm = double.NaN, RootPeCm = double.NaN, RigMpjpeCm = double.NaN, RigRootPeCm = double.NaN;
+        /// <summary>See <see cref="MpjpeCm"/>.</summary>
+        public long TruthFrames;
+        /// <summary>Frames written to the BVH, and its rate.</summary>
+        public long BvhFrames; /** <summary>See <see cref="BvhFrames"/>.</summary> */ public double BvhRate;
+        /// <summary>Files written.</summary>
+        public string BvhPath, TimelinePath, StripPath;
+        /// <summary>Input gaps cut out of the replay clock.</summary>
+        public long GapsCut;
+    }
+
+    /// <summary>
+    /// Replays a tracker recording through the avatar driver (<see cref="AvatarDriver"/>: device
+    /// offsets, calibration, scaling, pipeline, smoothing, retarget solve) for one mode, streaming:
+    /// one row read, one driver step, its measures and BVH samples written, nothing kept per frame.
+    /// The other backend, when asked for, runs the same rows in lockstep.
+    /// </summary>
+    public static class ReplaySession
+    {
+        /// <summary>Driver settings for a replay: the component's defaults, then the options' switches.</summary>
+        public static AvatarDriverSettings Settings(ReplayOptions o)
+        {
+            var s = new AvatarDriverSettings();
+            s.ApplyDeviceOffsets = false;          // a recording holds tracker poses (offsets already applied)
+            s.AutoCalibrateHeight = o.Calibration && float.IsNaN(o.EyeHeight);
+            s.Pipeline.Smoothing = o.Smoothing;
+            s.Rig.ArmIK = o.ArmIK;
+            s.Rig.GroundContact = o.Feet;
+            s.Rig.FootLock = o.Feet;
+            s.Rig.FloorClamp = o.Feet;
+            s.Rig.ScaleToUser = o.ScaleRigToUser;
+            s.Rig.FloorHeight = o.FloorHeight;
+            return s;
+        }
+
+        /// <summary>Runs one mode. progress(fraction) is called now and then; the rig is the avatar measured.</summary>
+        public static ModeResult Run(ReplayOptions o, PoseModelKind kind, RigDescription rig, ReplayTruth truth, RecordingScan scan,
+                                     string modeName, Action<long> progress = null)
+        {
+            var settings = Settings(o);
+            string other = o.Backend == Backends.Managed ? Backends.OnnxRuntime : Backends.Managed;
+            var r = new ModeResult { Kind = kind, Metrics = new AvatarMetrics(rig, settings.Rig) };
+            using IPoseModel model = ReplayRunner.Open(o.Backend, kind, o.ModelDir);
+            using IPoseModel otherModel = o.Compare ? ReplayRunner.Open(other, kind, o.ModelDir) : null;
+            if (o.Warmup)
+            {
+                Warm(model, rig, settings);
+                if (otherModel != null) Warm(otherModel, rig, settings);
+            }
+            using var driver = new AvatarDriver(model, rig, settings);
+            using var otherDriver = otherModel != null ? new AvatarDriver(otherModel, rig, Settings(o)) : null;
+            if (!float.IsNaN(o.EyeHeight))
+            {
+                if (!driver.CalibrateHeight(o.EyeHeight))
+                    throw new ReplayException("--eye-height " + o.EyeHeight + " m is not a plausible standing eye height (" + HeightCalibration.MinEyeHeight + "-" + HeightCalibration.MaxEyeHeight + " m)");
+                otherDriver?.CalibrateHeight(o.EyeHeight);
+            }
+            var clock = new ReplayClock(settings.Pipeline.MaxGapSeconds, settings.Pipeline.NominalFrameSeconds);
+            double bvhRate = o.BvhRate > 0 ? o.BvhRate : DefaultBvhRate(scan);
+            r.BvhRate = bvhRate;
+            r.BvhPath = Path.Combine(o.OutDir, "geopose-" + modeName + ".bvh");
+            var plots = o.Pictures ? new ReplayPlots(scan.Rows) : null;
+            var truthNow = new Vec3[CanonicalSkeleton.PointCount];
+            var modelNow = new Vec3[CanonicalSkeleton.PointCount];
+            bool rigIsCanonical = rig.BoneCount == CanonicalSkeleton.PointCount;
+            double mp = 0, rp = 0, rmp = 0, rrp = 0, otherSeconds = 0, maxDiff = 0;
+            long otherFrames = 0;
+            float floor = settings.Rig.FloorHeight;
+            using (var bvh = new RigBvhWriter(r.BvhPath, rig, bvhRate))
+            using (var input = TrackerInput.Open(o.Recording, o.MaxLineChars))
+            {
+                while (input.Next(out TrackerFrame frame, out _))
+                {
+                    long t0 = Stopwatch.GetTimestamp();
+                    RigPose pose = driver.Step(in frame);
+                    long t1 = Stopwatch.GetTimestamp();
+                    bool advanced = clock.Advance(frame.Time);
+                    AvatarPose canonical = driver.CanonicalPose();
+                    if (otherDriver != null)
+                    {
+                        long u0 = Stopwatch.GetTimestamp();
+                        otherDriver.Step(in frame);
+                        otherSeconds += (Stopwatch.GetTimestamp() - u0) / (double)Stopwatch.Frequency;
+                        otherFrames++;
+                        Vec3[] a = canonical.Positions, b = otherDriver.CanonicalPose().Positions;
+                        for (int j = 0; j < a.Length; j++) maxDiff = Math.Max(maxDiff, Vec3.Distance(a[j], b[j]));
+                    }
+                    TrackerFrame trackers = driver.Trackers();
+                    HeightCalibration h = driver.Height();
+                    r.Metrics.Add(pose, canonical, in trackers, h.UserEyeHeight, h.InputScale, clock.Now, advanced,
+                                  (t1 - t0) / (double)Stopwatch.Frequency);
+                    bvh.Sample(clock.Now, pose);
+
+                    bool haveTruth = truth != null && truth.At(canonical.Time, truthNow);
+                    if (haveTruth)
+                    {
+                        // the model's pose back in tracking space at the user's scale
+                        float s = h.InputScale;
+                        for (int j = 0; j < modelNow.Length; j++)
+                        {
+                            Vec3 q = canonical.Positions[j];
+                            modelNow[j] = new Vec3(q.X / s, q.Y / s + floor, q.Z / s);
+                        }
+                        mp += PoseMetrics.MpjpeCm(modelNow, truthNow); rp += PoseMetrics.RootPeCm(modelNow, truthNow);
+                        if (rigIsCanonical) { rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow); }
+                        r.TruthFrames++;
+                    }
+                    if (plots != null)
+                    {
+                        Hand(pose, rig, trackers, settings.Rig, h, out double le, out double re, out double he);
+                        plots.Add(clock.Now, pose, rig.Hips, floor, trackers.Head.Tracked ? trackers.Head.Position.Y - floor : double.NaN,
+                                  Math.Min(pose.LeftSoleHeight, pose.RightSoleHeight), le, re, he, haveTruth ? truthNow : null);
+                    }
+                    if (progress != null && (input.Rows & 1023) == 0) progress(input.Rows);
+                }
+                r.BvhFrames = bvh.Finish();
+            }
+            r.Stats = driver.Pipeline.Stats;
+            r.EyeHeight = driver.Height().UserEyeHeight;
+            r.EyeHeightCalibrated = driver.Height().IsCalibrated;
+            r.GapsCut = clock.GapsCut;
+            if (otherFrames > 0) { r.OtherMs = otherSeconds / otherFrames * 1000; r.OtherMaxDifference = maxDiff; }
+            if (r.TruthFrames > 0)
+            {
+                r.MpjpeCm = mp / r.TruthFrames; r.RootPeCm = rp / r.TruthFrames;
+                if (rigIsCanonical) { r.RigMpjpeCm = rmp / r.TruthFrames; r.RigRootPeCm = rrp / r.TruthFrames; }
+            }
+            if (plots != null)
+            {
+                string title = Path.GetFileName(o.Recording) + ": " + modeName + ", " + o.Backend;
+                r.TimelinePath = Path.Combine(o.OutDir, "timeline-" + modeName + ".png");
+                plots.SaveTimeline(r.TimelinePath, SafeText.Of(title));
+                r.StripPath = Path.Combine(o.OutDir, "skeletons-" + modeName + ".png");
+                plots.SaveStrip(r.StripPath, SafeText.Of(title), rig, truth != null && truth.Frames > 0 ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null);
+            }
+            return r;
+        }
+
+        // the same error measures as AvatarMetrics, per frame, for the timeline (NaN where untracked)
+        static void Hand(RigPose o, RigDescription rig, in TrackerFrame t, RigSettings set, HeightCalibration h, out double left, out double right, out double head)
+        {
+            left = right = head = double.NaN;
+            float map = rig.EyeHeight * o.Scale / h.UserEyeHeight, floor = set.FloorHeight;
+            Vec3 Map(Vec3 v) => new Vec3(v.X, floor + (v.Y - floor) * map, v.Z);
+            float w = set.ControllerToWrist / h.InputScale;
+            if (o.LeftTracked && Quat.TryNormalize(t.Left.Rotation, out Quat lq))
+                left = Vec3.Distance(o.Positions[rig.BoneOf(RigDescription.LeftHandSlot)], Map(t.Left.Position - lq * new Vec3(-w, 0f, 0f)));
+            if (o.RightTracked && Quat.TryNormalize(t.Right.Rotation, out Quat rq))
+                right = Vec3.Distance(o.Positions[rig.BoneOf(RigDescription.RightHandSlot)], Map(t.Right.Position - rq * new Vec3(w, 0f, 0f)));
+            if (o.HeadTracked)
+            {
+                int hb = rig.BoneOf(5);
+                Vec3 eye = o.Positions[hb] + (o.Rotations[hb] * rig.RestRotation(hb).Conjugate) * (rig.EyeOffset * o.Scale);
+                head = Vec3.Distance(eye, Map(t.Head.Position));
+            }
+        }
+
+        /// <summary>The BVH rate for a recording: its median rate rounded to 0.1 Hz (60 when unknown), at most 1000.</summary>
+        public static double DefaultBvhRate(RecordingScan scan)
+        {
+            double r = scan.Rate;
+            if (!(r > 0) || double.IsInfinity(r)) return 60.0;
+            return Math.Clamp(Math.Round(r * 10) / 10, 1.0, 1000.0);
+        }
+
+        // First calls (ONNX Runtime's allocations and kernel choice, .NET promoting hot code to
+        // optimised JIT) are not per-frame cost: run a throwaway driver on synthetic motion first.
+        static void Warm(IPoseModel model, RigDescription rig, AvatarDriverSettings settings)
+        {
+            using var d = new AvatarDriver(model, rig, settings);
+            var frames = SyntheticMotion.Stream(120, 90.0);
+            var sw = Stopwatch.StartNew();
+            int i = 0;
+            while (sw.ElapsedMilliseconds < 300 || i < 120) { var f = frames[i % 120]; f.Time = i / 90.0; d.Step(in f); i++; }
+        }
+    }
+}

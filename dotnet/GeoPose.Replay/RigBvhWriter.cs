@@ -1,0 +1,164 @@
+using System;
+using System.Globalization;
+using System.IO;
+using System.Text;
+using GeoPose.Core;
+
+namespace GeoPose.Replay
+{
+    /// <summary>
+    /// Writes the avatar as the user sees it (a <see cref="RigPose"/> per frame on its
+    /// <see cref="RigDescription"/>) as BVH, streaming: motion rows go to a side file as they come and
+    /// the header (bone offsets at the final scale, frame count, frame time) is written in front at
+    /// <see cref="Finish"/>, so memory does not grow with the recording.
+    /// <para>
+    /// Frames are samples at a fixed rate of the replay clock (<see cref="ReplayClock"/>): after each
+    /// input frame, every sample time it passed gets the current pose, so the file's Frame Time is
+    /// true for any input rate and any irregular stamps.
+    /// </para>
+    /// <para>
+    /// Hierarchy: every rig bone as ROOT/JOINT, a leaf's End Site continuing its bone (10 cm up for a
+    /// bone of no length). Offsets are the rest pose's world offsets; a joint's channel rotation is its
+    /// rotation relative to the rest pose: with <c>G = S (g R⁻¹) S</c> (g the bone's global rotation,
+    /// R its rest rotation, S = diag(1, 1, -1) Unity to right-handed BVH), local = G_parent⁻¹ G.
+    /// Channels: root <c>Xposition Yposition Zposition Zrotation Xrotation Yrotation</c>, others
+    /// <c>Zrotation Xrotation Yrotation</c>, degrees (see <see cref="BvhWriter.EulerZxyDeg"/>).
+    /// </para>
+    /// </summary>
+    public sealed class RigBvhWriter : IDisposable
+    {
+        readonly string _path, _motionPath;
+        readonly RigDescription _rig;
+        readonly double _rate;
+        readonly StreamWriter _motion;
+        readonly StringBuilder _line = new StringBuilder(256);
+        readonly Mat3[] _g;
+        long _frames, _next;
+        float _scale = 1f;
+        bool _done;
+
+        /// <summary>Starts a BVH at a path with samples at rateHz.</summary>
+        public RigBvhWriter(string path, RigDescription rig, double rateHz)
+        {
+            if (!(rateHz > 0 && rateHz <= 1000)) throw new ArgumentOutOfRangeException(nameof(rateHz), rateHz, "BVH rate must be within (0, 1000] Hz");
+            _path = path; _rig = rig; _rate = rateHz;
+            _motionPath = path + ".motion.tmp";
+            _motion = new StreamWriter(_motionPath, false, new UTF8Encoding(false)) { NewLine = "\n" };
+            _g = new Mat3[rig.BoneCount];
+        }
+
+        /// <summary>Frames written so far.</summary>
+        public long Frames => _frames;
+        /// <summary>The sampling rate, Hz.</summary>
+        public double Rate => _rate;
+
+        /// <summary>After an input frame at replay time `time`: writes the pose once for every sample time up to it.</summary>
+        public void Sample(double time, RigPose pose)
+        {
+            if (_done) throw new InvalidOperationException("the BVH is finished");
+            bool built = false;
+            while (_next / _rate <= time + 1e-9)
+            {
+                if (!built) { Build(pose); built = true; }
+                _motion.WriteLine(_line.ToString());
+                _frames++; _next++;
+            }
+            _scale = pose.Scale;
+        }
+
+        void Build(RigPose pose)
+        {
+            _line.Clear();
+            int n = _rig.BoneCount;
+            for (int b = 0; b < n; b++)
+                _g[b] = ToRightHanded((pose.Rotations[b] * _rig.RestRotation(b).Conjugate).Normalized.ToMat3());
+            Vec3 root = BvhWriter.ToRightHanded(pose.Positions[0]);
+            _line.Append(F(root.X)).Append(' ').Append(F(root.Y)).Append(' ').Append(F(root.Z));
+            for (int b = 0; b < n; b++)
+            {
+                int p = _rig.Parent(b);
+                Mat3 local = p < 0 ? _g[b] : _g[p].TransposeMultiply(_g[b]);
+                Vec3 zxy = BvhWriter.EulerZxyDeg(local);
+                _line.Append(' ').Append(F(zxy.Z)).Append(' ').Append(F(zxy.X)).Append(' ').Append(F(zxy.Y));
+            }
+        }
+
+        /// <summary>Writes the header and the motion into the final file; returns the frame count.</summary>
+        public long Finish()
+        {
+            if (_done) return _frames;
+            _done = true;
+            _motion.Dispose();
+            using (var w = new StreamWriter(_path, false, new UTF8Encoding(false)) { NewLine = "\n" })
+            {
+                w.WriteLine("HIERARCHY");
+                for (int b = 0; b < _rig.BoneCount; b++)
+                    if (_rig.Parent(b) < 0) WriteJoint(w, b, 0);
+                w.WriteLine("MOTION");
+                w.WriteLine("Frames: " + _frames);
+                w.WriteLine("Frame Time: " + (1.0 / _rate).ToString("0.#########", CultureInfo.InvariantCulture));
+                w.Flush();
+                using (var m = File.OpenRead(_motionPath)) m.CopyTo(w.BaseStream);
+            }
+            File.Delete(_motionPath);
+            return _frames;
+        }
+
+        // the rest pose's world offset of a bone from its parent, right-handed, at the rig's final scale
+        Vec3 Offset(int b)
+        {
+            int p = _rig.Parent(b);
+            Vec3 d = p < 0 ? _rig.RestPosition(b) : _rig.RestPosition(b) - _rig.RestPosition(p);
+            return BvhWriter.ToRightHanded(d * _scale);
+        }
+
+        void WriteJoint(TextWriter w, int b, int depth)
+        {
+            string ind = new string('\t', depth);
+            bool root = _rig.Parent(b) < 0;
+            Vec3 off = root ? Vec3.Zero : Offset(b);
+            w.WriteLine(ind + (root ? "ROOT " : "JOINT ") + Name(b));
+            w.WriteLine(ind + "{");
+            w.WriteLine(ind + "\tOFFSET " + F(off.X) + " " + F(off.Y) + " " + F(off.Z));
+            w.WriteLine(ind + "\t" + (root ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation" : "CHANNELS 3 Zrotation Xrotation Yrotation"));
+            bool leaf = true;
+            for (int c = b + 1; c < _rig.BoneCount; c++)
+            {
+                if (_rig.Parent(c) != b) continue;
+                leaf = false;
+                WriteJoint(w, c, depth + 1);
+            }
+            if (leaf)
+            {
+                Vec3 e = root ? Vec3.Zero : Offset(b);
+                e = e.Length > 1e-4f ? e * (0.05f / e.Length) : new Vec3(0f, 0.10f, 0f);
+                w.WriteLine(ind + "\tEnd Site");
+                w.WriteLine(ind + "\t{");
+                w.WriteLine(ind + "\t\tOFFSET " + F(e.X) + " " + F(e.Y) + " " + F(e.Z));
+                w.WriteLine(ind + "\t}");
+            }
+            w.WriteLine(ind + "}");
+        }
+
+        string Name(int b)
+        {
+            // BVH names are single tokens
+            var s = new StringBuilder();
+            foreach (char c in _rig.Name(b) ?? "") s.Append(char.IsLetterOrDigit(c) || c == '_' || c == ':' || c == '.' || c == '-' ? c : '_');
+            return s.Length > 0 ? s.ToString() : "bone" + b;
+        }
+
+        static Mat3 ToRightHanded(Mat3 r) => BvhWriter.ToRightHanded(r);
+
+        static string F(double v) => (Math.Abs(v) < 5e-7 ? 0.0 : v).ToString("0.######", CultureInfo.InvariantCulture);
+
+        /// <summary>Removes the side file if the replay stopped before <see cref="Finish"/>.</summary>
+        public void Dispose()
+        {
+            if (_done) return;
+            _done = true;
+            _motion.Dispose();
+            try { File.Delete(_motionPath); } catch (IOException) { }
+        }
+    }
+}
