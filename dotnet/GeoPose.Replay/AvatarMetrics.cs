@@ -155,11 +155,11 @@ namespace GeoPose.Replay
                 _histT[slot] = time;
                 _histHead = (_histHead + 1) % 4;
                 if (_histCount < 4) _histCount++;
-                if (_histCount == 4) Jitter();
+                if (_histCount == 4) AddJitter();
             }
         }
 
-        void Jitter()
+        void AddJitter()
         {
             // oldest to newest: k = head, head+1, ... (mod 4); divided differences for uneven steps:
             // f''' ~ 6 f[t0, t1, t2, t3]

@@ -10,7 +10,7 @@ namespace GeoPose.Replay
     /// <see cref="MaxLineChars"/> characters: a longer line (a damaged file, a binary file without
     /// newlines, a hostile 1 GB line) is skipped to its end in fixed-size chunks and comes back as
     /// <see cref="OverlongMarker"/>, which the tracker CSV reader rejects as a bad row; the line's number is
-    /// kept in <see cref="OverlongLines"/> so the message can say what really happened. Memory stays at
+    /// kept (<see cref="WasOverlong"/>) so the message can say what really happened. Memory stays at
     /// one chunk plus one capped line whatever the input.
     /// </summary>
     public sealed class CappedLineReader : TextReader

@@ -69,7 +69,7 @@ namespace GeoPose.Replay
             h.ShowLegend(Alignment.UpperRight);
             Line(e, _left, "left hand to its controller's wrist target", Colors.SeaGreen);
             Line(e, _right, "right hand to its controller's wrist target", Colors.Purple);
-            Line(e, _head, "eyes to the HMD", Colors.Firebrick);
+            Line(e, _head, "eyes to the HMD", Colors.FireBrick);
             e.YLabel("distance (cm)");
             e.XLabel("time (s)");
             e.ShowLegend(Alignment.UpperRight);

@@ -84,6 +84,7 @@ namespace GeoPose.Replay
             var truthNow = new Vec3[CanonicalSkeleton.PointCount];
             var modelNow = new Vec3[CanonicalSkeleton.PointCount];
             bool rigIsCanonical = rig.BoneCount == CanonicalSkeleton.PointCount;
+            Skeleton truthSkeleton = truth != null && truth.Offsets != null ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null;
             double mp = 0, rp = 0, rmp = 0, rrp = 0, otherSeconds = 0, maxDiff = 0;
             long otherFrames = 0;
             float floor = settings.Rig.FloorHeight;
@@ -112,15 +113,18 @@ namespace GeoPose.Replay
                                   (t1 - t0) / (double)Stopwatch.Frequency);
                     bvh.Sample(clock.Now, pose);
 
-                    bool haveTruth = truth != null && truth.At(canonical.Time, truthNow);
+                    bool haveTruth = truthSkeleton != null && truth.At(canonical.Time, truthNow);
                     if (haveTruth)
                     {
-                        // the model's pose back in tracking space at the user's scale
+                        // the model's pose on the truth's skeleton (forward kinematics here, whatever skeleton
+                        // the driver decodes on), the pelvis back in tracking space at the user's scale
                         float s = h.InputScale;
-                        for (int j = 0; j < modelNow.Length; j++)
+                        Vec3 pel = canonical.PelvisPosition;
+                        modelNow[0] = new Vec3(pel.X / s, pel.Y / s + floor, pel.Z / s);
+                        for (int j = 1; j < modelNow.Length; j++)
                         {
-                            Vec3 q = canonical.Positions[j];
-                            modelNow[j] = new Vec3(q.X / s, q.Y / s + floor, q.Z / s);
+                            int par = truthSkeleton.Parent(j);
+                            modelNow[j] = modelNow[par] + canonical.GlobalMatrices[par] * truthSkeleton.Offset(j);
                         }
                         mp += PoseMetrics.MpjpeCm(modelNow, truthNow); rp += PoseMetrics.RootPeCm(modelNow, truthNow);
                         if (rigIsCanonical) { rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow); }

@@ -84,7 +84,7 @@ namespace GeoPose.Replay
                 throw new InvalidDataException(path + ": not valid JSON at line " + ((e.LineNumber ?? 0) + 1) + ", byte " + ((e.BytePositionInLine ?? 0) + 1) +
                     " of that line (truncated or damaged?)", e);
             }
-            using var _ = doc;
+            using var owned = doc;
             JsonElement root = doc.RootElement;
             if (root.ValueKind != JsonValueKind.Object) throw new InvalidDataException(path + ": the top level is not a JSON object");
             var t = new ReplayTruth();

@@ -1,0 +1,146 @@
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using GeoPose.Core;
+
+namespace GeoPose.Replay
+{
+    /// <summary>
+    /// A rig for the replay from a BVH file (`--rig some.bvh`): its joints are the bones, its
+    /// OFFSETs with every channel at zero are the rest pose (which must be a T-pose), and the
+    /// canonical joints are found by name (CMU cgspeed / 3ds Max / Daz, Mixamo and Unity-Humanoid-like
+    /// names; a prefix such as "mixamorig:" is ignored). Handedness: BVH is right-handed, so every
+    /// position gets z negated; a rig facing -Z afterwards is turned 180 degrees about Y so it faces
+    /// +Z as <see cref="RigDescription"/> requires. Units are recognised from the standing height
+    /// (metres, centimetres, inches or the CMU unit of 1/0.45 inch) unless given.
+    /// </summary>
+    public static class BvhRig
+    {
+        /// <summary>Largest rig file read, bytes.</summary>
+        public const long MaxBytes = 64L << 20;
+
+        // candidate names per slot, most specific first (lower case, letters and digits only)
+        static readonly string[][] Names =
+        {
+            new[] { "hips", "hip", "pelvis" },
+            new[] { "spine", "lowerback", "abdomen", "spine01", "abdomenlower" },
+            new[] { "spine1", "chest", "spine02", "upperback", "abdomenupper" },
+            new[] { "spine2", "chest2", "upperchest", "spine03", "thorax", "chestupper" },
+            new[] { "neck", "lowerneck", "neck1", "necklower" },
+            new[] { "head" },
+            new[] { "leftcollar", "lcollar", "lclavicle", "leftclavicle", "claviclel", "leftshoulder" },
+            new[] { "leftarm", "leftupperarm", "lshldr", "lhumerus", "upperarml", "leftshoulder", "lshldrbend" },
+            new[] { "leftforearm", "leftlowerarm", "lforearm", "lradius", "leftelbow", "forearml", "lforearmbend" },
+            new[] { "rightcollar", "rcollar", "rclavicle", "rightclavicle", "clavicler", "rightshoulder" },
+            new[] { "rightarm", "rightupperarm", "rshldr", "rhumerus", "upperarmr", "rightshoulder", "rshldrbend" },
+            new[] { "rightforearm", "rightlowerarm", "rforearm", "rradius", "rightelbow", "forearmr", "rforearmbend" },
+            new[] { "leftupleg", "leftupperleg", "lthigh", "lfemur", "lefthip", "thighl", "lthighbend" },
+            new[] { "leftleg", "leftlowerleg", "lshin", "ltibia", "leftknee", "shinl", "calfl" },
+            new[] { "rightupleg", "rightupperleg", "rthigh", "rfemur", "righthip", "thighr", "rthighbend" },
+            new[] { "rightleg", "rightlowerleg", "rshin", "rtibia", "rightknee", "shinr", "calfr" },
+            new[] { "leftfoot", "lfoot", "leftankle", "footl" },
+            new[] { "rightfoot", "rfoot", "rightankle", "footr" },
+            new[] { "lefthand", "lhand", "leftwrist", "lwrist", "handl" },
+            new[] { "righthand", "rhand", "rightwrist", "rwrist", "handr" },
+        };
+
+        /// <summary>Reads a rig; unitMetres 0 = recognise. note says what was assumed. Errors are ReplayExceptions naming the file.</summary>
+        public static RigDescription Load(string path, double unitMetres, out string note)
+        {
+            string name = SafeText.Of(path);
+            long size = new FileInfo(path).Length;
+            if (size > MaxBytes) throw new ReplayException("rig (--rig) " + name + ": " + size + " bytes, more than a rig file may hold (" + MaxBytes + ")");
+            BvhFile bvh;
+            try { bvh = BvhFile.Parse(path); }
+            catch (Exception e) when (e is InvalidDataException || e is IOException || e is FormatException || e is OverflowException)
+            {
+                throw new ReplayException("rig (--rig): " + SafeText.Of(e.Message), ReplayException.InputError, e);
+            }
+            // the joints (End Sites carry no bone), rest world positions with all channels zero
+            var joints = new List<int>();
+            var index = new Dictionary<int, int>();
+            for (int n = 0; n < bvh.Nodes.Count; n++)
+                if (!bvh.Nodes[n].Name.EndsWith("/End", StringComparison.Ordinal)) { index[n] = joints.Count; joints.Add(n); }
+            int count = joints.Count;
+            var world = new double[bvh.Nodes.Count][];
+            for (int n = 0; n < bvh.Nodes.Count; n++)
+            {
+                var node = bvh.Nodes[n];
+                double[] o = node.Offset;
+                world[n] = node.Parent < 0 ? new[] { 0.0, 0.0, 0.0 } : new[] { world[node.Parent][0] + o[0], world[node.Parent][1] + o[1], world[node.Parent][2] + o[2] };
+            }
+            double lo = double.MaxValue, hi = double.MinValue;
+            for (int n = 0; n < bvh.Nodes.Count; n++) { lo = Math.Min(lo, world[n][1]); hi = Math.Max(hi, world[n][1]); }
+            double height = hi - lo;
+            string unitNote;
+            if (unitMetres > 0) unitNote = unitMetres + " m per unit (given)";
+            else if (height >= 0.8 && height <= 2.6) { unitMetres = 1; unitNote = "metres"; }
+            else if (height >= 80 && height <= 260) { unitMetres = 0.01; unitNote = "centimetres"; }
+            else if (height >= 45 && height < 80) { unitMetres = 0.0254; unitNote = "inches"; }
+            else if (height >= 14 && height < 45) { unitMetres = 0.0254 / 0.45; unitNote = "CMU units of 1/0.45 inch"; }
+            else throw new ReplayException("rig (--rig) " + name + ": its rest pose is " + height.ToString("G4") + " units tall; give --rig-unit (metres per unit)");
+
+            var names = new string[count];
+            var parents = new int[count];
+            var pos = new Vec3[count];
+            var rot = new Quat[count];
+            for (int k = 0; k < count; k++)
+            {
+                var node = bvh.Nodes[joints[k]];
+                names[k] = node.Name;
+                parents[k] = node.Parent < 0 ? -1 : index[node.Parent];
+                double[] w = world[joints[k]];
+                pos[k] = new Vec3((float)(w[0] * unitMetres), (float)((w[1] - lo) * unitMetres), (float)(-w[2] * unitMetres));
+                rot[k] = Quat.Identity;
+            }
+            int[] slots = Slots(names, name);
+            // face +Z: the right hip must be at +X of the left one
+            bool turned = false;
+            if (pos[slots[14]].X < pos[slots[12]].X)
+            {
+                turned = true;
+                Quat yaw = Quat.AngleAxis(180f, Vec3.UnitY);
+                for (int k = 0; k < count; k++) { pos[k] = yaw * pos[k]; rot[k] = yaw; }
+            }
+            Vec3 upper = pos[slots[8]] - pos[slots[7]];
+            string pose = Math.Abs(upper.Y) > 0.5f * upper.Length ? "; WARNING: the left upper arm is not horizontal at rest: the rest pose must be a T-pose" : "";
+            note = unitNote + (turned ? ", turned to face +Z" : "") + pose;
+            try { return new RigDescription(names, parents, pos, rot, slots); }
+            catch (ArgumentException e) { throw new ReplayException("rig (--rig) " + name + ": " + SafeText.Of(e.Message), ReplayException.InputError, e); }
+        }
+
+        static string Key(string n)
+        {
+            int colon = n.LastIndexOf(':');
+            if (colon >= 0) n = n.Substring(colon + 1);
+            var b = new System.Text.StringBuilder();
+            foreach (char c in n) if (char.IsLetterOrDigit(c)) b.Append(char.ToLowerInvariant(c));
+            return b.ToString();
+        }
+
+        static int[] Slots(string[] names, string file)
+        {
+            var byKey = new Dictionary<string, int>();
+            for (int i = 0; i < names.Length; i++) { string k = Key(names[i]); if (!byKey.ContainsKey(k)) byKey[k] = i; }
+            var slots = new int[RigDescription.SlotCount];
+            var used = new HashSet<int>();
+            // arms first where "shoulder" is ambiguous: with a LeftArm bone, LeftShoulder is the collar
+            int[] order = { 0, 1, 2, 3, 4, 5, 7, 8, 10, 11, 6, 9, 12, 13, 14, 15, 16, 17, 18, 19 };
+            foreach (int s in order)
+            {
+                slots[s] = -1;
+                foreach (string c in Names[s])
+                    if (byKey.TryGetValue(c, out int b) && !used.Contains(b)) { slots[s] = b; used.Add(b); break; }
+            }
+            // upper arm named "shoulder" (3ds Max naming: LeftCollar, LeftShoulder, LeftElbow, LeftWrist)
+            foreach (int s in RequiredSlots)
+                if (slots[s] < 0)
+                    throw new ReplayException("rig (--rig) " + file + ": no bone for " + RigDescription.SlotName(s) + " (tried: " + string.Join(", ", Names[s]) +
+                        "; the bones are: " + SafeText.Of(string.Join(", ", names)) + ")");
+            return slots;
+        }
+
+        static readonly int[] RequiredSlots = { 0, 1, 5, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, RigDescription.LeftHandSlot, RigDescription.RightHandSlot };
+    }
+}
