@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings
 
 setup: setup-python setup-dotnet
 
@@ -83,3 +83,19 @@ bench: setup-dotnet
 
 bench-quick: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"
+
+# The real-headset-like test recordings in Tests/Data~/headset (the integration tests replay them):
+# the same 2.4 s of a start-walk clip (standing, then walking) as players of three eye heights at
+# three headset rates with frame-time jitter, and with a floor calibrated 10 cm low, a zero first
+# frame, the clock stepping back 50 ms, controllers held 3 cm / 10 deg off, both controllers lost for 1 s.
+HEADSET = $(abspath $(PKG))/Tests/Data~/headset
+HEADSET_CLIP = --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 2.4 --decimals 5 --no-truth-positions --out "$(HEADSET)"
+headset-recordings: setup-python
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name eye150-72hz --eye-height 1.50 --rate 72 --time-jitter 0.002
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name eye175-90hz --eye-height 1.75 --rate 90 --time-jitter 0.002
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name eye200-120hz --eye-height 2.00 --rate 120 --time-jitter 0.002
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name floor-10cm-low --eye-height 1.75 --rate 90 --time-jitter 0.002 --floor-offset 0.10
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name zero-first-frame --eye-height 1.75 --rate 90 --time-jitter 0.002 --zero-first-frame
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name clock-step-back --eye-height 1.75 --rate 90 --time-jitter 0.002 --time-step-back 1.2 0.05
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name grip-offset --eye-height 1.75 --rate 90 --time-jitter 0.002 --grip-offset 3 10
+	$(GEOPOSE) recording $(HEADSET_CLIP) --name controllers-lost-1s --eye-height 1.75 --rate 90 --time-jitter 0.002 --lost 1.0 1.0 controllers

@@ -11,7 +11,9 @@ namespace GeoPose.Replay
     /// newlines, a hostile 1 GB line) is skipped to its end in fixed-size chunks and comes back as
     /// <see cref="OverlongMarker"/>, which the tracker CSV reader rejects as a bad row; the line's number is
     /// kept (<see cref="WasOverlong"/>) so the message can say what really happened. Memory stays at
-    /// one chunk plus one capped line whatever the input.
+    /// one chunk plus one capped line whatever the input. A line that goes on past
+    /// <see cref="MaxSkipChars"/> ends the reading there (<see cref="StoppedAtLine"/>): skipping a
+    /// gigabyte of garbage to find one more row is not worth the minutes it takes.
     /// </summary>
     public sealed class CappedLineReader : TextReader
     {
@@ -20,6 +22,9 @@ namespace GeoPose.Replay
 
         /// <summary>What <see cref="ReadLine"/> returns for a line over the cap (one field: a bad row to the CSV reader).</summary>
         public const string OverlongMarker = "<line over the length cap>";
+
+        /// <summary>Characters of one overlong line skipped before the reading stops.</summary>
+        public const int MaxSkipChars = 16 << 20;
 
         /// <summary>Most overlong line numbers remembered (the count goes on).</summary>
         public const int MaxRemembered = 100;
@@ -45,6 +50,8 @@ namespace GeoPose.Replay
         public long LinesRead { get; private set; }
         /// <summary>How many lines were over the cap.</summary>
         public long OverlongCount { get; private set; }
+        /// <summary>The line at which reading stopped because it went on past <see cref="MaxSkipChars"/> (0: it did not).</summary>
+        public long StoppedAtLine { get; private set; }
         /// <summary>Whether a line (1-based) was over the cap (the first <see cref="MaxRemembered"/> are remembered).</summary>
         public bool WasOverlong(long line) => _overlong.Contains(line);
 
@@ -61,7 +68,9 @@ namespace GeoPose.Replay
         public override string ReadLine()
         {
             _line.Clear();
+            if (StoppedAtLine > 0) return null;
             bool any = false, over = false;
+            long skipped = 0;
             while (true)
             {
                 if (_pos >= _len && !Fill())
@@ -72,11 +81,16 @@ namespace GeoPose.Replay
                 any = true;
                 int start = _pos;
                 while (_pos < _len && _buf[_pos] != '\n' && _buf[_pos] != '\r') _pos++;
+                int n = _pos - start;
                 if (!over)
                 {
-                    int n = _pos - start;
-                    if (_line.Length + n > MaxLineChars) { over = true; _line.Clear(); }
+                    if (_line.Length + n > MaxLineChars) { over = true; skipped = _line.Length; _line.Clear(); }
                     else _line.Append(_buf, start, n);
+                }
+                if (over)
+                {
+                    skipped += n;
+                    if (skipped > MaxSkipChars) { StoppedAtLine = LinesRead + 1; _eof = true; return null; }
                 }
                 if (_pos < _len)
                 {

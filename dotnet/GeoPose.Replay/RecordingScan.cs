@@ -18,6 +18,8 @@ namespace GeoPose.Replay
 
         /// <summary>All rows (good and bad).</summary>
         public long Rows;
+        /// <summary>Why the reading stopped before the end of the file, or null.</summary>
+        public string StoppedEarly;
         /// <summary>Rows with a problem (their trackers replay as lost).</summary>
         public long BadRows;
         /// <summary>The first <see cref="MaxErrors"/> problems, safe to print.</summary>
@@ -81,6 +83,7 @@ namespace GeoPose.Replay
                     }
                     last = t;
                 }
+                s.StoppedEarly = input.StoppedEarly;
             }
             if (sample.Count > 0)
             {

@@ -180,6 +180,7 @@ namespace GeoPose.Replay
             var warnings = new List<string>();
             foreach (string e in scan.Errors) stderr.WriteLine("warning: " + e + " (row replayed as lost tracking)");
             if (scan.BadRows > scan.Errors.Count) stderr.WriteLine("warning: ... and " + (scan.BadRows - scan.Errors.Count) + " more bad rows");
+            if (scan.StoppedEarly != null) warnings.Add(scan.StoppedEarly);
             if (scan.BadRows * 2 > scan.Rows)
                 warnings.Add(scan.BadRows + " of " + scan.Rows + " rows are bad (replayed as lost tracking): the avatar mostly holds its pose");
             if (scan.Rows < 4)

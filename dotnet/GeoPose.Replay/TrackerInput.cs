@@ -101,6 +101,11 @@ namespace GeoPose.Replay
             return true;
         }
 
+        /// <summary>Why the reading stopped early (a line past <see cref="CappedLineReader.MaxSkipChars"/>), or null.</summary>
+        public string StoppedEarly => _lines.StoppedAtLine > 0
+            ? Name + ":" + _lines.StoppedAtLine + ": a line longer than " + (CappedLineReader.MaxSkipChars >> 20) + " Mi characters (binary or damaged?): reading stopped there; the rows before it are replayed"
+            : null;
+
         /// <summary>A row error as "file:line:column: kind in 'column': 'text'", safe to print.</summary>
         public static string Describe(TrackerCsvError e) => SafeText.Of(e.ToString());
 
