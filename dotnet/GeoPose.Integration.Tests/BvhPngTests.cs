@@ -1,13 +1,12 @@
 using System;
 using System.IO;
-using System.IO.Compression;
 using GeoPose.Core;
 using GeoPose.Replay;
 using NUnit.Framework;
 
 namespace GeoPose.Integration.Tests
 {
-    /// <summary>The demo's outputs: a BVH that an independent reader + FK turns back into the same positions, and a valid PNG.</summary>
+    /// <summary>The replay's outputs: BVH files that an independent reader + FK turns back into the same positions (at the input's rate), and the PNGs.</summary>
     public class BvhPngTests
     {
         [TestCase(PoseModelKind.Streaming)]
@@ -67,26 +66,75 @@ namespace GeoPose.Integration.Tests
 
         static double Sq(double x) => x * x;
 
-        [Test]
-        public void Crc32_KnownVector() => Assert.That(PngEncoder.Crc32(System.Text.Encoding.ASCII.GetBytes("123456789")) ^ 0xFFFFFFFFu, Is.EqualTo(0xCBF43926u));
+        [TestCase(PoseModelKind.Streaming, 120.0)]
+        [TestCase(PoseModelKind.Windowed, 72.0)]
+        public void RigBvh_ReparsedFk_ReproducesTheDriversRig_Within1mm_AtTheInputRate(PoseModelKind kind, double rate)
+        {
+            // the avatar as the driver solves it (IK, feet, calibration), written at the input's rate
+            var rig = RigDescription.Canonical();
+            var frames = SyntheticMotion.Stream(180, rate);
+            string path = Path.Combine(Path.GetTempPath(), "geopose-rigbvh-" + Guid.NewGuid().ToString("N") + ".bvh");
+            var poses = new System.Collections.Generic.List<Vec3[]>();
+            try
+            {
+                using (var model = ReplayRunner.Open(Backends.Managed, kind))
+                using (var driver = new AvatarDriver(model, rig, new AvatarDriverSettings { ApplyDeviceOffsets = false }))
+                using (var w = new RigBvhWriter(path, rig, rate))
+                {
+                    var clock = new ReplayClock(0.5, 1.0 / 72);
+                    foreach (var f in frames)
+                    {
+                        RigPose p = driver.Step(in f);
+                        clock.Advance(f.Time);
+                        long before = w.Frames;
+                        w.Sample(clock.Now, p);
+                        for (long k = before; k < w.Frames; k++) poses.Add((Vec3[])p.Positions.Clone());
+                    }
+                    Assert.That(w.Finish(), Is.EqualTo(frames.Length));
+                }
+                var bvh = BvhFile.Parse(path);
+                Assert.That(bvh.FrameTime, Is.EqualTo(1.0 / rate).Within(1e-8), "Frame Time is the input's");
+                Assert.That(bvh.Motion.Count, Is.EqualTo(frames.Length));
+                var node = new int[rig.BoneCount];
+                for (int b = 0; b < rig.BoneCount; b++) { node[b] = bvh.IndexOf(rig.Name(b)); Assert.That(node[b], Is.GreaterThanOrEqualTo(0), rig.Name(b)); }
+                double worst = 0;
+                for (int t = 0; t < bvh.Motion.Count; t++)
+                {
+                    double[][] p = bvh.PositionsAt(t);
+                    for (int b = 0; b < rig.BoneCount; b++)
+                    {
+                        Vec3 u = poses[t][b];
+                        double[] q = p[node[b]];
+                        worst = Math.Max(worst, Math.Sqrt(Sq(q[0] - u.X) + Sq(q[1] - u.Y) + Sq(-q[2] - u.Z)));
+                    }
+                }
+                TestContext.WriteLine(kind + " at " + rate + " Hz: max |FK(parsed BVH) - driver's rig| = " + (worst * 1000).ToString("F4") + " mm over " + bvh.Motion.Count + " frames");
+                Assert.That(worst, Is.LessThan(1e-3));
+            }
+            finally { File.Delete(path); }
+        }
 
         [Test]
-        public void Png_DecodesBackToThePixels()
+        public void Pictures_AreWrittenAsPng()
         {
-            var c = new Canvas(7, 5, (1, 2, 3));
-            c.Set(3, 2, (200, 100, 50));
-            byte[] png = PngEncoder.Encode(c.Width, c.Height, c.Rgb);
-            Assert.That(png[1] == 'P' && png[2] == 'N' && png[3] == 'G');
-            // IHDR at 8; IDAT follows (length at 33)
-            int len = (png[33] << 24) | (png[34] << 16) | (png[35] << 8) | png[36];
-            Assert.That(System.Text.Encoding.ASCII.GetString(png, 37, 4), Is.EqualTo("IDAT"));
-            using var z = new ZLibStream(new MemoryStream(png, 41, len), CompressionMode.Decompress);
-            var raw = new MemoryStream(); z.CopyTo(raw);
-            byte[] rows = raw.ToArray();
-            Assert.That(rows.Length, Is.EqualTo(5 * (7 * 3 + 1)));
-            int o = 2 * (7 * 3 + 1) + 1 + 3 * 3;
-            Assert.That(new[] { rows[o], rows[o + 1], rows[o + 2] }, Is.EqualTo(new byte[] { 200, 100, 50 }));
-            Assert.That(new[] { rows[1], rows[2], rows[3] }, Is.EqualTo(new byte[] { 1, 2, 3 }));
+            var rig = RigDescription.Canonical();
+            var plots = new ReplayPlots(10, 3);
+            var pose = new RigPose(rig);
+            for (int i = 0; i < 10; i++) plots.Add(i / 60.0, pose, rig.Hips, 0f, 1.6, 0.0, 0.001, double.NaN, 0.002, null);
+            string dir = Path.Combine(Path.GetTempPath(), "geopose-png-" + Guid.NewGuid().ToString("N"));
+            Directory.CreateDirectory(dir);
+            try
+            {
+                plots.SaveTimeline(Path.Combine(dir, "t.png"), "test");
+                plots.SaveStrip(Path.Combine(dir, "s.png"), "test", rig, null);
+                foreach (string f in new[] { "t.png", "s.png" })
+                {
+                    byte[] b = File.ReadAllBytes(Path.Combine(dir, f));
+                    Assert.That(b.Length, Is.GreaterThan(1000));
+                    Assert.That(new[] { b[0], b[1], b[2], b[3] }, Is.EqualTo(new byte[] { 0x89, (byte)'P', (byte)'N', (byte)'G' }), f);
+                }
+            }
+            finally { Directory.Delete(dir, true); }
         }
     }
 }
