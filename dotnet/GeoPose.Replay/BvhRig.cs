@@ -125,6 +125,18 @@ namespace GeoPose.Replay
             for (int i = 0; i < names.Length; i++) { string k = Key(names[i]); if (!byKey.ContainsKey(k)) byKey[k] = i; }
             var slots = new int[RigDescription.SlotCount];
             var used = new HashSet<int>();
+            // a rig in the canonical naming (the replay's own BVH files) maps one to one
+            var canonical = new string[RigDescription.SlotCount];
+            for (int s = 0; s < CanonicalSkeleton.RotationJointCount; s++) canonical[s] = Key(CanonicalSkeleton.Names[s]);
+            canonical[RigDescription.LeftHandSlot] = "leftwrist";
+            canonical[RigDescription.RightHandSlot] = "rightwrist";
+            bool all = true;
+            foreach (string c in canonical) if (!byKey.ContainsKey(c)) { all = false; break; }
+            if (all)
+            {
+                for (int s = 0; s < slots.Length; s++) slots[s] = byKey[canonical[s]];
+                return slots;
+            }
             // arms first where "shoulder" is ambiguous: with a LeftArm bone, LeftShoulder is the collar
             int[] order = { 0, 1, 2, 3, 4, 5, 7, 8, 10, 11, 6, 9, 12, 13, 14, 15, 16, 17, 18, 19 };
             foreach (int s in order)
