@@ -14,10 +14,12 @@ namespace GeoPose.Integration.Tests
     /// both controllers lost for a second) replayed through the replay command with the component's
     /// defaults (calibration and smoothing on, IK and feet on, the rig scaled to the player), both
     /// modes. The thresholds are the product's promise, checked on the summary's keys: no NaN; the
-    /// calibrated eye height within 3 cm of the player's (from the truth file, which Python wrote);
-    /// while standing the lower foot on the floor (contact in at least 80 % of standing frames, mean
-    /// sole height within 3 cm); hands within 1 cm of their controllers' wrist targets and eyes within
-    /// 1 cm of the HMD on average; the BVH's frame time true to the recording's rate.
+    /// eye height calibrated within the first second and within 3 cm of the player's (from the truth
+    /// file, which Python wrote); from then on, while standing, the lower foot on the floor (contact in
+    /// at least 80 % of standing frames, mean sole height within 3 cm), hands within 1 cm of their
+    /// controllers' wrist targets and eyes within 1 cm of the HMD on average; the BVH's frame time
+    /// true to the recording's rate. Before the calibration (about 0.5 s) the rig has the training
+    /// size: the all-frames keys, printed here, show what that costs.
     /// </summary>
     [TestFixture]
     public class HeadsetRecordingTests
@@ -96,6 +98,7 @@ namespace GeoPose.Integration.Tests
             double got = Num(m, "calibrated_eye_height_m");
             TestContext.WriteLine(recording + " " + mode + ": calibrated " + got + " m, player " + truth + " m");
             Assert.That(m.GetProperty("eye_height_calibrated").GetBoolean(), Is.True, "the height was never calibrated");
+            Assert.That(Num(m, "calibrated_at_s"), Is.LessThanOrEqualTo(1.0), "calibrated within the first second of standing");
             Assert.That(got, Is.EqualTo(truth).Within(0.03));
         }
 
@@ -103,26 +106,27 @@ namespace GeoPose.Integration.Tests
         public void WhileStanding_TheLowerFootIsOnTheFloor(string recording, string mode)
         {
             var m = Summary(recording, mode, out _);
-            Log(recording, mode, m, "standing_frames,foot_contact_fraction_standing,lowest_foot_point_mean_standing_m,foot_contact_fraction,lowest_foot_point_mean_m,floor_penetration_max_m,foot_skate_m_per_s");
-            Assert.That(Num(m, "standing_frames"), Is.GreaterThanOrEqualTo(30), "the recordings start standing: too few standing frames found");
-            Assert.That(Num(m, "foot_contact_fraction_standing"), Is.GreaterThanOrEqualTo(0.8), "foot contact while standing");
-            Assert.That(Math.Abs(Num(m, "lowest_foot_point_mean_standing_m")), Is.LessThanOrEqualTo(0.03), "mean lowest foot point while standing (m)");
+            Log(recording, mode, m, "standing_frames,foot_contact_fraction_standing,lowest_foot_point_mean_standing_m,calibrated_at_s,standing_frames_after_calibration,foot_contact_fraction_standing_after_calibration,lowest_foot_point_mean_standing_after_calibration_m,foot_contact_fraction,lowest_foot_point_mean_m,floor_penetration_max_m,foot_skate_m_per_s");
+            Assert.That(Num(m, "standing_frames_after_calibration"), Is.GreaterThanOrEqualTo(30), "the recordings start standing: too few standing frames found");
+            Assert.That(Num(m, "foot_contact_fraction_standing_after_calibration"), Is.GreaterThanOrEqualTo(0.8), "foot contact while standing");
+            Assert.That(Math.Abs(Num(m, "lowest_foot_point_mean_standing_after_calibration_m")), Is.LessThanOrEqualTo(0.03), "mean lowest foot point while standing (m)");
+            Assert.That(Num(m, "floor_penetration_max_m"), Is.LessThanOrEqualTo(0.005), "no sinking, any frame");
         }
 
         [TestCaseSource(nameof(Cases))]
         public void Hands_Within1cmOfTheirControllers(string recording, string mode)
         {
             var m = Summary(recording, mode, out _);
-            Log(recording, mode, m, "hand_to_controller_error_mean_m,hand_to_controller_error_max_m");
-            Assert.That(Num(m, "hand_to_controller_error_mean_m"), Is.LessThanOrEqualTo(0.01));
+            Log(recording, mode, m, "hand_to_controller_error_mean_after_calibration_m,hand_to_controller_error_mean_m,hand_to_controller_error_max_m");
+            Assert.That(Num(m, "hand_to_controller_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(0.01));
         }
 
         [TestCaseSource(nameof(Cases))]
         public void Eyes_Within1cmOfTheHmd(string recording, string mode)
         {
             var m = Summary(recording, mode, out _);
-            Log(recording, mode, m, "head_to_hmd_error_mean_m,head_to_hmd_error_max_m,pelvis_below_head_fraction");
-            Assert.That(Num(m, "head_to_hmd_error_mean_m"), Is.LessThanOrEqualTo(0.01));
+            Log(recording, mode, m, "head_to_hmd_error_mean_after_calibration_m,head_to_hmd_error_mean_m,head_to_hmd_error_max_m,pelvis_below_head_fraction");
+            Assert.That(Num(m, "head_to_hmd_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(0.01));
             Assert.That(Num(m, "pelvis_below_head_fraction"), Is.EqualTo(1.0));
         }
 
@@ -134,8 +138,9 @@ namespace GeoPose.Integration.Tests
             double duration = o.Summary.RootElement.GetProperty("duration_s").GetDouble();
             var bvh = BvhFile.Parse(m.GetProperty("bvh").GetString());
             double nominal = Math.Round(rate / 6.0) * 6.0;   // 72, 90, 120: the rates the recordings were made at
+            Assert.That(Math.Abs(rate - nominal), Is.LessThan(1.0), "the recording's measured rate");
             TestContext.WriteLine(recording + ": input " + rate.ToString("F2") + " Hz, BVH frame time " + bvh.FrameTime + " s, " + bvh.Motion.Count + " frames for " + duration + " s");
-            Assert.That(1.0 / bvh.FrameTime, Is.EqualTo(nominal).Within(0.5), "BVH rate vs the recording's");
+            Assert.That(1.0 / bvh.FrameTime, Is.EqualTo(nominal).Within(1e-6), "BVH rate: the headset's");
             // the clock drops backward steps, so a clip may lose a frame or two, never gain
             Assert.That(bvh.Motion.Count, Is.InRange((int)(duration / bvh.FrameTime) - 8, (int)(duration / bvh.FrameTime) + 2));
         }

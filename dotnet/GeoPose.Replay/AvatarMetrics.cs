@@ -52,6 +52,22 @@ namespace GeoPose.Replay
         double _jitterSum; long _jitterN;
         long _standing, _standingContact; double _standingLowestSum;
         double _msSum; long _msN;
+        // the same after the eye height was first calibrated (before it the rig has the training size)
+        bool _calibrated;
+        double _handSumC, _headSumC, _standingLowestSumC; long _handNC, _headNC, _standingC, _standingContactC;
+
+        /// <summary>Replay time at which the eye height was first calibrated, seconds (NaN: never).</summary>
+        public double CalibratedAt = double.NaN;
+        /// <summary>Hand error mean over frames after calibration, metres.</summary>
+        public double? HandErrorMeanCalibrated => Mean(_handSumC, _handNC);
+        /// <summary>Head error mean over frames after calibration, metres.</summary>
+        public double? HeadErrorMeanCalibrated => Mean(_headSumC, _headNC);
+        /// <summary>Standing frames after calibration.</summary>
+        public long StandingFramesCalibrated => _standingC;
+        /// <summary>Foot contact over standing frames after calibration.</summary>
+        public double? StandingFootContactFractionCalibrated => Mean(_standingContactC, _standingC);
+        /// <summary>Lowest foot point mean over standing frames after calibration, metres.</summary>
+        public double? StandingLowestFootPointMeanCalibrated => Mean(_standingLowestSumC, _standingC);
 
         /// <summary>Measures avatars of this rig solved with these settings.</summary>
         public AvatarMetrics(RigDescription rig, RigSettings settings)
@@ -76,9 +92,11 @@ namespace GeoPose.Replay
         /// (tracking space, user scale); userEyeHeight / inputScale: the calibration now.
         /// </summary>
         public void Add(RigPose o, AvatarPose canonical, in TrackerFrame trackers, float userEyeHeight, float inputScale,
-                        double time, bool advanced, double frameSeconds)
+                        double time, bool advanced, double frameSeconds, bool calibrated = false)
         {
             Frames++;
+            if (calibrated && double.IsNaN(CalibratedAt)) CalibratedAt = time;
+            _calibrated = calibrated;
             AddTime(frameSeconds);
             if (canonical != null && canonical.Held) HeldFrames++;
             if (!Finite(o) || (canonical != null && !AllFinite(canonical.Positions)))
@@ -100,6 +118,7 @@ namespace GeoPose.Replay
                 Vec3 hmd = MapHeight(trackers.Head.Position, floor, heightMap);
                 double e = Vec3.Distance(eye, hmd);
                 _headSum += e; _headN++; _headMax = Math.Max(_headMax, e);
+                if (_calibrated) { _headSumC += e; _headNC++; }
             }
             // hands: the wrist each controller implies (its tracked point minus the controller-to-wrist
             // distance along the T-pose hand, at the user's scale) vs the rig's hand bone
@@ -144,6 +163,12 @@ namespace GeoPose.Replay
                     _standing++;
                     _standingLowestSum += lowest;
                     if (contact) _standingContact++;
+                    if (_calibrated)
+                    {
+                        _standingC++;
+                        _standingLowestSumC += lowest;
+                        if (contact) _standingContactC++;
+                    }
                 }
             }
 
@@ -184,6 +209,7 @@ namespace GeoPose.Replay
             Vec3 wrist = MapHeight(c.Position - r * new Vec3(signedToWrist, 0f, 0f), floor, heightMap);
             double e = Vec3.Distance(hand, wrist);
             _handSum += e; _handN++; _handMax = Math.Max(_handMax, e);
+            if (_calibrated) { _handSumC += e; _handNC++; }
         }
 
         void AddTime(double seconds)

@@ -319,6 +319,12 @@ namespace GeoPose.Replay
                     j.WriteNumber("standing_frames", m.StandingFrames);
                     Num(j, "foot_contact_fraction_standing", m.StandingFootContactFraction, 4);
                     Num(j, "lowest_foot_point_mean_standing_m", m.StandingLowestFootPointMean, 5);
+                    Num(j, "calibrated_at_s", m.CalibratedAt, 3);
+                    j.WriteNumber("standing_frames_after_calibration", m.StandingFramesCalibrated);
+                    Num(j, "foot_contact_fraction_standing_after_calibration", m.StandingFootContactFractionCalibrated, 4);
+                    Num(j, "lowest_foot_point_mean_standing_after_calibration_m", m.StandingLowestFootPointMeanCalibrated, 5);
+                    Num(j, "hand_to_controller_error_mean_after_calibration_m", m.HandErrorMeanCalibrated, 5);
+                    Num(j, "head_to_hmd_error_mean_after_calibration_m", m.HeadErrorMeanCalibrated, 5);
                     var (pm, pmin, pmax) = m.PelvisHeight;
                     Num(j, "pelvis_height_mean_m", pm, 4);
                     Num(j, "pelvis_height_min_m", pmin, 4);

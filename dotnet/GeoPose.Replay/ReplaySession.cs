@@ -110,7 +110,7 @@ namespace GeoPose.Replay
                     TrackerFrame trackers = driver.Trackers();
                     HeightCalibration h = driver.Height();
                     r.Metrics.Add(pose, canonical, in trackers, h.UserEyeHeight, h.InputScale, clock.Now, advanced,
-                                  (t1 - t0) / (double)Stopwatch.Frequency);
+                                  (t1 - t0) / (double)Stopwatch.Frequency, h.IsCalibrated);
                     bvh.Sample(clock.Now, pose);
 
                     bool haveTruth = truthSkeleton != null && truth.At(canonical.Time, truthNow);
@@ -180,11 +180,18 @@ namespace GeoPose.Replay
             }
         }
 
-        /// <summary>The BVH rate for a recording: its median rate rounded to 0.1 Hz (60 when unknown), at most 1000.</summary>
+        static readonly double[] HeadsetRates = { 30, 50, 60, 72, 75, 80, 90, 100, 120, 144, 240 };
+
+        /// <summary>
+        /// The BVH rate for a recording: the headset rate (72, 90, 120 Hz, ...) its median step is
+        /// within 1.5 % of (frame-time jitter moves the median a little), else the median rate
+        /// rounded to 0.1 Hz; 60 when unknown.
+        /// </summary>
         public static double DefaultBvhRate(RecordingScan scan)
         {
             double r = scan.Rate;
             if (!(r > 0) || double.IsInfinity(r)) return 60.0;
+            foreach (double h in HeadsetRates) if (Math.Abs(r - h) <= 0.015 * h) return h;
             return Math.Clamp(Math.Round(r * 10) / 10, 1.0, 1000.0);
         }
 
