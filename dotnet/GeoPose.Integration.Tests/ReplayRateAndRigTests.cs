@@ -49,6 +49,12 @@ namespace GeoPose.Integration.Tests
             Assert.That(s.GetProperty("truth_frames_compared").GetInt64(), Is.EqualTo(2 * frames.Count - 1));
         }
 
+        static int FindBone(RigDescription r, string name)
+        {
+            for (int b = 0; b < r.BoneCount; b++) if (r.Name(b) == name) return b;
+            return -1;
+        }
+
         static TrackerFrame Midpoint(TrackerFrame a, TrackerFrame b)
         {
             var m = a;
@@ -75,13 +81,15 @@ namespace GeoPose.Integration.Tests
             using (var w = new RigBvhWriter(rigPath, tall, 60)) w.Finish();
             var loaded = BvhRig.Load(rigPath, 1.0, out string note);
             Assert.That(loaded.BoneCount, Is.EqualTo(tall.BoneCount));
+            int L(int b) => b < 0 ? -1 : FindBone(loaded, tall.Name(b));   // BVH lists bones depth first
             for (int b = 0; b < tall.BoneCount; b++)
             {
-                Assert.That(loaded.Name(b), Is.EqualTo(tall.Name(b)));
-                Assert.That(loaded.Parent(b), Is.EqualTo(tall.Parent(b)));
-                Assert.That(Vec3.Distance(loaded.RestPosition(b) - loaded.RestPosition(0), tall.RestPosition(b) - tall.RestPosition(0)), Is.LessThan(1e-4), tall.Name(b));
+                int lb = L(b);
+                Assert.That(lb, Is.GreaterThanOrEqualTo(0), tall.Name(b));
+                Assert.That(loaded.Parent(lb), Is.EqualTo(L(tall.Parent(b))), tall.Name(b) + "'s parent");
+                Assert.That(Vec3.Distance(loaded.RestPosition(lb) - loaded.RestPosition(L(0)), tall.RestPosition(b) - tall.RestPosition(0)), Is.LessThan(1e-4), tall.Name(b));
             }
-            for (int s = 0; s < RigDescription.SlotCount; s++) Assert.That(loaded.BoneOf(s), Is.EqualTo(tall.BoneOf(s)), RigDescription.SlotName(s));
+            for (int s = 0; s < RigDescription.SlotCount; s++) Assert.That(loaded.BoneOf(s), Is.EqualTo(L(tall.BoneOf(s))), RigDescription.SlotName(s));
 
             string csv = Path.Combine(_dir, "synthetic.csv");
             using (var w = TrackerCsvWriter.Create(csv)) { w.WriteHeader(); foreach (var f in SyntheticMotion.Stream(180, 90)) w.WriteFrame(in f); }

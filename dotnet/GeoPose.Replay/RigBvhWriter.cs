@@ -45,7 +45,14 @@ namespace GeoPose.Replay
             _motionPath = path + ".motion.tmp";
             _motion = new StreamWriter(_motionPath, false, new UTF8Encoding(false)) { NewLine = "\n" };
             _g = new Mat3[rig.BoneCount];
+            // motion rows list the joints in the hierarchy's depth-first order, not the rig's index order
+            var order = new System.Collections.Generic.List<int>();
+            void Visit(int b) { order.Add(b); for (int c = b + 1; c < rig.BoneCount; c++) if (rig.Parent(c) == b) Visit(c); }
+            for (int b = 0; b < rig.BoneCount; b++) if (rig.Parent(b) < 0) Visit(b);
+            _order = order.ToArray();
         }
+
+        readonly int[] _order;
 
         /// <summary>Frames written so far.</summary>
         public long Frames => _frames;
@@ -72,9 +79,9 @@ namespace GeoPose.Replay
             int n = _rig.BoneCount;
             for (int b = 0; b < n; b++)
                 _g[b] = ToRightHanded((pose.Rotations[b] * _rig.RestRotation(b).Conjugate).Normalized.ToMat3());
-            Vec3 root = BvhWriter.ToRightHanded(pose.Positions[0]);
+            Vec3 root = BvhWriter.ToRightHanded(pose.Positions[_order[0]]);
             _line.Append(F(root.X)).Append(' ').Append(F(root.Y)).Append(' ').Append(F(root.Z));
-            for (int b = 0; b < n; b++)
+            foreach (int b in _order)
             {
                 int p = _rig.Parent(b);
                 Mat3 local = p < 0 ? _g[b] : _g[p].TransposeMultiply(_g[b]);
