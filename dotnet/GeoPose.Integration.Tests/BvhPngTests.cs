@@ -75,6 +75,7 @@ namespace GeoPose.Integration.Tests
             var frames = SyntheticMotion.Stream(180, rate);
             string path = Path.Combine(Path.GetTempPath(), "geopose-rigbvh-" + Guid.NewGuid().ToString("N") + ".bvh");
             var poses = new System.Collections.Generic.List<Vec3[]>();
+            var scales = new System.Collections.Generic.List<float>();
             try
             {
                 using (var model = ReplayRunner.Open(Backends.Managed, kind))
@@ -88,7 +89,7 @@ namespace GeoPose.Integration.Tests
                         clock.Advance(f.Time);
                         long before = w.Frames;
                         w.Sample(clock.Now, p);
-                        for (long k = before; k < w.Frames; k++) poses.Add((Vec3[])p.Positions.Clone());
+                        for (long k = before; k < w.Frames; k++) { poses.Add((Vec3[])p.Positions.Clone()); scales.Add(p.Scale); }
                     }
                     Assert.That(w.Finish(), Is.EqualTo(frames.Length));
                 }
@@ -97,9 +98,14 @@ namespace GeoPose.Integration.Tests
                 Assert.That(bvh.Motion.Count, Is.EqualTo(frames.Length));
                 var node = new int[rig.BoneCount];
                 for (int b = 0; b < rig.BoneCount; b++) { node[b] = bvh.IndexOf(rig.Name(b)); Assert.That(node[b], Is.GreaterThanOrEqualTo(0), rig.Name(b)); }
+                // BVH bone lengths are constant (the rig at its final scale): frames before the
+                // calibration settled the scale have other lengths and are not compared
                 double worst = 0;
+                int compared = 0;
                 for (int t = 0; t < bvh.Motion.Count; t++)
                 {
+                    if (Math.Abs(scales[t] - scales[scales.Count - 1]) > 1e-6f) continue;
+                    compared++;
                     double[][] p = bvh.PositionsAt(t);
                     for (int b = 0; b < rig.BoneCount; b++)
                     {
@@ -108,7 +114,8 @@ namespace GeoPose.Integration.Tests
                         worst = Math.Max(worst, Math.Sqrt(Sq(q[0] - u.X) + Sq(q[1] - u.Y) + Sq(-q[2] - u.Z)));
                     }
                 }
-                TestContext.WriteLine(kind + " at " + rate + " Hz: max |FK(parsed BVH) - driver's rig| = " + (worst * 1000).ToString("F4") + " mm over " + bvh.Motion.Count + " frames");
+                TestContext.WriteLine(kind + " at " + rate + " Hz: max |FK(parsed BVH) - driver's rig| = " + (worst * 1000).ToString("F4") + " mm over " + compared + " of " + bvh.Motion.Count + " frames (the rest before the scale settled)");
+                Assert.That(compared, Is.GreaterThan(bvh.Motion.Count / 2));
                 Assert.That(worst, Is.LessThan(1e-3));
             }
             finally { File.Delete(path); }

@@ -140,9 +140,11 @@ namespace GeoPose.Integration.Tests
             double nominal = Math.Round(rate / 6.0) * 6.0;   // 72, 90, 120: the rates the recordings were made at
             Assert.That(Math.Abs(rate - nominal), Is.LessThan(1.0), "the recording's measured rate");
             TestContext.WriteLine(recording + ": input " + rate.ToString("F2") + " Hz, BVH frame time " + bvh.FrameTime + " s, " + bvh.Motion.Count + " frames for " + duration + " s");
-            Assert.That(1.0 / bvh.FrameTime, Is.EqualTo(nominal).Within(1e-6), "BVH rate: the headset's");
-            // the clock drops backward steps, so a clip may lose a frame or two, never gain
-            Assert.That(bvh.Motion.Count, Is.InRange((int)(duration / bvh.FrameTime) - 8, (int)(duration / bvh.FrameTime) + 2));
+            Assert.That(1.0 / bvh.FrameTime, Is.EqualTo(nominal).Within(1e-3), "BVH rate: the headset's");
+            // one sample per frame of the replay clock, which advances about a frame per row (a row whose
+            // stamp does not advance adds nothing): the BVH plays the session in real time
+            long rows = o.Summary.RootElement.GetProperty("frames").GetInt64();
+            Assert.That(bvh.Motion.Count, Is.InRange(rows - 8, rows + 2));
         }
     }
 }

@@ -17,6 +17,10 @@ namespace GeoPose.Replay
     /// true for any input rate and any irregular stamps.
     /// </para>
     /// <para>
+    /// Bone lengths in BVH are constant: they are the rig's at its final scale, so frames before the
+    /// height calibration settled (the rig at the training size) show the bones a little off.
+    /// </para>
+    /// <para>
     /// Hierarchy: every rig bone as ROOT/JOINT, a leaf's End Site continuing its bone (10 cm up for a
     /// bone of no length). Offsets are the rest pose's world offsets; a joint's channel rotation is its
     /// rotation relative to the rest pose: with <c>G = S (g R⁻¹) S</c> (g the bone's global rotation,
@@ -103,7 +107,7 @@ namespace GeoPose.Replay
                     if (_rig.Parent(b) < 0) WriteJoint(w, b, 0);
                 w.WriteLine("MOTION");
                 w.WriteLine("Frames: " + _frames);
-                w.WriteLine("Frame Time: " + (1.0 / _rate).ToString("0.#########", CultureInfo.InvariantCulture));
+                w.WriteLine("Frame Time: " + (1.0 / _rate).ToString("0.############", CultureInfo.InvariantCulture));
                 w.Flush();
                 using (var m = File.OpenRead(_motionPath)) m.CopyTo(w.BaseStream);
             }
