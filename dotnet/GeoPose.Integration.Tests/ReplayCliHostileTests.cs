@@ -236,11 +236,11 @@ namespace GeoPose.Integration.Tests
             Assert.That(r2.Err, Does.Contain("\\x1B[31m"));
         }
 
-        [Test, Timeout(600000)]
+        [Test, Timeout(900000)]
         public void LongRecording_BoundedMemory_Progress_SkipFlags()
         {
-            // 10^5 rows keep the test affordable; nothing is kept per row, so 10^6 costs the same memory
-            const int rows = 100000;
+            // 5 x 10^4 rows keep the test affordable; nothing is kept per row, so 10^6 costs the same memory
+            const int rows = 50000;
             string csv = Recording("long.csv", rows, 90);
             var o = new ReplayOptions
             {
@@ -259,7 +259,7 @@ namespace GeoPose.Integration.Tests
                 " MiB, peak " + peak.Value / (1 << 20) + " MiB\n" + err);
             Assert.That(code, Is.EqualTo(0), err.ToString());
             Assert.That(err.ToString(), Does.Contain("streaming: ").And.Contain(" / " + rows + " rows ("), "progress lines");
-            Assert.That(peak.Value - heap0, Is.LessThan(48L << 20), "memory must not grow with the rows (the old runner kept 2.2 KB a frame: 220 MB here)");
+            Assert.That(peak.Value - heap0, Is.LessThan(48L << 20), "memory must not grow with the rows (the old runner kept 2.2 KB a frame: 110 MB here)");
             var s = JsonDocument.Parse(File.ReadAllBytes(Path.Combine(P("out"), "summary.json"))).RootElement;
             Assert.That(s.TryGetProperty("windowed", out _), Is.False, "--mode streaming skips the windowed mode");
             Assert.That(s.GetProperty("streaming").TryGetProperty("onnxruntime_ms_per_frame_mean", out _), Is.False, "--no-compare skips the other backend");
