@@ -179,6 +179,9 @@ namespace GeoPose.Core
             Vec3 p = raw.Position;
             float lim = _settings.MaxCoordinate;
             if (!p.IsFinite || Math.Abs(p.X) > lim || Math.Abs(p.Y) > lim || Math.Abs(p.Z) > lim) return false;
+            // A device that reports exactly the tracking origin has no pose yet (XR runtimes do so
+            // on their first frames while flagging it tracked); no real HMD or controller sits there.
+            if (p.X == 0f && p.Y == 0f && p.Z == 0f) return false;
             Quat q;
             if (!Quat.TryNormalize(raw.Rotation, out q)) return false;
             accepted = new TrackerSample(p, q, true);

@@ -8,8 +8,10 @@ namespace GeoPose.Core
     /// (<c>rigEyeHeight / trainingEyeHeight</c>).
     /// Automatic calibration: the running maximum of the HMD height while the head is level
     /// (|pitch| under 20 degrees), held for at least <see cref="SettleSeconds"/> so a brief stretch
-    /// on tiptoe does not count; a crouching start never shrinks the estimate. An explicit
-    /// <see cref="Calibrate"/> replaces it.
+    /// on tiptoe does not count; a crouching start never shrinks the estimate. Until then the latest
+    /// level HMD height is used provisionally (it moves only when the height changes by more than
+    /// 2 cm), so a tall or short player is not drawn at the training size for the first half second.
+    /// An explicit <see cref="Calibrate"/> replaces it.
     /// </summary>
     public sealed class HeightCalibration
     {
@@ -74,7 +76,14 @@ namespace GeoPose.Core
             float len = headForward.Length;
             if (!(len > 1e-6f) || Math.Abs(headForward.Y / len) > 0.342f) { _heldFor = 0f; return false; } // sin 20 deg
             if (IsCalibrated && hmdHeight <= UserEyeHeight + 0.01f) return false;
-            if (Math.Abs(hmdHeight - _candidate) > 0.02f) { _candidate = hmdHeight; _heldFor = 0f; return false; }
+            if (Math.Abs(hmdHeight - _candidate) > 0.02f)
+            {
+                _candidate = hmdHeight;
+                _heldFor = 0f;
+                if (IsCalibrated) return false;
+                UserEyeHeight = hmdHeight;      // provisional until it has settled
+                return true;
+            }
             _heldFor += dt;
             if (_heldFor < SettleSeconds) return false;
             UserEyeHeight = Math.Max(IsCalibrated ? UserEyeHeight : 0f, _candidate);

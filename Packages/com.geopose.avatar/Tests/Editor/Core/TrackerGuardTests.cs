@@ -20,6 +20,23 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void DeviceAtTheExactOriginFlaggedTracked_CountsAsLost()
+        {
+            var g = new TrackerGuard(new PipelineSettings());
+            TrackerFrame zero = default;
+            zero.Head = new TrackerSample(Vec3.Zero, Quat.Identity, true);
+            zero.Left = new TrackerSample(Vec3.Zero, Quat.Identity, true);
+            zero.Right = new TrackerSample(Vec3.Zero, Quat.Identity, true);
+            TrackerFrame clean;
+            g.Process(zero, out clean);
+            Assert.That(g.LostMask, Is.EqualTo(7), "an XR runtime's not-yet-posed devices");
+            Assert.That(TestMath.MaxAbsDiff(clean.Head.Position, TrackerGuard.DefaultHeadPosition), Is.EqualTo(0f));
+            TrackerFrame f = F(0.02);
+            g.Process(f, out clean);
+            Assert.That(g.LostMask, Is.EqualTo(0), "the first real pose is taken at once");
+        }
+
+        [Test]
         public void LostController_FollowsTheHeadHeading()
         {
             var g = new TrackerGuard(new PipelineSettings());

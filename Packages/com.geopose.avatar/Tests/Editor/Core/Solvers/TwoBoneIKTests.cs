@@ -132,8 +132,11 @@ namespace GeoPose.Core.Tests.Solvers
         {
             var c = new HeightCalibration(1.6f);
             Assert.That(c.InputScale, Is.EqualTo(1f));
-            for (int i = 0; i < 20; i++) c.AddSample(1.76f, Vec3.UnitZ, 1f / 60f);
+            Assert.That(c.AddSample(1.76f, Vec3.UnitZ, 1f / 60f), Is.True, "the first level sample is used provisionally");
+            Assert.That(c.InputScale, Is.EqualTo(1.6f / 1.76f).Within(1e-5f));
+            for (int i = 0; i < 20; i++) Assert.That(c.AddSample(1.76f + 0.01f * (i % 2), Vec3.UnitZ, 1f / 60f), Is.False, "1 cm of bobbing moves nothing");
             Assert.That(c.IsCalibrated, Is.False, "not yet settled");
+            Assert.That(c.UserEyeHeight, Is.EqualTo(1.76f));
             for (int i = 0; i < 40; i++) c.AddSample(1.76f, Vec3.UnitZ, 1f / 60f);
             Assert.That(c.IsCalibrated, Is.True);
             Assert.That(c.InputScale, Is.EqualTo(1.6f / 1.76f).Within(1e-5f));
