@@ -153,7 +153,8 @@ def test_export_both_graphs_match_pytorch_and_the_operator_table(trained, tmp_pa
     out, _ = trained
     paths = export_models(out / "checkpoint.pt", tmp_path, golden=tmp_path)
     names = {p.name for p in paths}
-    assert names == {"geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes", "golden-model.json"}
+    assert names == {"geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes", "geopose-models.sha256",
+                     "golden-model.json"}
     for p in paths[:2]:
         m = check_ops(p)
         meta = {q.key: q.value for q in m.metadata_props}

@@ -14,7 +14,7 @@ from geopose.weights import read_weights, write_weights
 
 PACKAGE = Path(__file__).resolve().parents[2]
 SHIPPED = PACKAGE / "Runtime" / "Models" / "geopose-weights.bytes"
-CHECKPOINT = PACKAGE / "Training~" / "checkpoints" / "paper.pt"
+CHECKPOINT = PACKAGE / "Training~" / "checkpoints" / "geopose.pt"
 
 
 def _sig(v):
