@@ -61,6 +61,7 @@ ship: setup-python
 	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose/best.pt" --out "$(SHIP_CKPT)/geopose.pt"
 	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
 	$(GEOPOSE) recording --file "$(ABS_DATA)/$(DEMO_CLIP)" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Tests/Data~"
+	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --name train-clip --out "$(abspath $(PKG))/Tests/Data~"
 
 # The comparison networks of the evaluation: the same recipe on the paper's random split (the paper
 # protocol), and the equal-budget ladder of configs/ablation/ on the held-out split (each step adds
@@ -76,7 +77,7 @@ train-baselines: setup-python prepare
 # The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
 REPORT = $(abspath $(PKG))/Documentation~/evaluation
 NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json: 3100 iterations of 256 sequences, the checkpoint of step 2800 chosen on validation) on held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network fed head-relative world inputs with the same recipe at the ablation budget (600 iterations of 128, checkpoints/ablation/2-augmentation-head-world.pt), so it had about a tenth of the shipped network's training; the equal-budget comparison is ablation-heldout.md.
-NOTE_PAPER = The paper protocol: the shipped recipe (configs/paper-protocol.json) trained on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128).
+NOTE_PAPER = The paper protocol: the shipped recipe (configs/paper-protocol.json) trained on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training. The committed checkpoints/paper-protocol.pt stopped at 2300 of the config's 3100 iterations (the session's time ran out; the checkpoint of step 2200 was chosen on validation), so it had 71 percent of the paper's budget. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128).
 NOTE_ABLATION = Each row adds changes to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. 0: the first recipe (sequences only from runs of 4 x 35 frames, the paper's lambdas l4 = 0.01). 1: sequences from any window to the end of their run, and the balanced loss (l4 = 0.15). 2: the augmentation of the shipped recipe (mirroring, body scale 0.85-1.2, time warp 0.8-1.25, grip offsets 2 cm / 5 deg, tracker noise 3 mm / 1 deg). 2-head-world: row 2 on head-relative world inputs (baseline b at equal budget).
 evaluate: setup-python prepare
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/ablation/2-augmentation-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"

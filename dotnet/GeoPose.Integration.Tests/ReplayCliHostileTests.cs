@@ -135,14 +135,16 @@ namespace GeoPose.Integration.Tests
             File.AppendAllText(csv, "0.1," + new string('7', 1 << 20) + "\n" + tail);
             var r = Replay(csv);
             Assert.That(r.Code, Is.EqualTo(0));
-            Assert.That(r.Err, Does.Contain(":62: line longer than " + CappedLineReader.DefaultMaxLineChars + " characters (skipped)"));
+            Assert.That(r.Err, Does.Contain(":62:0: LineTooLong:"));
+            Assert.That(r.Err, Does.Contain("(row replayed as lost tracking)"));
             Assert.That(r.Summary.RootElement.GetProperty("frames").GetInt64(), Is.EqualTo(121));
         }
 
         [Test, Timeout(120000)]
-        public void GigabyteLine_StopsReadingThere_InBoundedMemory()
+        public void GigabyteLine_SkippedInBoundedMemory()
         {
-            // header and 60 rows, then a 1 GiB line (a sparse run of NUL bytes: no disk), then 60 rows
+            // header and 60 rows, then a 1 GiB line (a sparse run of NUL bytes: no disk), then 60 rows:
+            // the tracker reader skips the line through its fixed buffer, so nothing after it is lost
             string csv = Recording("huge.csv", 60);
             string tail = File.ReadAllText(Recording("tail.csv", 120));
             tail = tail.Substring(tail.IndexOf('\n') + 1);
@@ -159,9 +161,9 @@ namespace GeoPose.Integration.Tests
             var r = Replay(csv);
             long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
             TestContext.WriteLine("allocated " + allocated / (1 << 20) + " MiB while reading a 1 GiB line (twice: scan and replay)");
-            Assert.That(r.Code, Is.EqualTo(ReplayCommand.UnusableInput), "rows were lost: a warning and exit 3");
-            Assert.That(r.Err, Does.Contain(":62: a line longer than 16 Mi characters (binary or damaged?): reading stopped there"));
-            Assert.That(r.Summary.RootElement.GetProperty("frames").GetInt64(), Is.EqualTo(60));
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            Assert.That(r.Err, Does.Contain(":62:0: LineTooLong:"));
+            Assert.That(r.Summary.RootElement.GetProperty("frames").GetInt64(), Is.EqualTo(121));
             Assert.That(allocated, Is.LessThan(256L << 20), "memory must not follow the line length");
         }
 

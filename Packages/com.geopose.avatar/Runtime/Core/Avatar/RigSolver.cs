@@ -33,7 +33,9 @@ namespace GeoPose.Core
     /// <see cref="RigSettings.GroundContactRange"/> (the other moves with it, never below the
     /// floor), a still foot is pinned (foot lock), both by two-bone leg IK; the floor clamp lifts
     /// the hips if a foot still sinks;</item>
-    /// <item>two-bone arm IK so each hand lands on its controller's wrist target.</item>
+    /// <item>two-bone arm IK so each hand lands on its controller's wrist target; a target beyond the
+    /// arm's reach first turns the collar bone towards it (at most <see cref="MaxCollarTurnDegrees"/>),
+    /// as a shoulder does when a real arm stretches.</item>
     /// </list>
     /// Keeps the foot-lock state between frames; allocation-free after construction; never NaN.
     /// </summary>
@@ -47,7 +49,13 @@ namespace GeoPose.Core
 
         readonly RigDescription _rig;
         readonly RigSettings _settings;
-        readonly int _hips, _head, _lUpper, _lLower, _lHand, _rUpper, _rLower, _rHand;
+        /// <summary>How far the body may drop below the head's placement so a standing foot reaches the floor, metres on the rig's own scale.</summary>
+        public const float MaxContactDrop = 0.03f;
+
+        /// <summary>How far a collar bone may turn to bring its shoulder within reach of the hand's target, degrees.</summary>
+        public const float MaxCollarTurnDegrees = 35f;
+
+        readonly int _hips, _head, _lCollar, _lUpper, _lLower, _lHand, _rCollar, _rUpper, _rLower, _rHand;
         readonly int _lHip, _lKnee, _lAnkle, _rHip, _rKnee, _rAnkle;
         FootState _leftFoot, _rightFoot;
 
@@ -57,6 +65,7 @@ namespace GeoPose.Core
             _rig = rig ?? throw new ArgumentNullException(nameof(rig));
             _settings = settings ?? new RigSettings();
             _hips = rig.Hips; _head = rig.BoneOf(5);
+            _lCollar = rig.BoneOf(6); _rCollar = rig.BoneOf(9);
             _lUpper = rig.BoneOf(7); _lLower = rig.BoneOf(8); _lHand = rig.BoneOf(RigDescription.LeftHandSlot);
             _rUpper = rig.BoneOf(10); _rLower = rig.BoneOf(11); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
             _lHip = rig.BoneOf(12); _lKnee = rig.BoneOf(13); _rHip = rig.BoneOf(14); _rKnee = rig.BoneOf(15);
@@ -158,6 +167,21 @@ namespace GeoPose.Core
             bool moved = Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
             moved |= Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
             if (moved) ForwardKinematics(g, p, p[_hips], f);
+            if (dy != 0f)
+            {
+                // The floor foot's leg is too short from where the head put the hips (a rig whose
+                // legs are short for its eye height): lower the body by what is missing, at most
+                // MaxContactDrop, so the foot stands rather than floats; the eyes give way first.
+                bool left = lSole <= rSole;
+                float miss = left ? p[_lAnkle].Y - lTarget.Y : p[_rAnkle].Y - rTarget.Y;
+                if (miss > 1e-4f)
+                {
+                    Translate(p, new Vec3(0f, -Math.Min(miss, MaxContactDrop * f), 0f));
+                    Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
+                    Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
+                    ForwardKinematics(g, p, p[_hips], f);
+                }
+            }
             if (set.FloorClamp)
             {
                 float lowest = Math.Min(p[_lAnkle].Y, p[_rAnkle].Y) - ankle - floor;
@@ -173,12 +197,20 @@ namespace GeoPose.Core
             if (leftOk)
             {
                 output.LeftWristTarget = MapHeight(t.Left.Position - leftRot * new Vec3(-toWrist, 0f, 0f), floor, heightMap);
-                if (set.ArmIK) armMoved |= Arm(g, p, _lUpper, _lLower, _lHand, output.LeftWristTarget, elbow);
+                if (set.ArmIK)
+                {
+                    if (Reach(g, p, _lCollar, _lUpper, _lLower, _lHand, output.LeftWristTarget)) ForwardKinematics(g, p, p[_hips], f);
+                    armMoved |= Arm(g, p, _lUpper, _lLower, _lHand, output.LeftWristTarget, elbow);
+                }
             }
             if (rightOk)
             {
                 output.RightWristTarget = MapHeight(t.Right.Position - rightRot * new Vec3(toWrist, 0f, 0f), floor, heightMap);
-                if (set.ArmIK) armMoved |= Arm(g, p, _rUpper, _rLower, _rHand, output.RightWristTarget, elbow);
+                if (set.ArmIK)
+                {
+                    if (Reach(g, p, _rCollar, _rUpper, _rLower, _rHand, output.RightWristTarget)) ForwardKinematics(g, p, p[_hips], f);
+                    armMoved |= Arm(g, p, _rUpper, _rLower, _rHand, output.RightWristTarget, elbow);
+                }
             }
             if (armMoved) ForwardKinematics(g, p, p[_hips], f);
 
@@ -226,6 +258,33 @@ namespace GeoPose.Core
         }
 
         static bool Leg(Quat[] g, Vec3[] p, int hip, int knee, int ankle, Vec3 target, Vec3 hint) => Chain(g, p, hip, knee, ankle, target, hint);
+
+        // A target beyond the arm's reach: turn the collar towards it by the smallest angle (found by
+        // bisection, at most MaxCollarTurnDegrees) that brings the shoulder within reach. The arm's
+        // own mapped rotations are global, so they are kept; the caller redoes the positions.
+        static bool Reach(Quat[] g, Vec3[] p, int collar, int upper, int lower, int hand, Vec3 target)
+        {
+            if (collar < 0 || !target.IsFinite) return false;
+            float reach = Vec3.Distance(p[upper], p[lower]) + Vec3.Distance(p[lower], p[hand]);
+            float d = Vec3.Distance(target, p[upper]);
+            if (!(d > reach * 0.999f) || d > 3f) return false;
+            Vec3 bone = p[upper] - p[collar];
+            float angle = SolverMath.Angle(bone, target - p[collar]);
+            if (!(angle > 1e-4f)) return false;
+            Quat full = SolverMath.FromTo(SolverMath.NormalizeOr(bone, Vec3.UnitX), SolverMath.NormalizeOr(target - p[collar], Vec3.UnitX));
+            float tMax = Math.Min(1f, MaxCollarTurnDegrees * (float)(Math.PI / 180.0) / angle);
+            float lo = 0f, hi = tMax;
+            if (Vec3.Distance(target, p[collar] + Quat.Slerp(Quat.Identity, full, hi) * bone) > reach) lo = hi;
+            else
+                for (int i = 0; i < 8; i++)
+                {
+                    float mid = 0.5f * (lo + hi);
+                    if (Vec3.Distance(target, p[collar] + Quat.Slerp(Quat.Identity, full, mid) * bone) > reach) lo = mid; else hi = mid;
+                }
+            float t = lo == tMax ? tMax : hi;
+            g[collar] = (Quat.Slerp(Quat.Identity, full, t) * g[collar]).Normalized;
+            return true;
+        }
 
         static bool Arm(Quat[] g, Vec3[] p, int upper, int lower, int hand, Vec3 target, Vec3 hint)
         {

@@ -65,8 +65,9 @@ namespace GeoPose.Core.Tests.Avatar
         public void OffTheHeadShiftTheHipsAreTheModelsPelvisOnTheUsersScale()
         {
             // The head shift moves the body to the HMD; without it (and without the foot logic) the
-            // hips are the model's pelvis scaled back to the user: the shipped model's root error on
-            // this clip is ~2 cm (replay-truth.json "expected"), the calibration adds a little.
+            // hips are the model's pelvis scaled back to the user: within 1 cm of the shipped model's
+            // root error on this clip as the Python evaluation measured it (the truth file's
+            // "expected"), the calibration adds a little.
             var frames = DriverRun.Replay();
             Vec3[] truth = DriverRun.TruthPelvis();
             var s = DriverRun.RecordingSettings();
@@ -74,7 +75,8 @@ namespace GeoPose.Core.Tests.Avatar
             DriverStats st;
             using (var d = DriverRun.Driver(s)) st = DriverRun.Measure(d, frames, Settle, null, truth);
             TestContext.WriteLine("no head shift, no foot logic: " + st);
-            Assert.That(st.HipsErrorMean, Is.LessThan(0.04), "hips to the true pelvis, mean m");
+            double expected = DriverRun.ExpectedRootError();
+            Assert.That(st.HipsErrorMean, Is.LessThan(expected + 0.01), "hips to the true pelvis, mean m (Python: " + expected + " m)");
         }
     }
 }

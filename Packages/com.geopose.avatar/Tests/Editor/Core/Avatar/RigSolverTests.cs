@@ -140,10 +140,13 @@ namespace GeoPose.Core.Tests.Avatar
                 Assert.That(p.HipsPosition.Y, Is.EqualTo(hipsY).Within(1e-3f), "the knees bend; the hips stay");
                 Assert.That(p.LeftFootGrounded && p.RightFootGrounded, Is.True);
             }
-            // hips above the standing height: the legs cannot reach, the feet hang (no stretching)
+            // hips 5 cm above the standing height: the body drops by at most RigSolver.MaxContactDrop
+            // (3 cm on this unscaled rig) towards the floor, the feet hang by the rest (no stretching)
             var high = new AvatarPose(Skeleton.Canonical());
             high.PelvisPosition = new Vec3(0f, 1.00f, 0f);
-            Assert.That(Solve(rig, s, high, default).LowestSoleHeight, Is.EqualTo(0.05f).Within(1e-3f));
+            RigPose hung = Solve(rig, s, high, default);
+            Assert.That(hung.LowestSoleHeight, Is.EqualTo(0.05f - RigSolver.MaxContactDrop).Within(1e-3f));
+            Assert.That(hung.HipsPosition.Y, Is.EqualTo(1.00f - RigSolver.MaxContactDrop).Within(1e-3f));
             // off the floor further than the contact range (a jump): left in the air
             high.PelvisPosition = new Vec3(0f, 1.30f, 0f);
             Assert.That(Solve(rig, s, high, default).LowestSoleHeight, Is.EqualTo(0.35f).Within(1e-3f));
