@@ -213,7 +213,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     if result["split"] == "paper" and "CMU" in result["methods"][main]["per_dataset"]:
         ours = result["methods"][main]["per_dataset"]["CMU"]
         md += ["", "## Targets: the paper's CMU numbers", "",
-               "| metric | target | ours, Eq. 16 | met | ours, AvatarPoser's definition | met |", "|---|---|---|---|---|---|"]
+               "| metric | target | ours, Eq. 16 | met | ours, AvatarPoser's MPJRE; root errors per component | met |", "|---|---|---|---|---|---|"]
         for m, m2, t in zip(HEADLINE, AVATARPOSER, PAPER["GeoPose (paper)"]["CMU"]):
             md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} | "
                       f"{ours[m2]:.2f} | {'yes' if ours[m2] <= t else 'no'} |")
