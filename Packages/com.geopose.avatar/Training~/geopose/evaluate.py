@@ -9,7 +9,6 @@ Methods scored on the same frames:
 """
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path

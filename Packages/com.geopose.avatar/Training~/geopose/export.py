@@ -8,7 +8,6 @@ Normalisation is baked into both graphs; metadata names joints, 6D convention, r
 from __future__ import annotations
 
 import hashlib
-import json
 from pathlib import Path
 
 import numpy as np

@@ -4,7 +4,6 @@ sequences with the LSTM state carried). Single process, or data-parallel under `
 config; a run resumes from its checkpoint after a stop."""
 from __future__ import annotations
 
-import json
 import os
 import pickle
 import shutil
