@@ -327,12 +327,9 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         hist = {h["step"]: h for h in state.get("history", [])}
         val = hist.get(state["step"], {})
         cfg = state.get("config", {})
-        res = evaluate(ds, ck, split, None, log=lambda *_: None, windowed=False)
-        if cfg.get("frame") == "head-world":
-            res = evaluate(ds, ck, split, ck, log=lambda *_: None, windowed=False)
-            test = res["methods"]["baseline-head-world-streaming"]["all"]
-        else:
-            test = res["methods"]["geopose-streaming"]["all"]
+        head_world = cfg.get("frame") == "head-world"
+        res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False)
+        test = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]["all"]
         rows.append((ck.stem, state["step"], val, test))
     md = [f"# Ablation on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
           "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "

@@ -13,6 +13,13 @@ from __future__ import annotations
 import numpy as np
 
 
+def window_starts_of(a: int, b: int, window: int, min_length: int = 0) -> np.ndarray:
+    """First frames of the windows a sequence may start with in the run [a, b): every window that
+    fits, or for a run shorter than one window the one padded in front (start b - window < a).
+    min_length > window keeps only starts with that many frames ahead (the first recipe's sampler)."""
+    return np.arange(min(a, b - window), b - max(window, min_length) + 1)
+
+
 class SequenceSampler:
     def __init__(self, runs, window: int, chunks: int, batch: int, rng: np.random.Generator,
                  warp: tuple[float, float] = (1.0, 1.0), min_length: int = 0):
@@ -23,8 +30,7 @@ class SequenceSampler:
         self.warp = (float(warp[0]), float(warp[1]))
         starts, run_of = [], []
         for r, (a, b) in enumerate(runs):
-            # min_length > window: only starts with that many frames ahead (the first recipe's sampler)
-            s = np.arange(min(a, b - window), b - max(window, min_length) + 1)
+            s = window_starts_of(a, b, window, min_length)
             starts.append(s)
             run_of.append(np.full(len(s), r))
         self.starts = np.concatenate(starts)
@@ -82,7 +88,7 @@ def window_coverage(runs, window: int) -> float:
     covered = 0
     for a, b in runs:
         seen = np.zeros(b - a, dtype=bool)
-        for s in range(min(a, b - window), b - window + 1):
+        for s in window_starts_of(a, b, window):
             seen[max(s, a) - a: min(s + window, b) - a] = True
         covered += int(seen.sum())
     return covered / max(total, 1)
