@@ -42,12 +42,18 @@ def _calibrate_sources(a):
     return 0
 
 
+def _pelvis_pitch(a):
+    from .source_calibration import pelvis_pitch_by_source
+    print(json.dumps(pelvis_pitch_by_source(Path(a.data), a.every), indent=1))
+    return 0
+
+
 def _ablation(a):
     import sys as _sys
     from .dataset import Dataset
     from .evaluate import ablation_report
     cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
-    print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note))
+    print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note, a.name))
     return 0
 
 
@@ -134,6 +140,11 @@ def main(argv=None) -> int:
     s.add_argument("--out", help="default: geopose/source_calibration.json")
     s.set_defaults(fn=_calibrate_sources)
 
+    s = sub.add_parser("pelvis-pitch", help="median upright pelvis pitch of the CMU and HDM05 ASF/AMC clips")
+    s.add_argument("--data", required=True)
+    s.add_argument("--every", type=int, default=4, help="use every n-th clip of each dataset")
+    s.set_defaults(fn=_pelvis_pitch)
+
     s = sub.add_parser("ablation", help="one table of several checkpoints (validation and streaming test metrics)")
     s.add_argument("--dataset", required=True)
     s.add_argument("--models", nargs="+", required=True, help="checkpoints, in the order of the table")
@@ -141,6 +152,7 @@ def main(argv=None) -> int:
     s.add_argument("--report", required=True)
     s.add_argument("--command")
     s.add_argument("--note", default="")
+    s.add_argument("--name", default="", help="report file name without .md (default ablation-<split>)")
     s.set_defaults(fn=_ablation)
 
     s = sub.add_parser("export", help="checkpoint -> windowed + streaming ONNX (+ golden pairs)")

@@ -21,7 +21,9 @@ from . import jsonio
 from . import metrics as MX
 from . import skeleton as sk
 from .dataset import Dataset, prepare
+from .export import RATE_HZ
 from .inference import run_streaming, run_windowed
+from .smoothing import smooth_pose
 
 PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
@@ -82,6 +84,14 @@ def baseline_hung(x, ratio):
     return y
 
 
+# The streaming networks once more as the runtime shows them: the pipeline's one-euro smoothing with
+# its defaults (smoothing.py), on the decoded pose, before the rig solve (which these metrics leave out).
+SMOOTHED = {"geopose-streaming": "geopose-streaming-smoothed",
+            "baseline-head-world-streaming": "baseline-head-world-streaming-smoothed"}
+ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "baseline-head-world-streaming",
+         "baseline-head-world-windowed", "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis")
+
+
 def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print,
              windowed: bool = True) -> dict:
     from .train import model_from_checkpoint
@@ -110,8 +120,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             mb.append(m2)
         stream_b = run_streaming(net_b, xb)
         require_finite_predictions(str(head_world), stream_b, clips, ds)
-    series = {k: [] for k in ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming",
-                              "baseline-head-world-windowed", "baseline-hung-pelvis")}
+    series = {k: [] for k in ORDER}
     meta = {"dataset": [], "category": [], "clip": []}
     for i, c in enumerate(clips):
         frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
@@ -134,14 +143,15 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             pp, pr = F.decode_y(yp, oo, mmm, off)
             for a, b in zip(bounds[:-1], bounds[1:]):
                 series[k].append(MX.per_frame(pp[a:b], pr[a:b], true_p[a:b], true_r[a:b]))
+                if k in SMOOTHED:
+                    sp, sr = smooth_pose(pp[a:b], pr[a:b], off, 1.0 / RATE_HZ)
+                    series[SMOOTHED[k]].append(MX.per_frame(sp, sr, true_p[a:b], true_r[a:b]))
         info = ds.clips[c]
         meta["dataset"] += [info["dataset"]] * len(frames)
         meta["category"] += [info["category"]] * len(frames)
         meta["clip"] += [info["clip"]] * len(frames)
     log(f"evaluated {sum(len(v) for v in by_clip.values())} segments of {len(clips)} clips in {time.time() - t0:.0f} s")
-    order = ("geopose-streaming", "geopose-windowed", "baseline-head-world-streaming", "baseline-head-world-windowed",
-             "baseline-hung-pelvis")
-    joined = {k: {m: np.concatenate([d[m] for d in series[k]]) for m in series[k][0]} for k in order if series[k]}
+    joined = {k: {m: np.concatenate([d[m] for d in series[k]]) for m in series[k][0]} for k in ORDER if series[k]}
     ds_arr, cat_arr = np.array(meta["dataset"]), np.array(meta["category"])
     result = {"split": split, "frames": int(len(ds_arr)), "clips": len(clips), "hung_pelvis_ratio": ratio,
               "methods": {}}
@@ -221,15 +231,24 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
         md += ["", "## Targets on held-out trials", "", "| metric | target | geopose-streaming | met |", "|---|---|---|---|"]
         for m, t in HELDOUT_TARGETS.items():
             md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} |")
-        base = [k for k in ("baseline-head-world-streaming", "baseline-hung-pelvis") if k in result["methods"]]
-        md += ["", "Better than both baselines (lower is better; `jitter_truth` is not a method's property):", "",
-               "| metric | geopose-streaming | " + " | ".join(base) + " | better than all |", "|---|---|" + "---|" * len(base) + "---|"]
-        for m in MX.UNITS:
-            if m == "jitter_truth":
+        for title, mine, base in [
+                ("Better than both baselines, raw network output (lower is better; `jitter_truth` is not a "
+                 "method's property):", main, ("baseline-head-world-streaming", "baseline-hung-pelvis")),
+                ("The same as the runtime shows it: both networks through the pipeline's one-euro smoothing "
+                 "(its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
+                 ("baseline-head-world-streaming-smoothed", "baseline-hung-pelvis"))]:
+            if mine not in result["methods"]:
                 continue
-            vals = [result["methods"][b]["all"][m] for b in base]
-            md.append(f"| {m} | {ours[m]:.2f} | " + " | ".join(f"{v:.2f}" for v in vals) + " | "
-                      f"{'yes' if all(ours[m] < v for v in vals) else 'no'} |")
+            ours = result["methods"][mine]["all"]
+            base = [k for k in base if k in result["methods"]]
+            md += ["", title, "", f"| metric | {mine} | " + " | ".join(base) + " | better than all |",
+                   "|---|---|" + "---|" * len(base) + "---|"]
+            for m in MX.UNITS:
+                if m == "jitter_truth":
+                    continue
+                vals = [result["methods"][b]["all"][m] for b in base]
+                md.append(f"| {m} | {ours[m]:.2f} | " + " | ".join(f"{v:.2f}" for v in vals) + " | "
+                          f"{'yes' if all(ours[m] < v for v in vals) else 'no'} |")
     md += ["", "## All metrics (all test frames)", "",
            "| method | " + " | ".join(f"{m} ({MX.UNITS[m]})" for m in MX.UNITS) + " |",
            "|---|" + "---|" * len(MX.UNITS)]
@@ -316,9 +335,11 @@ def main(a) -> int:
     return 0
 
 
-def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "") -> Path:
+def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "",
+                    name: str = "") -> Path:
     """One table: each checkpoint's validation metrics at its selected step (train side only) and its
-    streaming test metrics on the split, in the order given (a ladder of recipes at equal budget)."""
+    streaming test metrics on the split, in the order given (a ladder of recipes at equal budget), written
+    to `<name>.md` (default `ablation-<split>`)."""
     from .train import load_checkpoint
     rows = []
     for ck in checkpoints:
@@ -331,17 +352,18 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False)
         test = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]["all"]
         rows.append((ck.stem, state["step"], val, test))
-    md = [f"# Ablation on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
+    name = name or f"ablation-{split}"
+    md = [f"# {name}: recipes on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
           "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "
           "test trials. Lower is better.", "",
           "| recipe | step | val score | val MPJPE | val MPJRE | val rootPE | val rootRE | test MPJPE cm | test MPJRE deg "
           "| test rootPE cm | test rootRE deg | test MPJRE (aa) deg | test jitter m/s^3 | test foot sliding cm/frame |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, step, v, t in rows:
-        md.append(f"| {name} | {step} | {v.get('val_score', float('nan')):.3f} | "
+    for recipe, step, v, t in rows:
+        md.append(f"| {recipe} | {step} | {v.get('val_score', float('nan')):.3f} | "
                   + " | ".join(f"{v.get('val_' + k, float('nan')):.2f}" for k in HEADLINE) + " | "
                   + " | ".join(f"{t[k]:.2f}" for k in HEADLINE + ("mpjre_aa", "jitter", "foot_sliding")) + " |")
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"ablation-{split}.md"
+    path = out / f"{name}.md"
     path.write_text("\n".join(md) + "\n")
     return path

@@ -13,13 +13,16 @@ from . import features as F
 from . import geometry as g
 from . import jsonio
 from . import skeleton as sk
+from . import smoothing
 
 SCHEMA = ("skeleton: points, parents, offsets [22][3] (parent canonical frame, m). "
           "frame_cases: trackers head/left/right {p [3], q [4] xyzw, Unity space} + previous_heading [3] "
           "-> origin [3], m_rows [3][3] (rows x_a, y_a, z_a), x [27]. "
           "sixd_cases: matrix_rows [3][3] -> sixd [6] (columns 0 and 1); decode_cases of noisy sixd [6] -> "
           "matrix_rows. decode_cases: y [111] + origin + m_rows + skeleton -> positions [22][3] world, "
-          "rotations [18][4] xyzw global. Tolerance 1e-5.")
+          "rotations [18][4] xyzw global. Tolerance 1e-5. smoothing_cases: the pipeline's one-euro filter, "
+          "dt + min_cutoff_hz + beta + derivative_cutoff_hz, positions [T][3] and rotations [T][18][4] xyzw -> "
+          "filtered_positions, filtered_rotations (each joint its own filter state; tolerance 1e-4).")
 
 
 def _case_trackers(rng, name, head_rot, yaw=0.0, shift=(0.0, 0.0)):
@@ -89,7 +92,8 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
     doc = {"schema": SCHEMA, "version": 1,
            "skeleton": {"points": list(sk.POINTS), "parents": sk.PARENTS.tolist(),
                         "offsets": sk.REFERENCE_OFFSETS.tolist()},
-           "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng)}
+           "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
+           "smoothing_cases": smoothing.golden_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-frame.json"
     path.write_text(jsonio.dumps(doc, indent=0))

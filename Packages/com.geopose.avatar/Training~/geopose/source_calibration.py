@@ -141,3 +141,43 @@ def write(data: Path, out: Path = TABLE) -> Path:
     out.write_text(json.dumps(doc, indent=1) + "\n")
     table.cache_clear()
     return out
+
+
+UPRIGHT_HEAD_ABOVE_PELVIS_M = 0.45
+
+
+def pelvis_pitch(clip) -> float:
+    """Median forward pitch (degrees, + = tilted forward) of the canonical pelvis over a clip's upright
+    frames (head at least 0.45 m above the pelvis). With identity meaning the T-pose it should agree
+    between sources for the same kind of motion."""
+    r = clip.rotations[:, 0]
+    up, fwd = r[:, :, 1], r[:, :, 2] * np.array([1.0, 0.0, 1.0])
+    fwd = fwd / np.maximum(np.linalg.norm(fwd, axis=-1, keepdims=True), 1e-9)
+    pitch = np.degrees(np.arctan2(np.sum(up * fwd, axis=-1), up[:, 1]))
+    upright = clip.positions[:, sk.INDEX["head"], 1] - clip.positions[:, 0, 1] > UPRIGHT_HEAD_ABOVE_PELVIS_M
+    return float(np.median(pitch[upright])) if upright.any() else float("nan")
+
+
+def pelvis_pitch_by_source(data: Path, every: int = 4) -> dict:
+    """Per ASF/AMC dataset (CMU, HDM05): median, quartiles and count of the clips' upright pelvis
+    pitch, over every `every`-th clip. No pair of trials links the two datasets, so a difference
+    here is a convention of the root's markers or the actors' posture; it is reported, not corrected."""
+    from .features import canonicalize
+    from .readers import load_motion
+    data = Path(data)
+    groups = {"CMU": sorted((data / "cmu" / "asf-amc").rglob("*.amc*")),
+              "HDM05": sorted((data / "hdm05").rglob("*.amc*"))}
+    out = {}
+    for name, files in groups.items():
+        vals = []
+        for p in files[::every]:
+            try:
+                vals.append(pelvis_pitch(canonicalize(load_motion(str(p)))))
+            except (OSError, ValueError) as e:
+                print(f"pelvis-pitch: skipped {p}: {e}")
+        vals = np.array([v for v in vals if np.isfinite(v)])
+        if vals.size:
+            q1, med, q3 = np.percentile(vals, [25, 50, 75])
+            out[name] = {"clips": int(vals.size), "median_deg": round(float(med), 1),
+                         "q1_deg": round(float(q1), 1), "q3_deg": round(float(q3), 1)}
+    return out

@@ -88,3 +88,17 @@ def test_apply_is_identity_for_the_reference_naming():
     r3, p3 = SC.apply("daz", r, p)
     assert not np.allclose(r3, r) and not np.allclose(p3[:, 0], p[:, 0])
     np.testing.assert_array_equal(p3[:, 1:], p[:, 1:])
+
+
+def test_pelvis_pitch_reads_a_known_tilt_on_upright_frames_only():
+    t = 40
+    yaw = g.axis_angle(np.array([0.0, 1.0, 0.0]), 0.7)
+    tilt = np.where(np.arange(t) < 30, np.radians(12.0), np.radians(-50.0))   # last 10: bent over
+    rot = np.broadcast_to(np.eye(3), (t, sk.N_POINTS, 3, 3)).copy()
+    rot[:, 0] = yaw @ np.stack([g.axis_angle(np.array([1.0, 0.0, 0.0]), a) for a in tilt])
+    pos = np.zeros((t, sk.N_POINTS, 3))
+    pos[:, sk.INDEX["head"], 1] = np.where(np.arange(t) < 30, 0.6, 0.3)
+    clip = F.Clip("synthetic", 60.0, rot, pos, np.zeros((sk.N_POINTS, 3)))
+    assert SC.pelvis_pitch(clip) == pytest.approx(12.0, abs=1e-6)
+    rot[:, 0] = yaw @ np.stack([g.axis_angle(np.array([1.0, 0.0, 0.0]), -a) for a in tilt])
+    assert SC.pelvis_pitch(F.Clip("back", 60.0, rot, pos, np.zeros((sk.N_POINTS, 3)))) == pytest.approx(-12.0, abs=1e-6)

@@ -25,6 +25,9 @@ namespace GeoPose.Core.Tests
 
         static List<object> Cases(string key) => MiniJson.Arr(MiniJson.Get(Root(), key), key);
 
+        static double Num(Dictionary<string, object> c, string key) =>
+            Convert.ToDouble(MiniJson.Get(c, key), System.Globalization.CultureInfo.InvariantCulture);
+
         static Vec3 V(object o, string what) { double[] a = MiniJson.Numbers(o, what); return new Vec3((float)a[0], (float)a[1], (float)a[2]); }
 
         static Mat3 Rows(object o, string what)
@@ -159,6 +162,47 @@ namespace GeoPose.Core.Tests
                     double[] q = MiniJson.Numbers(er[j], "rotations");
                     Mat3 e = new Quat((float)q[0], (float)q[1], (float)q[2], (float)q[3]).ToMat3();
                     Assert.That(Mat3.MaxAbsDiff(g[j], e), Is.LessThanOrEqualTo(Tol), name + " rotation " + j);
+                }
+                n++;
+            }
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
+        [Test]
+        public void Smoothing_MatchesPython()
+        {
+            // The pipeline's one-euro filter, one state for the pelvis position and one per rotation,
+            // as PosePipeline runs them, against Training~/geopose/smoothing.py.
+            int n = 0;
+            foreach (object o in Cases("smoothing_cases"))
+            {
+                var c = MiniJson.Obj(o, "smoothing_cases");
+                string name = (string)MiniJson.Get(c, "name");
+                float dt = (float)Num(c, "dt");
+                float mc = (float)Num(c, "min_cutoff_hz");
+                float beta = (float)Num(c, "beta");
+                float dc = (float)Num(c, "derivative_cutoff_hz");
+                List<object> ps = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
+                List<object> qs = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
+                List<object> eps = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
+                List<object> eqs = MiniJson.Arr(MiniJson.Get(c, "filtered_rotations"), "filtered_rotations");
+                var pf = new OneEuroVec3();
+                OneEuroQuat[] rf = null;
+                for (int t = 0; t < ps.Count; t++)
+                {
+                    Vec3 p = pf.Filter(V(ps[t], "positions"), t == 0 ? 0f : dt, mc, beta, dc);
+                    Vec3 ep = V(eps[t], "filtered_positions");
+                    for (int k = 0; k < 3; k++)
+                        Assert.That(Math.Abs(p[k] - ep[k]), Is.LessThanOrEqualTo(1e-4), name + " frame " + t + " pelvis[" + k + "]");
+                    List<object> row = MiniJson.Arr(qs[t], "rotations"), erow = MiniJson.Arr(eqs[t], "filtered_rotations");
+                    if (rf == null) rf = new OneEuroQuat[row.Count];
+                    for (int j = 0; j < row.Count; j++)
+                    {
+                        double[] q = MiniJson.Numbers(row[j], "rotations"), e = MiniJson.Numbers(erow[j], "filtered_rotations");
+                        Quat f = rf[j].Filter(new Quat((float)q[0], (float)q[1], (float)q[2], (float)q[3]), t == 0 ? 0f : dt, mc, beta, dc);
+                        var expected = new Quat((float)e[0], (float)e[1], (float)e[2], (float)e[3]);
+                        Assert.That(Quat.AngleDeg(f, expected), Is.LessThanOrEqualTo(0.01), name + " frame " + t + " joint " + j);
+                    }
                 }
                 n++;
             }

@@ -1,0 +1,111 @@
+"""The runtime's output smoothing, for evaluating the body a user sees: the one-euro filter
+(Casiez et al. 2012) that Runtime/Core's pose pipeline runs on the decoded pose, with its defaults.
+
+Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
+the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
+same adaptive blend, its speed being the angular speed. The C# side (OneEuroFilter.cs) is checked
+against this file through the `smoothing_cases` of golden-frame.json.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import features as F
+from . import geometry as g
+from . import skeleton as sk
+
+
+@dataclass(frozen=True)
+class Smoothing:
+    """PipelineSettings' defaults (SmoothingMinCutoffHz, SmoothingBeta, SmoothingDerivativeCutoffHz)."""
+    min_cutoff_hz: float = 4.0
+    beta: float = 0.7
+    derivative_cutoff_hz: float = 1.0
+
+
+def alpha(cutoff_hz, dt: float):
+    """Blend factor of a first-order low-pass of cutoff_hz over dt seconds."""
+    tau = 1.0 / (2.0 * np.pi * np.asarray(cutoff_hz, dtype=np.float64))
+    return 1.0 / (1.0 + tau / dt)
+
+
+def _slerp(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Quat.Slerp of the runtime: shortest arc, linear weights above cos 0.9995, then normalised."""
+    cos = np.sum(a * b, axis=-1, keepdims=True)
+    b = np.where(cos < 0, -b, b)
+    cos = np.abs(cos)
+    theta = np.arccos(np.minimum(cos, 1.0))
+    lin = cos > 0.9995
+    sin = np.where(lin, 1.0, np.sin(theta))
+    wa = np.where(lin, 1.0 - t, np.sin((1.0 - t) * theta) / sin)
+    wb = np.where(lin, t, np.sin(t * theta) / sin)
+    q = wa * a + wb * b
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle (rad) between unit quaternions (..., 4), as Quat.AngleDeg computes it (atan2, not acos)."""
+    w = np.abs(np.sum(a * b, axis=-1))
+    # |vector part of conj(a) b| = sqrt(1 - dot^2) for unit quaternions, written stably
+    cross = np.cross(a[..., :3], b[..., :3])
+    v = a[..., 3:] * b[..., :3] - b[..., 3:] * a[..., :3] - cross
+    return 2.0 * np.arctan2(np.linalg.norm(v, axis=-1), w)
+
+
+def filter_positions(x: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np.ndarray:
+    """(T, ..., 3) samples dt apart -> filtered; the first sample passes through."""
+    out = np.array(x, dtype=np.float64, copy=True)
+    value, speed = out[0].copy(), np.zeros(out.shape[1:-1])
+    da = alpha(s.derivative_cutoff_hz, dt)
+    for t in range(1, len(out)):
+        speed += da * (np.linalg.norm(out[t] - value, axis=-1) / dt - speed)
+        a = alpha(s.min_cutoff_hz + s.beta * speed, dt)[..., None]
+        value = value + (out[t] - value) * a
+        out[t] = value
+    return out
+
+
+def filter_rotations(q: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np.ndarray:
+    """(T, ..., 4) unit quaternions (x, y, z, w) dt apart -> filtered; the first passes through."""
+    out = np.array(q, dtype=np.float64, copy=True)
+    value, speed = out[0].copy(), np.zeros(out.shape[1:-1])
+    da = alpha(s.derivative_cutoff_hz, dt)
+    for t in range(1, len(out)):
+        speed += da * (_angle(out[t], value) / dt - speed)
+        a = alpha(s.min_cutoff_hz + s.beta * speed, dt)[..., None]
+        value = _slerp(value, out[t], a)
+        out[t] = value
+    return out
+
+
+def smooth_pose(positions: np.ndarray, rotations: np.ndarray, offsets: np.ndarray, dt: float,
+                s: Smoothing = Smoothing()):
+    """A decoded pose sequence (positions (T, 22, 3), global rotations (T, 18, 3, 3)) as the runtime
+    shows it: pelvis position, pelvis rotation and local rotations filtered, then forward kinematics
+    over the same offsets."""
+    local = F.local_rotations(rotations)
+    quats = filter_rotations(g.mat_to_quat(local), dt, s)
+    pelvis = filter_positions(positions[:, 0], dt, s)
+    return F.forward_kinematics(pelvis, g.quat_to_mat(quats), offsets)
+
+
+def golden_cases(rng: np.random.Generator, frames: int = 90, dt: float = 1.0 / 72.0) -> list:
+    """Seeded input sequences (a smooth path plus noise, with jumps) and their filtered output."""
+    s = Smoothing()
+    cases = []
+    for i in range(2):
+        t = np.arange(frames) * dt
+        p = np.stack([np.sin(2.0 * t), 0.9 + 0.1 * np.cos(3.0 * t), 0.5 * t], -1) + rng.normal(0, 0.01, (frames, 3))
+        p[frames // 2:] += np.array([0.3, 0.0, 0.0]) * i                       # a step in the second case
+        axes = rng.normal(size=(sk.N_ROT, 3))
+        ang = 0.8 * np.sin(t[:, None] * rng.uniform(1, 6, sk.N_ROT)) + rng.normal(0, 0.03, (frames, sk.N_ROT))
+        q = g.mat_to_quat(g.axis_angle(np.broadcast_to(axes, (frames, sk.N_ROT, 3)), ang))
+        q[1::7] *= -1.0                                                       # sign flips: same rotations
+        cases.append({"name": f"smooth{i}", "dt": dt, "min_cutoff_hz": s.min_cutoff_hz, "beta": s.beta,
+                      "derivative_cutoff_hz": s.derivative_cutoff_hz,
+                      "positions": p.tolist(), "rotations": q.tolist(),
+                      "filtered_positions": filter_positions(p, dt, s).tolist(),
+                      "filtered_rotations": filter_rotations(q, dt, s).tolist()})
+    return cases
