@@ -48,6 +48,11 @@ def _pelvis_pitch(a):
     return 0
 
 
+def _acceptance(a):
+    from .acceptance import main as acceptance_main
+    return acceptance_main(a)
+
+
 def _ablation(a):
     import sys as _sys
     from .dataset import Dataset
@@ -154,6 +159,12 @@ def main(argv=None) -> int:
     s.add_argument("--note", default="")
     s.add_argument("--name", default="", help="report file name without .md (default ablation-<split>)")
     s.set_defaults(fn=_ablation)
+
+    s = sub.add_parser("acceptance", help="table of the runtime's bounds on the headset-like replays, per candidate")
+    s.add_argument("--runs", required=True, help="folder of <candidate>/<recording>/summary.json")
+    s.add_argument("--out", required=True, help="Markdown file to write")
+    s.add_argument("--command")
+    s.set_defaults(fn=_acceptance)
 
     s = sub.add_parser("export", help="checkpoint -> windowed + streaming ONNX (+ golden pairs)")
     s.add_argument("--checkpoint", required=True)
