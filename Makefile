@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
 setup: setup-python setup-dotnet
 
@@ -63,26 +63,48 @@ ship: setup-python
 	$(GEOPOSE) recording --file "$(ABS_DATA)/$(DEMO_CLIP)" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Tests/Data~"
 	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --name train-clip --out "$(abspath $(PKG))/Tests/Data~"
 
-# The comparison networks of the evaluation: the same recipe on the paper's random split (the paper
-# protocol), and the equal-budget ladder of configs/ablation/ on the held-out split (each step adds
-# one change to the one before; the last one again on head-relative world inputs is baseline b).
-ABLATIONS = 0-first-recipe 1-sampler-and-loss 2-augmentation 2-augmentation-head-world
+# The comparison networks of the evaluation, each resumable like `make train`:
+# - at the shipped budget (3100 x 256) on the held-out split: the recipe with all five augmentations
+#   (augmented), the one without any (no-augmentation), and no-augmentation on head-relative world
+#   inputs (head-world: baseline b);
+# - the paper protocol: the augmented recipe on the paper's random split (paper-protocol);
+# - the equal-budget ladder of configs/ablation/ (600 x 128): each numbered step adds one change to
+#   the one before; the 1-<name> rows add a single augmentation to row 1.
+RECIPES = augmented no-augmentation head-world paper-protocol
+ABLATIONS = 0-first-recipe 1-sampler-and-loss 1-mirror 1-scale 1-warp 1-grip 1-noise 2-augmentation 2-augmentation-head-world
 train-baselines: setup-python prepare
-	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/paper-protocol" --config configs/paper-protocol.json
-	$(GEOPOSE) ship --checkpoint "$(TRAINED)/paper-protocol/best.pt" --out "$(SHIP_CKPT)/paper-protocol.pt"
+	for n in $(RECIPES); do \
+	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/$$n" --config configs/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/best.pt" --out "$(SHIP_CKPT)/$$n.pt" || exit 1; done
 	for n in $(ABLATIONS); do \
 	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/ablation/$$n" --config configs/ablation/$$n.json && \
 	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/ablation/$$n/best.pt" --out "$(SHIP_CKPT)/ablation/$$n.pt" || exit 1; done
 
 # The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
 REPORT = $(abspath $(PKG))/Documentation~/evaluation
-NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json: 3100 iterations of 256 sequences, the checkpoint of step 2800 chosen on validation) on held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network fed head-relative world inputs with the same recipe at the ablation budget (600 iterations of 128, checkpoints/ablation/2-augmentation-head-world.pt), so it had about a tenth of the shipped network's training; the equal-budget comparison is ablation-heldout.md.
-NOTE_PAPER = The paper protocol: the shipped recipe (configs/paper-protocol.json) trained on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training. The committed checkpoints/paper-protocol.pt stopped at 2300 of the config's 3100 iterations (the session's time ran out; the checkpoint of step 2200 was chosen on validation), so it had 71 percent of the paper's budget. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128).
-NOTE_ABLATION = Each row adds changes to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. 0: the first recipe (sequences only from runs of 4 x 35 frames, the paper's lambdas l4 = 0.01). 1: sequences from any window to the end of their run, and the balanced loss (l4 = 0.15). 2: the augmentation of the shipped recipe (mirroring, body scale 0.85-1.2, time warp 0.8-1.25, grip offsets 2 cm / 5 deg, tracker noise 3 mm / 1 deg). 2-head-world: row 2 on head-relative world inputs (baseline b at equal budget).
+NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json: trained for 3100 iterations of 256 sequences with grip offsets and tracker noise; the checkpoint of step 3000 had the best validation score among the candidates that keep the runtime's bounds, see recipes-heldout.md) on held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network and budget on head-relative world inputs, trained without augmentation (checkpoints/head-world.pt, configs/head-world.json, checkpoint of step 3000 chosen on validation). The -smoothed rows are the streaming networks through the runtime's one-euro smoothing with its defaults.
+NOTE_PAPER = The paper protocol: configs/paper-protocol.json, the augmented recipe (configs/augmented.json: all five augmentations, which the shipped recipe narrows to grip offsets and tracker noise), trained for 3100 iterations of 256 on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training; the checkpoint of step 3100 was chosen on validation. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128, so about a tenth of the budget).
+NOTE_RECIPES = The candidate recipes at the shipped budget (3100 iterations of 256 on the held-out split), each checkpoint chosen on validation; all sample every training frame and use the balanced loss. geopose (shipped): grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg, the two augmentations that helped alone at the ablation budget. augmented: all five (plus mirroring, body scale 0.85-1.2, time warp 0.8-1.25). no-augmentation: none. head-world: no-augmentation on head-relative world inputs (baseline b; the runtime has no such input path). The shipped network is the avatar-frame candidate with the best validation score among those that keep the runtime's bounds on the headset-like replays (headset-acceptance.md: no-augmentation, better on validation than augmented, leaves the eyes more than 1 cm from the HMD in 5 of 16 replays). The test columns played no part in the choice.
+NOTE_ABLATION = Each numbered row adds changes to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. 0: the first recipe (sequences only from runs of 4 x 35 frames, the paper's lambdas l4 = 0.01). 1: sequences from any window to the end of their run, and the balanced loss (l4 = 0.15). 1-mirror, 1-scale, 1-warp, 1-grip, 1-noise: row 1 plus that one augmentation (mirroring; body scale 0.85-1.2; time warp 0.8-1.25; grip offsets 2 cm / 5 deg; tracker noise 3 mm / 1 deg). 2: row 1 plus all five (the augmented recipe). 2-head-world: row 2 on head-relative world inputs.
 evaluate: setup-python prepare
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/ablation/2-augmentation-head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-protocol.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
+	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name recipes-heldout --command "make evaluate" --note "$(NOTE_RECIPES)" --models $(foreach n,geopose $(filter-out paper-protocol,$(RECIPES)),"$(SHIP_CKPT)/$(n).pt")
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_ABLATION)" --models $(foreach n,$(ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
+
+# The runtime's bounds on the headset-like recordings for each candidate at the shipped budget
+# (Documentation~/evaluation/headset-acceptance.md): every candidate exported to build/acceptance and
+# replayed through the avatar driver (C#) with the component's defaults.
+ACCEPT = $(ABS_BUILD)/acceptance
+ACCEPT_CANDIDATES = geopose $(filter-out head-world paper-protocol,$(RECIPES))
+headset-acceptance: setup-python setup-dotnet
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	for n in $(ACCEPT_CANDIDATES); do \
+	  ( $(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/$$n.pt" --out "$(ACCEPT)/models/$$n" >/dev/null 2>&1 ) || exit 1; \
+	  for f in "$(HEADSET)"/*-truth.json; do r=$$(basename "$$f" -truth.json); \
+	    dotnet dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll replay "$(HEADSET)/$$r.csv" --truth "$$f" \
+	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-warmup --quiet || exit 1; done; done
+	$(GEOPOSE) acceptance --runs "$(ACCEPT)/runs" --out "$(REPORT)/headset-acceptance.md" --command "make headset-acceptance"
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"
