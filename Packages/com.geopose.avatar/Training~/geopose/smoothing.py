@@ -31,53 +31,36 @@ def alpha(cutoff_hz, dt: float):
     return 1.0 / (1.0 + tau / dt)
 
 
-def _slerp(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Quat.Slerp of the runtime: shortest arc, linear weights above cos 0.9995, then normalised."""
-    cos = np.sum(a * b, axis=-1, keepdims=True)
-    b = np.where(cos < 0, -b, b)
-    cos = np.abs(cos)
-    theta = np.arccos(np.minimum(cos, 1.0))
-    lin = cos > 0.9995
-    sin = np.where(lin, 1.0, np.sin(theta))
-    wa = np.where(lin, 1.0 - t, np.sin((1.0 - t) * theta) / sin)
-    wb = np.where(lin, t, np.sin(t * theta) / sin)
-    q = wa * a + wb * b
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
-
-
 def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Angle (rad) between unit quaternions (..., 4), as Quat.AngleDeg computes it (atan2, not acos)."""
     w = np.abs(np.sum(a * b, axis=-1))
-    # |vector part of conj(a) b| = sqrt(1 - dot^2) for unit quaternions, written stably
-    cross = np.cross(a[..., :3], b[..., :3])
-    v = a[..., 3:] * b[..., :3] - b[..., 3:] * a[..., :3] - cross
+    # |vector part of conj(a) b|, written out so that it stays accurate near zero
+    v = a[..., 3:] * b[..., :3] - b[..., 3:] * a[..., :3] - np.cross(a[..., :3], b[..., :3])
     return 2.0 * np.arctan2(np.linalg.norm(v, axis=-1), w)
 
 
-def filter_positions(x: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np.ndarray:
-    """(T, ..., 3) samples dt apart -> filtered; the first sample passes through."""
+def _one_euro(x: np.ndarray, dt: float, s: Smoothing, distance, blend) -> np.ndarray:
+    """The filter over (T, ..., k) samples dt apart, one state per leading index; the first passes."""
     out = np.array(x, dtype=np.float64, copy=True)
     value, speed = out[0].copy(), np.zeros(out.shape[1:-1])
     da = alpha(s.derivative_cutoff_hz, dt)
     for t in range(1, len(out)):
-        speed += da * (np.linalg.norm(out[t] - value, axis=-1) / dt - speed)
-        a = alpha(s.min_cutoff_hz + s.beta * speed, dt)[..., None]
-        value = value + (out[t] - value) * a
+        speed += da * (distance(out[t], value) / dt - speed)
+        value = blend(value, out[t], alpha(s.min_cutoff_hz + s.beta * speed, dt)[..., None])
         out[t] = value
     return out
+
+
+def filter_positions(x: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np.ndarray:
+    """(T, ..., 3) samples dt apart -> filtered (Vec3.Lerp by the adaptive blend)."""
+    return _one_euro(x, dt, s, lambda a, b: np.linalg.norm(a - b, axis=-1), lambda v, x, a: v + (x - v) * a)
 
 
 def filter_rotations(q: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np.ndarray:
-    """(T, ..., 4) unit quaternions (x, y, z, w) dt apart -> filtered; the first passes through."""
-    out = np.array(q, dtype=np.float64, copy=True)
-    value, speed = out[0].copy(), np.zeros(out.shape[1:-1])
-    da = alpha(s.derivative_cutoff_hz, dt)
-    for t in range(1, len(out)):
-        speed += da * (_angle(out[t], value) / dt - speed)
-        a = alpha(s.min_cutoff_hz + s.beta * speed, dt)[..., None]
-        value = _slerp(value, out[t], a)
-        out[t] = value
-    return out
+    """(T, ..., 4) unit quaternions (x, y, z, w) dt apart -> filtered (slerp by the adaptive blend).
+    The runtime's Quat.Slerp blends linearly below 3.6 deg; geometry.slerp does not, a difference
+    under 1e-5 rad."""
+    return _one_euro(q, dt, s, _angle, g.slerp)
 
 
 def smooth_pose(positions: np.ndarray, rotations: np.ndarray, offsets: np.ndarray, dt: float,

@@ -182,6 +182,11 @@ namespace GeoPose.Core.Tests
                 float mc = (float)Num(c, "min_cutoff_hz");
                 float beta = (float)Num(c, "beta");
                 float dc = (float)Num(c, "derivative_cutoff_hz");
+                // the evaluation's "-smoothed" rows claim the runtime's defaults
+                var defaults = new PipelineSettings();
+                Assert.That(mc, Is.EqualTo(defaults.SmoothingMinCutoffHz), "min cutoff default");
+                Assert.That(beta, Is.EqualTo(defaults.SmoothingBeta), "beta default");
+                Assert.That(dc, Is.EqualTo(defaults.SmoothingDerivativeCutoffHz), "derivative cutoff default");
                 List<object> ps = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
                 List<object> qs = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
                 List<object> eps = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
