@@ -1,4 +1,4 @@
-"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, ablation, export, golden, render, recording."""
+"""`python3 -m geopose <command>`: prepare, inspect, train, ship, evaluate, ablation, export, golden, render, recording."""
 from __future__ import annotations
 
 import argparse
@@ -9,11 +9,23 @@ from pathlib import Path
 
 def _prepare(a):
     from .dataset import prepare, print_summary
-    s = prepare(Path(a.data), Path(a.out), seed=a.seed, workers=a.workers, force=a.force)
+    s = prepare(Path(a.data), Path(a.out), seed=a.seed, workers=a.workers, force=a.force, automap=a.automap)
     print_summary(s)
     if s["clips"] == 0:
         print("prepare: no clip could be read", file=sys.stderr)
         return 1
+    return 0
+
+
+def _inspect(a):
+    from .errors import MocapError
+    from .readers.automap import load_auto, report
+    try:
+        motion, mapping = load_auto(a.file)
+    except MocapError as e:
+        print(f"inspect: {e}", file=sys.stderr)
+        return 2
+    print(report(motion, mapping))
     return 0
 
 
@@ -121,7 +133,15 @@ def main(argv=None) -> int:
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None)
     s.add_argument("--force", action="store_true")
+    s.add_argument("--automap", action="store_true",
+                   help="map BVH files that fit no hand-written naming automatically (ReActIdle); "
+                        "files a naming fits load as without it")
     s.set_defaults(fn=_prepare)
+
+    s = sub.add_parser("inspect", help="the skeleton mapping found for one BVH file: joints, height, units, "
+                                       "rate and what had to be invented")
+    s.add_argument("file")
+    s.set_defaults(fn=_inspect)
 
     s = sub.add_parser("train", help="train the p-LSTM chain")
     s.add_argument("--dataset", required=True)

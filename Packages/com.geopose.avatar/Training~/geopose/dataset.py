@@ -84,11 +84,11 @@ def read_manifest(data: Path) -> dict:
 
 
 def _load(args):
-    """Worker: one file -> (info, arrays) or (info, error string). Never raises."""
-    path, info = args
-    from .readers import load_motion
+    """Worker: one file -> (info, arrays) or (info, error string). Never raises. With automap, a
+    BVH that no hand-written naming reads goes through the automatic mapping (readers.automap)."""
+    path, info, automap = args
     try:
-        motion = load_motion(str(path))
+        motion = _read(path, automap)
         clip = F.canonicalize(motion)
         x, y, origin, m = F.features(clip)
         info.naming = motion.naming
@@ -102,6 +102,17 @@ def _load(args):
         return info, str(e)
     except Exception as e:  # a reader bug must not lose the other clips either
         return info, f"{path}: unexpected {type(e).__name__}: {e}"
+
+
+def _read(path: Path, automap: bool):
+    """The file through its hand-written naming; with automap, a BVH whose joint names fit none
+    goes through the automatic mapping instead (a file a naming fits loads exactly as without it)."""
+    from .readers import load_motion
+    if automap and path.name.lower().endswith((".bvh", ".bvh.gz")):
+        from .readers.automap import fits_a_table, load_auto
+        if not fits_a_table(str(path)):
+            return load_auto(str(path))[0]
+    return load_motion(str(path))
 
 
 def check_finite(path: str, arrays: dict) -> None:
@@ -165,8 +176,8 @@ def make_splits(infos: list[ClipInfo], seed: int, test_fraction: float = 0.1) ->
     return {"seed": seed, "segment": SEGMENT, "paper": paper, "heldout": heldout}
 
 
-def _fingerprint(files: list[Path], seed: int) -> str:
-    h = hashlib.sha1(f"v{FORMAT_VERSION};seed={seed}".encode())
+def _fingerprint(files: list[Path], seed: int, automap: bool = False) -> str:
+    h = hashlib.sha1(f"v{FORMAT_VERSION};seed={seed}{';automap' if automap else ''}".encode())
     code = Path(__file__).parent
     for src in sorted(list(code.glob("*.py")) + list(code.glob("*.json")) + list((code / "readers").glob("*.py"))):
         h.update(src.read_bytes())
@@ -177,14 +188,15 @@ def _fingerprint(files: list[Path], seed: int) -> str:
 
 
 def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, force: bool = False,
-            progress: bool = True) -> dict:
-    """Build (or reuse) the dataset; returns the summary dict (also written as summary.json)."""
+            progress: bool = True, automap: bool = False) -> dict:
+    """Build (or reuse) the dataset; returns the summary dict (also written as summary.json).
+    automap: BVH files that fit no hand-written naming are mapped automatically (see _load)."""
     data, out = Path(data), Path(out)
     if not data.is_dir():
         raise SystemExit(f"prepare: data folder not found: {data}" if not data.exists() else
                          f"prepare: --data {data} is not a folder")
     files = find_motion_files(data)
-    fp = _fingerprint(files, seed)
+    fp = _fingerprint(files, seed, automap)
     summary_file = out / "summary.json"
     if not force and summary_file.exists():
         try:
@@ -200,7 +212,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     t0 = time.time()
     workers = workers or min(os.cpu_count() or 1, 4)
     results = []
-    jobs = list(zip(files, infos))
+    jobs = [(f, i, automap) for f, i in zip(files, infos)]
     bar = progress_bar(len(jobs), "reading clips", "clip", progress)
     if workers > 1:
         with ProcessPoolExecutor(workers) as ex:

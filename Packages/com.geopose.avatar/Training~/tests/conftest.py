@@ -15,6 +15,21 @@ IN_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "limit(seconds): time limit of one hostile-input case (test_hostile.py)")
+    config.addinivalue_line("markers", "slow: runs over every shared file (minutes); only with --slow")
+
+
+def pytest_addoption(parser):
+    parser.addoption("--slow", action="store_true", help="also run the tests marked slow")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Slow tests are deselected (not skipped, which CI=true would fail) unless --slow is given."""
+    if config.getoption("--slow"):
+        return
+    slow = [i for i in items if i.get_closest_marker("slow")]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [i for i in items if not i.get_closest_marker("slow")]
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -65,20 +65,21 @@ def to_unity_rotations(r: np.ndarray) -> np.ndarray:
 
 def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, rest_pos,
                  rest_end, unit_scale, target_fps, keep_tpose, height_line=None,
-                 height_file=None):
+                 height_file=None, table=None, head_top=None):
     """Pick the 22 canonical points from source FK results and finish a SourceMotion.
 
     pos, end: (T, J, 3), rot: (T, J, 3, 3) in file units, right-handed; end[:, j] is the end of
     joint j's bone (NaN where it has none); rest_*: the same for the rest pose, (J, 3).
     A failed height check names height_file (default: path) at height_line, the file that sets
-    the skeleton and units.
+    the skeleton and units. ``table`` / ``head_top`` replace the naming's own (the automatic
+    mapping, readers.automap).
     """
     from . import namings
     from .resample import resample
     from ..errors import MocapError
 
     index = {n: i for i, n in enumerate(names)}
-    table = namings.TABLES[naming]
+    table = namings.TABLES[naming] if table is None else table
 
     def point(entry, P, E, R):
         if isinstance(entry, namings.End):
@@ -87,6 +88,10 @@ def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, 
         if isinstance(entry, namings.Mid):
             a, b = index[entry.a], index[entry.b]
             return 0.5 * (P[..., a, :] + P[..., b, :]), (None if R is None else R[..., a, :, :])
+        if isinstance(entry, namings.Lerp):
+            a, b = index[entry.a], index[entry.b]
+            return ((1.0 - entry.t) * P[..., a, :] + entry.t * P[..., b, :],
+                    None if R is None else R[..., a, :, :])
         i = index[entry]
         return P[..., i, :], (None if R is None else R[..., i, :, :])
 
@@ -100,7 +105,7 @@ def build_motion(path, naming, source_fps, source_frames, names, pos, rot, end, 
     rotations = to_unity_rotations(np.stack(cr, axis=1))
     rest = to_unity_points(np.stack(rp, axis=0), unit_scale)
 
-    top_entry = namings.HEAD_TOP[naming]
+    top_entry = namings.HEAD_TOP[naming] if head_top is None else head_top
     top, _ = point(top_entry, rest_pos, rest_end, None)
     top_y = top[1] * unit_scale + (0.0 if isinstance(top_entry, namings.End) else namings.HEAD_MARGIN_M)
     pts = np.concatenate([rest_pos, rest_end[np.isfinite(rest_end[:, 1])]], axis=0)

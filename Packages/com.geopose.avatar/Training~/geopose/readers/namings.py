@@ -53,7 +53,16 @@ class Mid:
     b: str
 
 
-Entry = Union[str, End, Mid]
+@dataclass(frozen=True)
+class Lerp:
+    """VIRTUAL point at fraction t of the way from source joint a to b, with a's rotation (the
+    automatic mapping's spine joints where one source bone must hold more than one)."""
+    a: str
+    b: str
+    t: float
+
+
+Entry = Union[str, End, Mid, Lerp]
 
 # Head joint (base of the skull) to the crown: the Daz eyes sit 8 cm above the head joint and
 # the crown ~12 cm above the eyes.
@@ -163,7 +172,7 @@ TPOSE_FIRST_FRAME = {"cgspeed", "daz"}
 def source_names(entry: Entry) -> tuple:
     if isinstance(entry, End):
         return (entry.joint,)
-    if isinstance(entry, Mid):
+    if isinstance(entry, (Mid, Lerp)):
         return (entry.a, entry.b)
     return (entry,)
 
