@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
 setup: setup-python setup-dotnet
 
@@ -32,6 +32,10 @@ test: setup
 
 test-python:
 	cd "$(TRAIN_DIR)" && GEOPOSE_DATA="$(ABS_DATA)" $(PY) -m pytest -q -p no:cacheprovider tests
+
+# the tests marked slow too: every shared BVH against its hand table, every ReActIdle file (minutes)
+test-python-slow:
+	cd "$(TRAIN_DIR)" && GEOPOSE_DATA="$(ABS_DATA)" $(PY) -m pytest -q -s -p no:cacheprovider tests --slow -m slow
 
 test-dotnet:
 	dotnet test dotnet/GeoPose.sln -c Release --no-restore -v q --logger "console;verbosity=minimal"

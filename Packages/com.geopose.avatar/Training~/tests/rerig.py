@@ -37,18 +37,6 @@ def decompose(order: str, m):
     return out
 
 
-def swing(a, b):
-    """Smallest rotation taking direction a onto direction b."""
-    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
-    v, c = np.cross(a, b), float(np.dot(a, b))
-    s = np.linalg.norm(v)
-    if s < 1e-12:
-        return np.eye(3)
-    k = v / s
-    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + s * kx + (1 - c) * kx @ kx
-
-
 def read(text: str):
     """(joints, frame time, values): joints as dicts name, parent, offset, channels, end."""
     lines = text.splitlines()

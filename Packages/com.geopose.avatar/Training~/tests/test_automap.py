@@ -13,6 +13,7 @@ import pytest
 
 import rerig
 from geopose import geometry as g
+from geopose import skeleton as sk
 from geopose.errors import MocapError
 from geopose.features import canonicalize
 from geopose.readers import load_motion, namings
@@ -68,13 +69,18 @@ def test_every_shared_bvh_maps_like_its_table(mocap_dir):
     with open(mocap_dir / "MANIFEST.tsv", newline="") as fh:
         rows = [r for r in csv.DictReader(fh, delimiter="\t") if r["format"] == "bvh" and r["dataset"] == "CMU"]
     assert len(rows) >= 150
-    bad, worst_p, worst_r = [], 0.0, 0.0
+    bad, worst_p, worst_r, exact = [], 0.0, 0.0, {}
     for r in rows:
         naming, joints, head, unit, dp, dr = compare(mocap_dir / r["path"])
         worst_p, worst_r = max(worst_p, dp), max(worst_r, dr)
-        if not (joints and head and unit and dp <= POINT_TOL_M and dr <= ROTATION_TOL_DEG):
+        ok = joints and head and unit and dp <= POINT_TOL_M and dr <= ROTATION_TOL_DEG
+        exact.setdefault(naming, [0, 0])[0] += int(ok)
+        exact[naming][1] += 1
+        if not ok:
             bad.append((r["path"], naming, joints, head, unit, dp, dr))
-    print(f"{len(rows)} files; max point difference {worst_p * 1000:.4f} mm, rotation {worst_r:.5f} deg")
+    print(f"{len(rows)} files; mapped like the table, per naming: "
+          + ", ".join(f"{n} {k}/{t}" for n, (k, t) in sorted(exact.items()))
+          + f"; max point difference {worst_p * 1000:.4f} mm, rotation {worst_r:.5f} deg")
     assert not bad, bad[:5]
 
 
@@ -90,7 +96,7 @@ def _reactidle_checks(path):
     assert mapping.table["left_toe"] == namings.End("foot.L")
     assert mapping.table["head"] == "face" and mapping.table["left_hip"] == "thigh.L"
     assert any("OFFSET is added" in n for n in mapping.notes)
-    lowest = clip.positions[:, [16, 17, 20, 21], 1].min(axis=1)    # ankles and toes
+    lowest = clip.positions[:, list(sk.FOOT_POINTS), 1].min(axis=1)
     assert abs(float(np.median(lowest))) < 0.03, "the feet should stand on the floor"
     assert len(motion.positions) == int(np.floor((motion.source_frames - 1) / 24.0 * 60.0 + 1e-6)) + 1
     assert np.isfinite(clip.rotations).all() and np.isfinite(clip.positions).all()
@@ -118,12 +124,8 @@ def test_the_replay_clis_own_bvh_reads_back():
     assert mapping.unit == 1.0 and motion.source_fps == 60.0 and motion.source_frames == 6
     assert mapping.invented == []
     clip = canonicalize(motion)
-    text = path.read_text()
-    off = {l.split()[1]: None for l in text.splitlines() if l.strip().startswith(("ROOT", "JOINT"))}
-    joints, _, _ = rerig.read(text)
-    for j in joints:
-        off[j["name"]] = j["offset"] * np.array([1.0, 1.0, -1.0])
-    from geopose import skeleton as sk
+    joints, _, _ = rerig.read(path.read_text())
+    off = {j["name"]: j["offset"] * np.array([1.0, 1.0, -1.0]) for j in joints}
     for name in sk.JOINTS[1:]:
         np.testing.assert_allclose(clip.offsets[sk.INDEX[name]], off[name], atol=1e-5, err_msg=name)
 
@@ -229,8 +231,8 @@ def test_sides_from_the_rest_pose_when_the_names_do_not_say(mocap_dir, tmp_path)
 
 # --- hierarchies it cannot map --------------------------------------------------------------
 
-def _bvh(hierarchy: str, channels: int) -> str:
-    return "HIERARCHY\n" + hierarchy + f"MOTION\nFrames: 1\nFrame Time: 0.0333333\n{' '.join(['0'] * channels)}\n"
+def _bvh(hierarchy: str, channels: int, frame_time: str = "0.0333333") -> str:
+    return "HIERARCHY\n" + hierarchy + f"MOTION\nFrames: 1\nFrame Time: {frame_time}\n{' '.join(['0'] * channels)}\n"
 
 
 def _joint(name, offset, inner="", end=None):
@@ -248,21 +250,23 @@ def _arm(side, x):
         f"{side}Elbow", f"{x * 1.6} 0 0", _joint(f"{side}Hand", f"{x * 1.4} 0 0", end=f"{x * 0.5} 0 0"))))
 
 
-def _body(legs=True, arms=True, head=True):
+def _body(legs=True, arms=True, head=True, frame_time="0.0333333"):
     upper = _joint("Chest", "0 20 0", (_arm("Left", 10) + _arm("Right", -10) if arms else "")
                    + (_joint("Neck", "0 22 0", _joint("Head", "0 8 0", end="0 12 0")) if head else ""))
     spine = _joint("Spine", "0 10 0", upper)
     kids = spine + (_leg("Left", 9) + _leg("Right", -9) if legs else "")
     n = kids.count("CHANNELS 3") * 3 + 6
     return _bvh("ROOT Hips {\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                + kids + "}\n", n)
+                + kids + "}\n", n, frame_time)
 
 
-def test_a_plain_synthetic_body_maps(tmp_path):
+@pytest.mark.parametrize("frame_time,hz", [("0.0416667", 24.0), ("0.00416667", 240.0)])
+def test_a_plain_synthetic_body_maps(frame_time, hz, tmp_path):
     """The builder below is a valid body: the error cases differ from it by one chain only."""
     p = tmp_path / "body.bvh"
-    p.write_text(_body())
+    p.write_text(_body(frame_time=frame_time))
     motion, mapping = load_auto(str(p))
+    assert motion.source_fps == hz
     assert mapping.unit == 0.01 and mapping.table["left_elbow"] == "LeftElbow"
     assert mapping.table["spine1"] == "Spine" and mapping.table["spine3"] == namings.Mid("Chest", "Neck")
 

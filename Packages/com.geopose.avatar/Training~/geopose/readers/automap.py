@@ -31,7 +31,6 @@ Every walk is a loop over joints: no recursion, however deep the hierarchy.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
@@ -128,12 +127,8 @@ class _Tree:
         return self.joints[i].line
 
 
-def _words(name: str) -> str:
-    return name.lower()
-
-
 def _has(name: str, words: Sequence[str]) -> bool:
-    n = _words(name)
+    n = name.lower()
     return any(w in n for w in words)
 
 
@@ -222,7 +217,6 @@ def _groups(tree: _Tree, chain: List[int], scale: float) -> List[List[int]]:
 @dataclass
 class _Limb:
     entries: Dict[str, Entry]
-    first: int                    # the limb's first joint (for the side test)
     invented: List[str]
 
 
@@ -257,7 +251,7 @@ def map_arm(tree: _Tree, start: int, trunk_joint: int, scale: float, side: str, 
         el = rest[0] if len(rest) == 1 else _elbow(tree, sh, rest, chain, hand)
     e[f"{side}_shoulder"] = tree.names[sh[-1]]
     e[f"{side}_elbow"] = tree.names[el[-1]]
-    return _Limb(e, start, invented)
+    return _Limb(e, invented)
 
 
 def _elbow(tree: _Tree, sh, rest, chain, hand):
@@ -296,17 +290,18 @@ def map_leg(tree: _Tree, start: int, pelvis: int, scale: float, side: str, path)
                                      f"the ankle '{tree.names[ankle]}' has no toe joint and no end site")
         e[f"{side}_toe"] = End(tree.names[ankle])
         invented.append(f"{side}_toe at the end of '{tree.names[ankle]}' (no toe joint)")
-    return _Limb(e, start, invented)
+    return _Limb(e, invented)
 
 
 def walk_trunk(tree: _Tree, start: int, leg_reach: float, path):
-    """(trunk joints from start to the head, arm starts (a, b), the trunk joint each leaves, named)."""
-    trunk, arms, at, named = [], None, None, False
+    """(trunk joints from start to the head, arm starts (a, b), the trunk joint they leave, how the
+    head was found)."""
+    trunk, arms, at = [], None, None
     j = start
     while True:
         trunk.append(j)
         if arms is not None and _has(tree.names[j], HEAD_WORDS) and not _has(tree.names[j], END_WORDS):
-            return trunk, arms, at, named, "name"
+            return trunk, arms, at, "name"
         kids = tree.children[j]
         if not kids:
             break
@@ -314,12 +309,12 @@ def walk_trunk(tree: _Tree, start: int, leg_reach: float, path):
         if arms is None:
             p = _pair(tree, kids, ARM_REACH * leg_reach)
             if p:
-                arms, at, named = (p[0], p[1]), j, p[2]
+                arms, at = (p[0], p[1]), j
                 rest = [k for k in kids if k not in arms]
         else:
             p = _pair(tree, kids, 0.0)
             if p and p[2]:                # a short named pair above the arms: eyes, ears
-                return trunk, arms, at, named, "pair"
+                return trunk, arms, at, "pair"
         if not rest:
             break
         j = max(rest, key=lambda k: tree.bone(k) + tree.reach[k])
@@ -333,7 +328,7 @@ def walk_trunk(tree: _Tree, start: int, leg_reach: float, path):
     if trunk[-1] == at:
         raise UnmappableSkeleton(path, tree.line(at), "head chain",
                                  f"nothing continues the spine above the arms at '{tree.names[at]}'")
-    return trunk, arms, at, named, "end of the spine"
+    return trunk, arms, at, "end of the spine"
 
 
 def map_spine(tree: _Tree, pelvis: int, trunk: List[int], scale: float):
@@ -579,7 +574,7 @@ def automap(joints, path="<bvh>", motion=None) -> AutoMapping:
     scale = leg_reach
     left_axis = _left_axis(tree, p[:2])
     ll, rl, leg_how = _sides(tree, p[0], p[1], left_axis)
-    trunk, arms, at, _, head_how = walk_trunk(tree, spine, leg_reach, path)
+    trunk, arms, at, head_how = walk_trunk(tree, spine, leg_reach, path)
     la, ra, arm_how = _sides(tree, arms[0], arms[1], left_axis)
 
     table: Dict[str, Entry] = {"pelvis": tree.names[pelvis]}
