@@ -203,7 +203,9 @@ def test_a_zero_pose_that_is_no_pose_gets_a_tpose_built_from_the_hierarchy(mocap
     ca, cb = canonicalize(ma), canonicalize(mb)
     dp, dr = _diff(ca, cb)
     assert dp < 1e-5 and dr < 1e-3, (dp, dr)
-    assert _diff(ca, ref)[0] <= POINT_TOL_M
+    dp, dr = _diff(ca, ref)
+    print(f"built T-pose against the table's rest: points {dp * 1000:.4f} mm, rotations up to {dr:.1f} deg")
+    assert dp <= POINT_TOL_M
 
 
 def test_sides_from_the_rest_pose_when_the_names_do_not_say(mocap_dir, tmp_path):
@@ -269,6 +271,46 @@ def test_a_plain_synthetic_body_maps(frame_time, hz, tmp_path):
     assert motion.source_fps == hz
     assert mapping.unit == 0.01 and mapping.table["left_elbow"] == "LeftElbow"
     assert mapping.table["spine1"] == "Spine" and mapping.table["spine3"] == namings.Mid("Chest", "Neck")
+
+
+def _mixamo():
+    """A Mixamo-style rig: prefixed names, fingers, a twist joint in the upper arm, a head-top
+    joint and toe-end joints, centimetres."""
+    pre = "mixamorig:"
+
+    def arm(s, x):
+        fingers = "".join(_joint(f"{pre}{s}Hand{f}1", f"{x * 0.3} 0 {k - 2}",
+                                 _joint(f"{pre}{s}Hand{f}2", f"{x * 0.3} 0 0", end=f"{x * 0.2} 0 0"))
+                          for k, f in enumerate(["Thumb", "Index", "Middle", "Ring", "Pinky"]))
+        return _joint(f"{pre}{s}Shoulder", f"{x * 0.6} 10 0", _joint(f"{pre}{s}Arm", f"{x * 1.2} 0 0", _joint(
+            f"{pre}{s}ArmRoll", f"{x * 1.3} 0 0", _joint(f"{pre}{s}ForeArm", f"{x * 1.3} 0 0",
+                                                        _joint(f"{pre}{s}Hand", f"{x * 2.5} 0 0", fingers)))))
+
+    def leg(s, x):
+        return _joint(f"{pre}{s}UpLeg", f"{x} -6 0", _joint(f"{pre}{s}Leg", "0 -42 0", _joint(
+            f"{pre}{s}Foot", "0 -42 0", _joint(f"{pre}{s}ToeBase", "0 -8 12",
+                                               _joint(f"{pre}{s}Toe_End", "0 0 6", end="0 0 1")))))
+    head = _joint(f"{pre}Neck", "0 12 0", _joint(f"{pre}Head", "0 10 2", _joint(f"{pre}HeadTop_End", "0 18 0",
+                                                                                end="0 1 0")))
+    spine = _joint(f"{pre}Spine", "0 10 0", _joint(f"{pre}Spine1", "0 12 0", _joint(
+        f"{pre}Spine2", "0 12 0", arm("Left", 10) + arm("Right", -10) + head)))
+    kids = spine + leg("Left", 9) + leg("Right", -9)
+    return _bvh(f"ROOT {pre}Hips {{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+                f"Yrotation\n" + kids + "}\n", kids.count("CHANNELS 3") * 3 + 6)
+
+
+def test_a_mixamo_style_rig_maps_by_its_common_words(tmp_path):
+    p = tmp_path / "mixamo.bvh"
+    p.write_text(_mixamo())
+    _, mapping = load_auto(str(p))
+    want = dict(pelvis="Hips", spine1="Spine", spine2="Spine1", spine3="Spine2", neck="Neck", head="Head",
+                left_collar="LeftShoulder", left_shoulder="LeftArm", left_elbow="LeftForeArm", left_wrist="LeftHand",
+                right_collar="RightShoulder", right_shoulder="RightArm", right_elbow="RightForeArm",
+                right_wrist="RightHand", left_hip="LeftUpLeg", left_knee="LeftLeg", left_ankle="LeftFoot",
+                left_toe="LeftToeBase", right_hip="RightUpLeg", right_knee="RightLeg", right_ankle="RightFoot",
+                right_toe="RightToeBase")
+    assert mapping.table == {c: "mixamorig:" + v for c, v in want.items()}
+    assert mapping.unit == 0.01 and mapping.invented == [] and mapping.sides_from == "names"
 
 
 @pytest.mark.parametrize("kw,chain", [({"arms": False}, "arm chains"), ({"legs": False}, "leg chains"),

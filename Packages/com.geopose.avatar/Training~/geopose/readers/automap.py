@@ -3,12 +3,13 @@
 The mapping is read from the hierarchy's shape, in this order:
   pelvis  the first joint from the root where three long branches leave (two legs and the spine);
           "long" is at least LONG_BRANCH of the longest one, so stubs (Blender's pelvis.L) are not
-          counted. The spine is the branch with the most leaves (the hands and the head are in it).
+          counted. The spine is the branch that forks again into two long branches (the arms),
+          then the one with the most leaves.
   arms    walking up the spine, the first joint with two long children that form a left/right
           pair: each is an arm; the walk goes on through the joint's longest other child.
   head    the first joint above the arms named like a head (HEAD_WORDS, not END_WORDS); without
-          such a name, the joint where a short left/right pair branches (eyes) or the walk's last
-          joint with a bone of its own.
+          such a name, the joint where a short pair named left/right branches (eyes), or the
+          walk's last joint that is not a head-top marker.
   limbs   each limb follows its longest path. Joints at the same rest position form one group (a
           rotation joint takes the group's last joint, whose bone leaves that position; an end
           point takes its first). Joints named like twist/roll bones are skipped.
@@ -25,6 +26,10 @@ Left and right come from the names of each pair (what differs between them: L/R,
 .L/.R, a leading l/r), else from the rest pose (left = up x forward, forward from the feet).
 The unit is the one of UNITS that gives a standing height in 1.4-2.0 m (the head joint plus
 namings.HEAD_MARGIN_M above the lowest rest point, as for the hand tables).
+The rest pose is the zero-rotation pose when it stands (spine up, legs down: T-pose or A-pose);
+otherwise a T-pose is built from the hierarchy and the clip's mean pose (build_tpose).
+The root's position channels are read as offsets from its OFFSET when, read as positions, they
+leave the feet far below the floor all clip long (root_channels_relative; ReActIdle).
 A file whose names fit one of the hand tables keeps that naming (its first-frame T-pose and its
 source calibration); any other is naming "auto".
 Every walk is a loop over joints: no recursion, however deep the hierarchy.
