@@ -273,7 +273,7 @@ def test_a_plain_synthetic_body_maps(frame_time, hz, tmp_path):
     assert mapping.table["spine1"] == "Spine" and mapping.table["spine3"] == namings.Mid("Chest", "Neck")
 
 
-def _mixamo():
+def _mixamo(legs=True):
     """A Mixamo-style rig: prefixed names, fingers, a twist joint in the upper arm, a head-top
     joint and toe-end joints, centimetres."""
     pre = "mixamorig:"
@@ -294,7 +294,7 @@ def _mixamo():
                                                                                 end="0 1 0")))
     spine = _joint(f"{pre}Spine", "0 10 0", _joint(f"{pre}Spine1", "0 12 0", _joint(
         f"{pre}Spine2", "0 12 0", arm("Left", 10) + arm("Right", -10) + head)))
-    kids = spine + leg("Left", 9) + leg("Right", -9)
+    kids = spine + (leg("Left", 9) + leg("Right", -9) if legs else "")
     return _bvh(f"ROOT {pre}Hips {{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
                 f"Yrotation\n" + kids + "}\n", kids.count("CHANNELS 3") * 3 + 6)
 
@@ -314,10 +314,12 @@ def test_a_mixamo_style_rig_maps_by_its_common_words(tmp_path):
 
 
 @pytest.mark.parametrize("kw,chain", [({"arms": False}, "arm chains"), ({"legs": False}, "leg chains"),
-                                      ({"head": False}, "head chain")])
+                                      ({"head": False}, "head chain"),
+                                      ({"mixamo": True, "legs": False}, "leg chains")])
 def test_an_unmappable_file_names_the_chain(kw, chain, tmp_path):
     p = tmp_path / "broken.bvh"
-    p.write_text(_body(**kw))
+    kw = dict(kw)
+    p.write_text(_mixamo(legs=False) if kw.pop("mixamo", False) else _body(**kw))
     with pytest.raises(UnmappableSkeleton) as e:
         load_auto(str(p))
     assert e.value.chain == chain and chain in str(e.value) and str(p) in str(e.value)

@@ -114,9 +114,11 @@ class _Tree:
             self.leaves[i] = (1 if joints[i].end is not None or not kids else 0) + sum(self.leaves[k] for k in kids)
             self.size[i] += sum(self.size[k] for k in kids)
 
-    def forks(self, k: int) -> bool:
-        """Whether a joint in k's subtree has two or more long branches (the arms off the chest)."""
-        return any(len(_long_children(self, i)) >= 2 for i in range(k, k + self.size[k]))
+    def forks(self, k: int, min_reach: float) -> bool:
+        """Whether a joint in k's subtree has two branches reaching min_reach (the arms off the chest;
+        not the fingers off a hand)."""
+        return any(sum(self.bone(c) + self.reach[c] >= min_reach for c in self.children[i]) >= 2
+                   for i in range(k, k + self.size[k]))
 
     def bone(self, k: int) -> float:
         """Length of the bone from k's parent to k."""
@@ -566,7 +568,10 @@ def automap(joints, path="<bvh>", motion=None) -> AutoMapping:
     tree = _Tree(joints)
     pelvis = find_pelvis(tree, path)
     longs = _long_children(tree, pelvis)
-    forks = {k: tree.forks(k) for k in longs}
+    def arm_size(k):                      # an arm reaches ARM_REACH of the shorter of the other two
+        r = sorted((tree.bone(o) + tree.reach[o] for o in longs if o != k), reverse=True)
+        return ARM_REACH * r[1]
+    forks = {k: tree.forks(k, arm_size(k)) for k in longs}
     if not any(forks.values()):
         raise _missing_limbs(tree, pelvis, longs, path)
     spine = max(longs, key=lambda k: (forks[k], tree.leaves[k], tree.reach[k]))
