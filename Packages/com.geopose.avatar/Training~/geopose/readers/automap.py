@@ -624,6 +624,10 @@ def automap(joints, path="<bvh>", motion=None) -> AutoMapping:
     if moved:
         notes.append(f"position channels on {len(moved)} joint(s) besides the root ('{moved[0]}', ...): "
                      f"read as the joint's position in its parent")
+    used = {n for e in table.values() for n in namings.source_names(e)}
+    unused = [n for n in tree.names if n not in used]
+    if unused:
+        notes.append(f"{len(unused)} joint(s) not used: " + ", ".join(unused[:8]) + (", ..." if len(unused) > 8 else ""))
     orders = sorted({"".join(c[0].upper() for c in j.channels if c.endswith("rotation")) for j in joints} - {""})
     notes.append(f"rotation order(s): {', '.join(orders) or 'none'}")
     return AutoMapping(table=table, head_top=tree.names[head], naming=naming, unit=unit, unit_name=unit_name,
