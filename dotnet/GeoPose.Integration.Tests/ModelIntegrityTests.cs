@@ -74,37 +74,50 @@ namespace GeoPose.Integration.Tests
         {
             string name = RepoPaths.ModelFileName(PoseModelKind.Windowed);
             byte[] good = File.ReadAllBytes(RepoPaths.WindowedModel);
-            File.Copy(Path.Combine(RepoPaths.Models, ModelIntegrity.ChecksumFileName), Path.Combine(_dir, ModelIntegrity.ChecksumFileName));
+            File.Copy(Path.Combine(RepoPaths.Models, ModelChecksums.FileName), Path.Combine(_dir, ModelChecksums.FileName));
             string path = Path.Combine(_dir, name);
             byte[] bad = (byte[])good.Clone();
             bad[bad.Length / 2] ^= 0x01;
             File.WriteAllBytes(path, bad);
             var e = Assert.Throws<InvalidDataException>(() => OrtPoseModel.Load(path));
-            Assert.That(e.Message, Is.EqualTo(path + ": checksum mismatch: its SHA-256 is " + ModelIntegrity.Sha256Hex(bad).Substring(0, 16) + "..., " +
-                "geopose-models.sha256 records " + ModelIntegrity.Sha256Hex(good).Substring(0, 16) + "...: the model file is damaged or was replaced; " +
-                "export it again with `python3 -m geopose export` (which rewrites both), or delete the line from geopose-models.sha256 if the new model is intended"));
+            Assert.That(e.Message, Is.EqualTo(path + ": checksum mismatch: its SHA-256 is " + ModelChecksums.Sha256Hex(bad) + ", " +
+                Path.Combine(_dir, ModelChecksums.FileName) + " records " + ModelChecksums.Sha256Hex(good) + ": the model file is damaged or was replaced; " +
+                "export it again with `python3 -m geopose export`"));
             var cut = new byte[good.Length - 1000];
             Array.Copy(good, cut, cut.Length);
             File.WriteAllBytes(path, cut);
             e = Assert.Throws<InvalidDataException>(() => OrtPoseModel.Load(path));
-            Assert.That(e.Message, Does.StartWith(path + ": checksum mismatch: its SHA-256 is " + ModelIntegrity.Sha256Hex(cut).Substring(0, 16)));
+            Assert.That(e.Message, Does.StartWith(path + ": checksum mismatch: its SHA-256 is " + ModelChecksums.Sha256Hex(cut)));
             File.WriteAllBytes(path, good);
             using (var m = OrtPoseModel.Load(path)) Assert.That(m.ChecksumVerified, Is.True);
         }
 
         [Test]
-        public void AMalformedChecksumFile_IsANamedError_AFileItDoesNotListIsNotChecked()
+        public void AMalformedChecksumFile_IsANamedError_AFileItDoesNotListIsRefused()
         {
-            string sums = Path.Combine(_dir, ModelIntegrity.ChecksumFileName);
+            string sums = Path.Combine(_dir, ModelChecksums.FileName);
             File.WriteAllText(sums, "not a checksum \u001b[2J\n");
             string path = Path.Combine(_dir, "mine.onnx");
             File.WriteAllBytes(path, TinyOnnx("w", 1f));
-            var e = Assert.Throws<InvalidDataException>(() => ModelIntegrity.VerifyChecksum(path, File.ReadAllBytes(path)));
+            var e = Assert.Throws<InvalidDataException>(() => ModelChecksums.Verify(path, File.ReadAllBytes(path)));
             Assert.That(e.Message, Is.EqualTo(sums + ":1: not '<sha256>  <file>': 'not a checksum \\x1B[2J'"));
             File.WriteAllText(sums, new string('0', 64) + "  other.onnx\n");
-            Assert.That(ModelIntegrity.VerifyChecksum(path, File.ReadAllBytes(path)), Is.False);
-            File.WriteAllText(sums, ModelIntegrity.Sha256Hex(File.ReadAllBytes(path)) + " *mine.onnx\n");
-            Assert.That(ModelIntegrity.VerifyChecksum(path, File.ReadAllBytes(path)), Is.True);
+            e = Assert.Throws<InvalidDataException>(() => OrtPoseModel.Load(path));
+            Assert.That(e.Message, Does.StartWith(path + ": not listed in " + sums));
+            File.WriteAllText(sums, ModelChecksums.Sha256Hex(File.ReadAllBytes(path)) + "  ./mine.onnx\n");
+            e = Assert.Throws<InvalidDataException>(() => OrtPoseModel.Load(path));
+            Assert.That(e.Message, Is.EqualTo(sums + ":1: './mine.onnx' is not a plain file name (the checksum file lists the files of its own folder)"));
+            File.WriteAllText(sums, ModelChecksums.Sha256Hex(File.ReadAllBytes(path)) + " *mine.onnx\n");
+            Assert.That(ModelChecksums.Verify(path, File.ReadAllBytes(path)), Is.True);
+        }
+
+        [Test]
+        public void BothGraphsCarryTheWeightsFilesConstants()
+        {
+            var weights = PoseWeights.Read(RepoPaths.Weights).Constants;
+            foreach (PoseModelKind kind in new[] { PoseModelKind.Windowed, PoseModelKind.Streaming })
+                using (var ort = OrtPoseModel.Load(RepoPaths.ModelFor(kind)))
+                    Assert.That(ort.Constants.Mismatch(weights), Is.Null, kind.ToString());
         }
 
         [TestCase(PoseModelKind.Windowed)]

@@ -7,61 +7,16 @@ using System.Text;
 namespace GeoPose.OnnxRuntime
 {
     /// <summary>
-    /// Checks of a model file before ONNX Runtime sees it, because a damaged graph loads silently
-    /// and gives plausible-looking poses: the SHA-256 against the checksum file that
-    /// <c>python3 -m geopose export</c> writes next to the models (<see cref="ChecksumFileName"/>,
-    /// <c>sha256sum</c> format), and every float initializer's values (no NaN, no infinity, no
-    /// magnitude over <see cref="MaxAbsWeight"/>), read straight from the ONNX protobuf.
+    /// A check of a model file before ONNX Runtime sees it, because a damaged graph loads silently
+    /// and gives plausible-looking poses: every float initializer's values (no NaN, no infinity, no
+    /// magnitude over <see cref="MaxAbsWeight"/>), read straight from the ONNX protobuf. The
+    /// checksum file is Runtime/Core's <see cref="GeoPose.Core.ModelChecksums"/>, shared with the
+    /// managed backend.
     /// </summary>
     public static class ModelIntegrity
     {
-        /// <summary>The checksum file export writes into the model folder.</summary>
-        public const string ChecksumFileName = "geopose-models.sha256";
-
         /// <summary>Largest magnitude an initializer value may have (the same bound as the managed weights file's).</summary>
         public const float MaxAbsWeight = GeoPose.Core.PoseWeights.MaxAbsWeight;
-
-        /// <summary>
-        /// Verifies <paramref name="bytes"/> (the content of <paramref name="path"/>) against the
-        /// checksum file in the same folder. Returns false when there is no checksum file or it does
-        /// not list the file's name (a model the user put there themselves); true when it matched.
-        /// Throws <see cref="InvalidDataException"/> on a mismatch or a malformed checksum file.
-        /// </summary>
-        public static bool VerifyChecksum(string path, byte[] bytes)
-        {
-            string folder = Path.GetDirectoryName(Path.GetFullPath(path)) ?? ".";
-            string sums = Path.Combine(folder, ChecksumFileName);
-            if (!File.Exists(sums)) return false;
-            string name = Path.GetFileName(path);
-            string expected = null;
-            string[] lines = File.ReadAllLines(sums);
-            for (int i = 0; i < lines.Length; i++)
-            {
-                string line = lines[i].TrimEnd();
-                if (line.Length == 0 || line[0] == '#') continue;
-                // "<64 hex>  <name>" (text mode) or "<64 hex> *<name>" (binary mode), as sha256sum writes
-                if (line.Length < 67 || line[64] != ' ' || (line[65] != ' ' && line[65] != '*') || !IsHex(line, 64))
-                    throw new InvalidDataException(sums + ":" + (i + 1) + ": not '<sha256>  <file>': '" + GeoPose.Core.TrackerCsv.Printable(Clip(line)) + "'");
-                if (string.Equals(line.Substring(66), name, StringComparison.Ordinal)) expected = line.Substring(0, 64).ToLowerInvariant();
-            }
-            if (expected == null) return false;
-            string actual = Sha256Hex(bytes);
-            if (actual != expected)
-                throw new InvalidDataException(Path.GetFullPath(path) + ": checksum mismatch: its SHA-256 is " + actual.Substring(0, 16) + "..., " +
-                    ChecksumFileName + " records " + expected.Substring(0, 16) + "...: the model file is damaged or was replaced; " +
-                    "export it again with `python3 -m geopose export` (which rewrites both), or delete the line from " + ChecksumFileName + " if the new model is intended");
-            return true;
-        }
-
-        /// <summary>Lower-case hex SHA-256 of bytes.</summary>
-        public static string Sha256Hex(byte[] bytes)
-        {
-            byte[] h;
-            using (var sha = SHA256.Create()) h = sha.ComputeHash(bytes);
-            var sb = new StringBuilder(64);
-            foreach (byte b in h) sb.Append(b.ToString("x2", CultureInfo.InvariantCulture));
-            return sb.ToString();
-        }
 
         /// <summary>
         /// Reads the ONNX protobuf (ModelProto.graph.initializer) and throws
@@ -127,18 +82,6 @@ namespace GeoPose.OnnxRuntime
                 if (a > maxAbs) maxAbs = a;
             }
         }
-
-        static bool IsHex(string s, int n)
-        {
-            for (int i = 0; i < n; i++)
-            {
-                char c = s[i];
-                if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'))) return false;
-            }
-            return true;
-        }
-
-        static string Clip(string s) => s.Length > 80 ? s.Substring(0, 80) + "..." : s;
 
         // A bounds-checked protobuf reader over a slice: every read returns false instead of
         // running past the slice, so a truncated or garbage file ends the scan quietly.

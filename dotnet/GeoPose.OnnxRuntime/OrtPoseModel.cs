@@ -30,6 +30,8 @@ namespace GeoPose.OnnxRuntime
         public int MaxBatch { get; }
         /// <summary>The model file.</summary>
         public string Path { get; }
+        /// <summary>The constants the network was trained with, from the graph's metadata.</summary>
+        public ModelConstants Constants { get; }
         /// <summary>The model's metadata_props (geopose.version, geopose.joints, ...).</summary>
         public IReadOnlyDictionary<string, string> Metadata { get; }
 
@@ -50,6 +52,7 @@ namespace GeoPose.OnnxRuntime
             Path = path; _session = session; Kind = kind; MaxBatch = maxBatch; _runPath = options.RunPath;
             _runOptions = new RunOptions();
             Metadata = new Dictionary<string, string>(session.ModelMetadata.CustomMetadataMap);
+            Constants = ModelConstants.FromMetadata(Metadata, path);
             int window = kind == PoseModelKind.Windowed ? ModelShape.Window : 1;
             _x = GC.AllocateArray<float>(maxBatch * window * ModelShape.FeatureSize, pinned: true);
             _y = GC.AllocateArray<float>(maxBatch * ModelShape.OutputSize, pinned: true);
@@ -69,14 +72,15 @@ namespace GeoPose.OnnxRuntime
             _bound = new Bound[maxBatch + 1];
         }
 
-        /// <summary>Whether the file matched its line in the folder's checksum file (<see cref="ModelIntegrity.ChecksumFileName"/>); false when there is none.</summary>
+        /// <summary>Whether the file matched its line in the folder's checksum file (<see cref="ModelChecksums.FileName"/>); false when the folder has none.</summary>
         public bool ChecksumVerified { get; private set; }
 
         /// <summary>
         /// Loads a GeoPose ONNX model (windowed or streaming, told apart by its inputs) for batches up
         /// to maxBatch. Throws FileNotFoundException when the file is missing and InvalidDataException,
         /// naming the file and the field, when it is not a loadable ONNX model or not a GeoPose graph,
-        /// when it does not match the folder's checksum file (<see cref="ModelIntegrity.VerifyChecksum"/>),
+        /// when it does not match the folder's checksum file (<see cref="ModelChecksums.Verify"/>), when
+        /// its <c>geopose.*</c> constants are missing or not this runtime's (<see cref="ModelConstants"/>),
         /// or when an initializer holds a NaN, an infinity or a value beyond +-1e4
         /// (<see cref="ModelIntegrity.CheckInitializers"/>).
         /// </summary>
@@ -91,7 +95,7 @@ namespace GeoPose.OnnxRuntime
                     " (the shipped models are Packages/com.geopose.avatar/Runtime/Models/geopose-{windowed,streaming}.onnx)", full);
             // Before ONNX Runtime sees it: a damaged graph would load silently and pose plausibly.
             byte[] bytes = File.ReadAllBytes(full);
-            bool verified = ModelIntegrity.VerifyChecksum(full, bytes);
+            bool verified = ModelChecksums.Verify(full, bytes);
             ModelIntegrity.CheckInitializers(full, bytes);
 
             var so = new SessionOptions

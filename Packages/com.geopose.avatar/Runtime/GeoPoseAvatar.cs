@@ -195,7 +195,6 @@ namespace GeoPose.Avatar
             pipeline.CopyTo(check.Pipeline);
             rig.CopyTo(check.Rig);
             deviceOffsets.CopyTo(check.DeviceOffsets);
-            check.TrainingEyeHeight = resources != null ? resources.trainingEyeHeight : _settings.TrainingEyeHeight;
             string problem = check.Validate();
             if (problem != null) return problem;
             pipeline.CopyTo(_settings.Pipeline);
@@ -213,7 +212,6 @@ namespace GeoPose.Avatar
             if (Source == null) return "no tracker source";
             if (_driver != null) { _driver.Dispose(); _driver = null; }
             if (_settings.Pipeline == null) return "internal: no pipeline settings";
-            _settings.TrainingEyeHeight = resources.trainingEyeHeight;
             string problem = ApplySettings();
             if (problem != null) return problem;
             if (_retargeter == null)
@@ -248,15 +246,12 @@ namespace GeoPose.Avatar
         IPoseModel CreateModel(out string problem)
         {
             problem = null;
-            if (backend == PoseBackend.Managed)
-            {
-                if (resources.managedWeights == null) { problem = "the resource set has no managed weights (geopose-weights.bytes)"; return null; }
-                return new ManagedPoseModel(resources.ManagedWeights(), mode, 1);
-            }
+            if (resources.managedWeights == null) { problem = "the resource set has no geopose-weights.bytes (the Managed backend's network and every backend's model constants)"; return null; }
+            if (backend == PoseBackend.Managed) return new ManagedPoseModel(resources.ManagedWeights(), mode, 1);
 #if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
             var asset = resources.ModelFor(mode);
             if (asset == null) { problem = "the resource set has no " + mode + " model"; return null; }
-            return new InferencePoseModel(asset, mode, device, 1, resources.window);
+            return new InferencePoseModel(asset, mode, device, resources.Constants(), 1);
 #else
             problem = "the Inference Engine backend needs com.unity.ai.inference (or com.unity.sentis); install it or choose the Managed backend";
             return null;

@@ -9,10 +9,10 @@ using Unity.Sentis;
 namespace GeoPose.Avatar
 {
     /// <summary>
-    /// The model files and the constants they were trained with (keijiro-style resource set).
-    /// The inspector creates one, "Assets/GeoPose Resources.asset", pointing at Runtime/Models/.
-    /// The .onnx fields exist only with an inference package (Inference Engine or Sentis); the
-    /// managed weights and the constants work without one.
+    /// The model files (keijiro-style resource set). The inspector creates one, "Assets/GeoPose
+    /// Resources.asset", pointing at Runtime/Models/. The .onnx fields exist only with an inference
+    /// package (Inference Engine or Sentis). The weights file is needed with every backend: it
+    /// carries the constants the network was trained with (<see cref="Constants"/>).
     /// </summary>
     [CreateAssetMenu(fileName = "GeoPoseResourceSet", menuName = "GeoPose/Resource Set")]
     public sealed class GeoPoseResourceSet : ScriptableObject
@@ -29,30 +29,11 @@ namespace GeoPose.Avatar
 
         /// <summary>
         /// geopose-weights.bytes: the same network as plain float32 tensors, for the
-        /// <see cref="PoseBackend.Managed"/> backend (Runtime/Core's ManagedPoseModel).
+        /// <see cref="PoseBackend.Managed"/> backend (Runtime/Core's ManagedPoseModel), and the
+        /// model's constants for every backend.
         /// </summary>
-        [Tooltip("geopose-weights.bytes: the same network for the Managed (plain C#) backend.")]
+        [Tooltip("geopose-weights.bytes: the network for the Managed (plain C#) backend, and the model's constants (training eye height, window, rate, skeleton) for every backend.")]
         public TextAsset managedWeights;
-
-        /// <summary>
-        /// Frames in the windowed model's input: 35, fixed when the model was trained (metadata
-        /// geopose.window) and assumed by the pipeline. Not a setting: a model of another window
-        /// would need its own pipeline; <see cref="InferencePoseModel"/> rejects any other value.
-        /// </summary>
-        public int window => ModelShape.Window;
-
-        /// <summary>The models' clock, Hz: 60, fixed at training (metadata geopose.rate_hz); the pipeline resamples any tracker rate to it.</summary>
-        public int rateHz => ModelShape.RateHz;
-
-        /// <summary>
-        /// Standing HMD (eye) height of the training skeletons, metres: tracker inputs are scaled by
-        /// trainingEyeHeight / userEyeHeight so a tall or short user looks like the training data.
-        /// 1.555 m is printed by `make prepare` ("standing HMD height") for the shipped training set.
-        /// The range is HeightCalibration's, which refuses anything outside it.
-        /// </summary>
-        [Tooltip("Standing HMD height of the training data, metres (inputs are scaled to it). Change it only with a model trained on other skeletons.")]
-        [Range(0.9f, 2.3f)]
-        public float trainingEyeHeight = 1.555f;
 
         PoseWeights _weights;
         TextAsset _weightsFrom;
@@ -72,6 +53,12 @@ namespace GeoPose.Avatar
             }
             return _weights;
         }
+
+        /// <summary>
+        /// The constants the network was trained with (training eye height, window, rate, tracker
+        /// and rest offsets), from <see cref="managedWeights"/>; null when none is assigned.
+        /// </summary>
+        public ModelConstants Constants() => ManagedWeights()?.Constants;
 
 #if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
         /// <summary>The model asset for a mode (null when not assigned).</summary>

@@ -44,21 +44,20 @@ namespace GeoPose.Avatar
         /// <summary>The device it runs on.</summary>
         public InferenceDevice Device { get; }
 
+        /// <summary>The constants the network was trained with.</summary>
+        public ModelConstants Constants { get; }
+
         /// <summary>
-        /// Loads <paramref name="asset"/> and creates a worker. Throws ArgumentException naming the
-        /// missing input/output when the asset is not a GeoPose model of <paramref name="kind"/>, and
-        /// ArgumentOutOfRangeException for a <paramref name="window"/> other than
-        /// <see cref="ModelShape.Window"/> (kept as a parameter for callers that pass the resource
-        /// set's).
+        /// Loads <paramref name="asset"/> and creates a worker. <paramref name="constants"/> are the
+        /// network's, from the weights file of the same export (<see cref="GeoPoseResourceSet.Constants"/>;
+        /// an imported ModelAsset keeps no ONNX metadata a player could read). Throws ArgumentException
+        /// naming the missing input/output when the asset is not a GeoPose model of <paramref name="kind"/>.
         /// </summary>
-        public InferencePoseModel(ModelAsset asset, PoseModelKind kind, InferenceDevice device, int maxBatch = 1, int window = ModelShape.Window)
+        public InferencePoseModel(ModelAsset asset, PoseModelKind kind, InferenceDevice device, ModelConstants constants, int maxBatch = 1)
         {
             if (asset == null) throw new ArgumentNullException(nameof(asset), "no ModelAsset assigned (GeoPoseResourceSet)");
+            if (constants == null) throw new ArgumentNullException(nameof(constants), "no model constants (the resource set's geopose-weights.bytes)");
             if (maxBatch < 1) throw new ArgumentOutOfRangeException(nameof(maxBatch), maxBatch, "at least 1");
-            // The pipeline fills exactly ModelShape.Window frames; any other window would feed the
-            // model a half-empty or cut input and freeze the pose, so it is refused here.
-            if (window != ModelShape.Window)
-                throw new ArgumentOutOfRangeException(nameof(window), window, "the GeoPose models and pipeline use a window of " + ModelShape.Window + " frames");
             Model model = ModelLoader.Load(asset);
             Require(model, asset.name, true, ModelShape.InputX);
             Require(model, asset.name, false, ModelShape.OutputY);
@@ -72,7 +71,8 @@ namespace GeoPose.Avatar
             Kind = kind;
             Device = device;
             MaxBatch = maxBatch;
-            _window = window;
+            Constants = constants;
+            _window = constants.Window;
             _buffers = new BatchBuffers[maxBatch + 1];
             _worker = new Worker(model, device == InferenceDevice.GPUCompute ? BackendType.GPUCompute : BackendType.CPU);
         }

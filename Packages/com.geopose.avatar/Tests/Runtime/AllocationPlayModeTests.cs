@@ -58,11 +58,18 @@ namespace GeoPose.Tests.Unity
             return asset;
         }
 
+        static PoseWeights Weights()
+        {
+            var bytes = Load<TextAsset>("geopose-weights.bytes");
+            if (bytes == null) Assert.Ignore("Runtime/Models/ has no geopose-weights.bytes (run `make ship`)");
+            return PoseWeights.Parse(bytes.bytes, bytes.name);
+        }
+
         [TestCase(PoseModelKind.Streaming)]
         [TestCase(PoseModelKind.Windowed)]
         public void InferencePoseModelRunsAllocateNothing(PoseModelKind kind)
         {
-            using (var model = new InferencePoseModel(ModelFor(kind), kind, InferenceDevice.CPU))
+            using (var model = new InferencePoseModel(ModelFor(kind), kind, InferenceDevice.CPU, Weights().Constants))
             {
                 var x = new float[ModelShape.FeatureSize * (kind == PoseModelKind.Windowed ? ModelShape.Window : 1)];
                 var h = new float[ModelShape.StateSize(1)];
@@ -83,10 +90,10 @@ namespace GeoPose.Tests.Unity
         }
 
         [Test]
-        public void InferencePoseModelRefusesAWindowThePipelineDoesNotFill()
+        public void InferencePoseModelNeedsTheModelsConstants()
         {
             var asset = ModelFor(PoseModelKind.Windowed);
-            Assert.Throws<ArgumentOutOfRangeException>(() => new InferencePoseModel(asset, PoseModelKind.Windowed, InferenceDevice.CPU, 1, ModelShape.Window - 1));
+            Assert.Throws<ArgumentNullException>(() => new InferencePoseModel(asset, PoseModelKind.Windowed, InferenceDevice.CPU, null));
         }
 
         [TestCase(PoseBackend.InferenceEngine, PoseModelKind.Streaming)]
@@ -104,11 +111,9 @@ namespace GeoPose.Tests.Unity
                     if (kind == PoseModelKind.Streaming) resources.streamingModel = ModelFor(kind);
                     else resources.windowedModel = ModelFor(kind);
                 }
-                else
-                {
-                    resources.managedWeights = Load<TextAsset>("geopose-weights.bytes");
-                    if (resources.managedWeights == null) Assert.Ignore("Runtime/Models/ has no geopose-weights.bytes (run `make ship`)");
-                }
+                // every backend: the weights file carries the model's constants
+                resources.managedWeights = Load<TextAsset>("geopose-weights.bytes");
+                if (resources.managedWeights == null) Assert.Ignore("Runtime/Models/ has no geopose-weights.bytes (run `make ship`)");
                 rig = ProceduralHumanoid.Build("Allocation Test Rig");
                 rig.gameObject.SetActive(false); // configure before OnEnable
                 var avatar = rig.gameObject.AddComponent<GeoPoseAvatar>();

@@ -64,7 +64,8 @@ def _ablation(a):
 
 def _export(a):
     from .export import export_models
-    paths = export_models(Path(a.checkpoint), Path(a.out), golden=Path(a.golden) if a.golden else None)
+    paths = export_models(Path(a.checkpoint), Path(a.out), golden=Path(a.golden) if a.golden else None,
+                          dataset=Path(a.dataset) if a.dataset else None)
     for p in paths:
         print(p)
     return 0
@@ -72,7 +73,7 @@ def _export(a):
 
 def _ship(a):
     from .train import strip_checkpoint
-    print(strip_checkpoint(Path(a.checkpoint), Path(a.out)))
+    print(strip_checkpoint(Path(a.checkpoint), Path(a.out), Path(a.dataset) if a.dataset else None))
     return 0
 
 
@@ -170,11 +171,14 @@ def main(argv=None) -> int:
     s.add_argument("--checkpoint", required=True)
     s.add_argument("--out", required=True)
     s.add_argument("--golden", help="folder for golden-model.json")
+    s.add_argument("--dataset", help="prepared dataset of a checkpoint that does not record its training eye height")
     s.set_defaults(fn=_export)
 
     s = sub.add_parser("ship", help="checkpoint -> model-only checkpoint (no optimizer) for committing")
     s.add_argument("--checkpoint", required=True)
     s.add_argument("--out", required=True)
+    s.add_argument("--dataset", help="prepared dataset the checkpoint was trained on: recorded in it (the "
+                                     "training eye height export writes into the models)")
     s.set_defaults(fn=_ship)
 
     s = sub.add_parser("golden", help="write golden-frame.json for the C# tests")

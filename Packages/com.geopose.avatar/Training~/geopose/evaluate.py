@@ -21,7 +21,7 @@ from . import jsonio
 from . import metrics as MX
 from . import skeleton as sk
 from .dataset import Dataset, prepare
-from .export import RATE_HZ
+from .constants import RATE_HZ
 from .inference import run_streaming, run_windowed
 from .smoothing import smooth_pose
 

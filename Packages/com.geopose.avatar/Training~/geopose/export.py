@@ -3,7 +3,9 @@ managed C# backend) (Documentation~/conventions.md, "ONNX models").
 
 windowed : x [B, 35, 27]                        -> y [B, 111]  (the last frame; zero initial state)
 streaming: x [B, 27], h [9, B, 100], c [9, B, 100] -> y [B, 111], h_out, c_out
-Normalisation is baked into both graphs; metadata names joints, 6D convention, rate and window.
+Normalisation is baked into both graphs; metadata names joints, the 6D convention and the model's
+constants (constants.py: training eye height, window, rate, tracker and rest offsets), which the weights
+file carries too.
 """
 from __future__ import annotations
 
@@ -16,13 +18,12 @@ from torch import nn
 
 from . import jsonio
 from . import skeleton as sk
-from .train import model_from_checkpoint
+from .constants import ModelConstants
+from .train import data_record, load_checkpoint, model_from_checkpoint
 from .weights import write_weights
 
 OPSET = 15
 VERSION = "1"
-WINDOW = 35
-RATE_HZ = 60
 
 
 class Windowed(nn.Module):
@@ -66,20 +67,21 @@ class Streaming(nn.Module):
         return y, torch.cat(hs, 0), torch.cat(cs, 0)
 
 
-def metadata(mode: str) -> dict:
+def metadata(mode: str, constants: ModelConstants) -> dict:
     return {"geopose.version": VERSION, "geopose.mode": mode, "geopose.joints": ",".join(sk.JOINTS),
-            "geopose.points": ",".join(sk.POINTS), "geopose.sixd": "columns", "geopose.rate_hz": str(RATE_HZ),
-            "geopose.window": str(WINDOW), "geopose.space": "unity-left-handed-y-up-metres",
+            "geopose.points": ",".join(sk.POINTS), "geopose.sixd": "columns",
+            "geopose.space": "unity-left-handed-y-up-metres",
             "geopose.x": "3 trackers (head, left, right) x [p_a(3), 6D(R_a)(6)]",
-            "geopose.y": "pelvis p_a(3), 6D(R_a pelvis)(6), 6D(local R) x 17 in joint order"}
+            "geopose.y": "pelvis p_a(3), 6D(R_a pelvis)(6), 6D(local R) x 17 in joint order",
+            **constants.metadata()}
 
 
-def _export(module, args, path: Path, inputs, outputs, dynamic, mode):
+def _export(module, args, path: Path, inputs, outputs, dynamic, mode, constants):
     import onnx
     torch.onnx.export(module, args, str(path), opset_version=OPSET, input_names=inputs, output_names=outputs,
                       dynamic_axes=dynamic, do_constant_folding=True)
     m = onnx.load(str(path))
-    for k, v in metadata(mode).items():
+    for k, v in metadata(mode, constants).items():
         p = m.metadata_props.add()
         p.key, p.value = k, v
     m.producer_name = "geopose-avatar"
@@ -98,21 +100,27 @@ def require_finite_output(net, x, source) -> None:
                          f"(weights too large?): refusing to export")
 
 
-def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed: int = 0) -> list[Path]:
+def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed: int = 0,
+                  dataset: Path | None = None) -> list[Path]:
+    """dataset: the prepared dataset a checkpoint without a data record was trained on (train.data_record)."""
     net = model_from_checkpoint(checkpoint)      # refuses NaN / inf parameters and buffers by name
     n, hdim = net.n_units, net.cfg.lstm_hidden
     win, stream = Windowed(net).eval(), Streaming(net).eval()
-    x = torch.zeros(2, WINDOW, sk.X_DIM) + net.x_mean
+    x = torch.zeros(2, net.window, sk.X_DIM) + net.x_mean
     require_finite_output(net, x, f"checkpoint {checkpoint}")
+    state = load_checkpoint(checkpoint)
+    if not state.get("data") and dataset is not None:
+        state["data"] = data_record(dataset)
+    constants = ModelConstants.of_checkpoint(state, net.window, checkpoint)
     out.mkdir(parents=True, exist_ok=True)
     paths = [
         _export(win, (x,), out / "geopose-windowed.onnx", ["x"], ["y"], {"x": {0: "batch"}, "y": {0: "batch"}},
-                "windowed"),
+                "windowed", constants),
         _export(stream, (x[:, 0], torch.zeros(n, 2, hdim), torch.zeros(n, 2, hdim)), out / "geopose-streaming.onnx",
                 ["x", "h", "c"], ["y", "h_out", "c_out"],
                 {"x": {0: "batch"}, "h": {1: "batch"}, "c": {1: "batch"}, "y": {0: "batch"},
-                 "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming"),
-        write_weights(net, out / "geopose-weights.bytes"),
+                 "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming", constants),
+        write_weights(net, constants, out / "geopose-weights.bytes"),
     ]
     paths.append(write_checksums(paths))
     if golden is not None:
@@ -149,7 +157,7 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
         inputs = (mean + 0.5 * std * rng.standard_normal((3, 60, sk.X_DIM))).astype(np.float32)
     win_cases = []
     for i in range(len(inputs)):
-        xw = torch.from_numpy(inputs[i:i + 1, -WINDOW:])
+        xw = torch.from_numpy(inputs[i:i + 1, -net.window:])
         win_cases.append({"x": _r(xw[0].numpy()), "y": _r(Windowed(net)(xw)[0].numpy())})
     seq = torch.from_numpy(inputs[:2])          # batch of 2 sequences, stepped one frame at a time
     h = torch.zeros(net.n_units, 2, net.cfg.lstm_hidden)

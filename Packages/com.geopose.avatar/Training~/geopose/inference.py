@@ -1,16 +1,15 @@
 """Running a trained network over clips in the two deployment modes, exactly as the runtime does:
-windowed (each frame sees the last 35 frames, zero state; before 35 frames exist the window is
-padded at the front with the first frame, as Runtime/Core's WindowedHistory does) and streaming
+windowed (each frame sees the last `net.window` frames, the checkpoint's training window, from a zero
+state; before that many frames exist the window is padded at the front with the first frame, as
+Runtime/Core's WindowedHistory does) and streaming
 (one step per frame, state carried from a zero state at the clip's start)."""
 from __future__ import annotations
 
 import numpy as np
 import torch
 
-WINDOW = 35
 
-
-def windows(x: np.ndarray, frames: np.ndarray, window: int = WINDOW) -> np.ndarray:
+def windows(x: np.ndarray, frames: np.ndarray, window: int) -> np.ndarray:
     """(T, 27) clip, frame indices -> (N, window, 27) windows ending at those frames."""
     padded = np.concatenate([np.repeat(x[:1], window - 1, axis=0), x], axis=0)
     idx = frames[:, None] + np.arange(window)[None]
@@ -22,7 +21,7 @@ def run_windowed(net, x: np.ndarray, frames: np.ndarray | None = None, batch: in
     frames = np.arange(len(x)) if frames is None else frames
     out = np.empty((len(frames), net.cfg.y_dim), dtype=np.float32)
     for i in range(0, len(frames), batch):
-        w = torch.from_numpy(windows(x, frames[i:i + batch]).astype(np.float32))
+        w = torch.from_numpy(windows(x, frames[i:i + batch], net.window).astype(np.float32))
         y, _ = net(w, None)
         out[i:i + batch] = y[:, -1].numpy()
     return out

@@ -55,6 +55,7 @@ class GeoPoseNet(nn.Module):
     def __init__(self, cfg: ModelConfig | None = None):
         super().__init__()
         self.cfg = cfg or ModelConfig()
+        self.window = None   # frames of a windowed input: the training window, set by train / model_from_checkpoint
         slices = sk.unit_slices()
         self.out_dims = [len(s) for s in slices]
         for k, s in enumerate(slices):

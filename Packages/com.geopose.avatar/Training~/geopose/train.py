@@ -4,6 +4,7 @@ sequences with the LSTM state carried). Single process, or data-parallel under `
 config; a run resumes from its checkpoint after a stop."""
 from __future__ import annotations
 
+import json
 import os
 import pickle
 import shutil
@@ -173,7 +174,9 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     train_idx = np.concatenate([np.arange(a, b) for a, b in train_r2])
     val = Validation(ds, x_all, y_all, frame_o, frame_m, val_r, cfg.window)
 
+    data = data_record(dataset)
     model = GeoPoseNet(ModelConfig())
+    model.window = cfg.window
     with torch.no_grad():
         xs, ys = x_all[train_idx], y_all[train_idx]
         if cfg.mirror:
@@ -263,7 +266,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                 f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
                 f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
         if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best):
-            save_checkpoint(ckpt, model, opt, step, cfg, history, best)
+            save_checkpoint(ckpt, model, opt, step, cfg, history, best, data)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
             if is_best:
@@ -332,11 +335,21 @@ class Validation:
         return out
 
 
-def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None):
+def data_record(dataset: Path) -> dict:
+    """What a checkpoint keeps of the dataset it was trained on: the standing HMD height the
+    runtime scales users to (constants.py) and the dataset's fingerprint."""
+    f = Path(dataset) / "summary.json"
+    s = json.loads(f.read_text()) if f.exists() else {}
+    if not isinstance(s.get("standing_hmd_height"), (int, float)):
+        raise SystemExit(f"{f}: no standing_hmd_height: run `prepare` again")
+    return {"standing_hmd_height": float(s["standing_hmd_height"]), "fingerprint": s.get("fingerprint")}
+
+
+def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None, data=None):
     tmp = Path(str(path) + ".tmp")
     torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "step": step,
                 "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history,
-                "best": best}, tmp)
+                "best": best, "data": data}, tmp)
     os.replace(tmp, path)
 
 
@@ -434,11 +447,20 @@ def require_finite(net: torch.nn.Module, source) -> None:
                              f"of {t.numel()}: refusing to use this network")
 
 
-def strip_checkpoint(src: Path, dst: Path) -> Path:
+def strip_checkpoint(src: Path, dst: Path, dataset: Path | None = None) -> Path:
     """A model-only copy (no optimizer state) of a finished run, small enough to commit; it still
-    holds step, config and the loss history, and loads with model_from_checkpoint."""
+    holds step, config, the loss history and the data record, and loads with model_from_checkpoint.
+    `dataset` records (or checks) the dataset it was trained on: a checkpoint from before the data
+    record is stamped with it; one that has a record must agree with it."""
     state = load_checkpoint(src)
     state.pop("optimizer", None)
+    if dataset is not None:
+        rec = data_record(dataset)
+        old = state.get("data")
+        if old and old.get("fingerprint") and rec["fingerprint"] and old["fingerprint"] != rec["fingerprint"]:
+            raise SystemExit(f"checkpoint {src} was trained on dataset {old['fingerprint']}, not {dataset} "
+                             f"({rec['fingerprint']})")
+        state["data"] = {**rec, **(old or {})}
     dst.parent.mkdir(parents=True, exist_ok=True)
     torch.save(state, dst)
     return dst
@@ -457,6 +479,7 @@ def model_from_checkpoint(path: Path) -> GeoPoseNet:
     except RuntimeError as e:
         raise SystemExit(f"checkpoint {path} does not match the model: {e}")
     require_finite(model, f"checkpoint {path}")
+    model.window = int(state["config"].get("window", TrainConfig.window))
     model.eval()
     return model
 

@@ -2,11 +2,14 @@
 tensors for the managed C# backend (Runtime/Core/Model/Managed). Format (little-endian), written
 down in Documentation~/conventions.md ("Managed weights file"):
 
-  "GPW1"  int32 version (2)
+  "GPW1"  int32 version (3)
   int32 x_dim, y_dim, lstm_hidden, unit_fc, final_fc, n_units
   n_units x (int32 out_dim, int32 n_cues, int32 cue unit indices...)
+  int32 n_constants, then per constant: int32 name length, UTF-8 name, int32 count, float32 values
   int32 n_tensors, then per tensor: int32 name length, UTF-8 name, int32 rank, int32 dims..., float32 data
-  32 bytes: SHA-256 of every byte before it (version 2; version 1 ends after the last tensor)
+  32 bytes: SHA-256 of every byte before it
+The constants are the model's (constants.py), the same values as the ONNX graphs' metadata.
+Versions 1 and 2 (no constants) are refused: re-export the checkpoint.
 Tensors keep PyTorch's names and layouts ([out, in] for weights; LSTM gates in i, f, g, o order),
 then x_mean, x_std, y_mean, y_std. A reader checks every name and shape, so a file from another
 network fails with the tensor's name rather than producing a wrong pose.
@@ -28,7 +31,7 @@ import numpy as np
 from .model import cue_sources
 
 MAGIC = b"GPW1"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 CHECKSUM_BYTES = 32
 MAX_ABS_WEIGHT = 1e4   # a trained weight stays far below; beyond is a damaged file or a diverged run
 
@@ -55,7 +58,13 @@ def tensor_order(n_units: int) -> list[str]:
     return names
 
 
-def write_weights(net, path: Path) -> Path:
+def _name(s: str) -> bytes:
+    b = s.encode("utf-8")
+    return struct.pack(f"<i{len(b)}s", len(b), b)
+
+
+def write_weights(net, constants, path: Path) -> Path:
+    """constants: a ModelConstants (constants.py)."""
     cfg = net.cfg
     state = {k: v.detach().cpu().numpy() for k, v in net.state_dict().items()}
     out = bytearray(MAGIC)
@@ -64,13 +73,16 @@ def write_weights(net, path: Path) -> Path:
     for k in range(net.n_units):
         cues = cue_sources(k)
         out += struct.pack(f"<2i{len(cues)}i", net.out_dims[k], len(cues), *cues)
+    values = constants.values()
+    out += struct.pack("<i", len(values))
+    for name, v in values.items():
+        out += _name(name) + struct.pack(f"<i{len(v)}f", len(v), *v)
     names = tensor_order(net.n_units)
     out += struct.pack("<i", len(names))
     for name in names:
         a = np.ascontiguousarray(state[name], dtype="<f4")
         check_values(name, a, str(path))
-        b = name.encode("utf-8")
-        out += struct.pack(f"<i{len(b)}si", len(b), b, a.ndim) + struct.pack(f"<{a.ndim}i", *a.shape) + a.tobytes()
+        out += _name(name) + struct.pack(f"<{a.ndim + 1}i", a.ndim, *a.shape) + a.tobytes()
     out += hashlib.sha256(out).digest()
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_bytes(bytes(out))
@@ -78,8 +90,9 @@ def write_weights(net, path: Path) -> Path:
 
 
 def read_weights(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
-    """The inverse, for tests and tools: (header, tensors by name). Checks the SHA-256 (version 2;
-    version 1 has none and reads as before) and every value; raises ValueError naming the file."""
+    """The inverse, for tests and tools: (header, tensors by name); header["constants"] maps each
+    constant's name to its values. Checks the SHA-256 and every value; raises ValueError naming
+    the file."""
     data = Path(path).read_bytes()
     if data[:4] != MAGIC:
         raise ValueError(f"{path}: not a GeoPose weights file (magic {data[:4]!r})")
@@ -97,39 +110,53 @@ def read_weights(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
 
     end = len(data)
     (version,) = ints(1)
-    if version not in (1, FORMAT_VERSION):
-        raise ValueError(f"{path}: format version {version}, this reader reads 1 to {FORMAT_VERSION}")
-    if version >= 2:
-        end = len(data) - CHECKSUM_BYTES
-        if end < pos:
-            raise ValueError(f"{path}: truncated inside the header")
-        actual, recorded = hashlib.sha256(data[:end]).hexdigest(), data[end:].hex()
-        if actual != recorded:
-            raise ValueError(f"{path}: checksum mismatch: the SHA-256 of bytes 0-{end - 1} is {actual[:16]}..., "
-                             f"the file records {recorded[:16]}...: the file is damaged (truncated or altered)")
+    if version != FORMAT_VERSION:
+        raise ValueError(f"{path}: format version {version}, this reader reads {FORMAT_VERSION} "
+                         f"(older files carry no model constants: export the checkpoint again)")
+    end = len(data) - CHECKSUM_BYTES
+    if end < pos:
+        raise ValueError(f"{path}: truncated inside the header")
+    actual, recorded = hashlib.sha256(data[:end]).hexdigest(), data[end:].hex()
+    if actual != recorded:
+        raise ValueError(f"{path}: checksum mismatch: the SHA-256 of bytes 0-{end - 1} is {actual}, "
+                         f"the file records {recorded}: the file is damaged (truncated or altered)")
+
+    def name():
+        nonlocal pos
+        (n,) = ints(1)
+        if n <= 0 or n > 256 or pos + n > end:
+            raise ValueError(f"{path}: byte {pos}: name length {n}")
+        pos += n
+        return data[pos - n:pos].decode("utf-8")
+
     x_dim, y_dim, hidden, unit_fc, final_fc, n_units = ints(6)
     units = []
     for _ in range(n_units):
         out_dim, n_cues = ints(2)
         units.append({"out_dim": out_dim, "cues": list(ints(n_cues))})
+    constants = {}
+    (n_constants,) = ints(1)
+    for _ in range(n_constants):
+        key = name()
+        (count,) = ints(1)
+        if count < 0 or pos + 4 * count > end:
+            raise ValueError(f"{path}: byte {pos}: constant {key} has {count} values")
+        constants[key] = list(struct.unpack_from(f"<{count}f", data, pos))
+        pos += 4 * count
     tensors = {}
     (n_tensors,) = ints(1)
     for _ in range(n_tensors):
-        (n,) = ints(1)
-        if n <= 0 or n > 256 or pos + n > end:
-            raise ValueError(f"{path}: byte {pos}: tensor name length {n}")
-        name = data[pos:pos + n].decode("utf-8")
-        pos += n
+        tensor = name()
         (rank,) = ints(1)
         shape = ints(rank)
         count = int(np.prod(shape)) if rank else 1
         if pos + 4 * count > end:
-            raise ValueError(f"{path}: byte {pos}: {name} runs past the end of the file")
-        tensors[name] = np.frombuffer(data, "<f4", count, pos).reshape(shape)
-        check_values(name, tensors[name], str(path))
+            raise ValueError(f"{path}: byte {pos}: {tensor} runs past the end of the file")
+        tensors[tensor] = np.frombuffer(data, "<f4", count, pos).reshape(shape)
+        check_values(tensor, tensors[tensor], str(path))
         pos += 4 * count
     if pos != end:
         raise ValueError(f"{path}: {end - pos} bytes left after the last tensor")
     header = {"version": version, "x_dim": x_dim, "y_dim": y_dim, "lstm_hidden": hidden, "unit_fc": unit_fc,
-              "final_fc": final_fc, "units": units}
+              "final_fc": final_fc, "units": units, "constants": constants}
     return header, tensors

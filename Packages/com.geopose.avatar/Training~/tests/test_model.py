@@ -160,6 +160,12 @@ def test_export_both_graphs_match_pytorch_and_the_operator_table(trained, tmp_pa
         meta = {q.key: q.value for q in m.metadata_props}
         assert meta["geopose.sixd"] == "columns" and meta["geopose.window"] == "35" and meta["geopose.rate_hz"] == "60"
         assert meta["geopose.joints"].split(",") == list(sk.JOINTS)
+        # the graphs carry the same constants as the weights file (what every runtime reads)
+        from geopose.weights import read_weights
+        consts = read_weights(tmp_path / "geopose-weights.bytes")[0]["constants"]
+        for k, v in consts.items():
+            np.testing.assert_allclose([float(x) for x in meta["geopose." + k].split(",")], v, rtol=1e-6, err_msg=k)
+        assert 1.0 < float(meta["geopose.training_eye_height"]) < 2.0
     win = onnx.load(str(tmp_path / "geopose-windowed.onnx"))
     assert [i.name for i in win.graph.input] == ["x"] and [o.name for o in win.graph.output] == ["y"]
     st = onnx.load(str(tmp_path / "geopose-streaming.onnx"))

@@ -8,6 +8,7 @@ import pytest
 import torch
 
 from geopose import skeleton as sk
+from geopose.constants import ModelConstants
 from geopose.model import GeoPoseNet, cue_sources
 from geopose.train import model_from_checkpoint
 from geopose.weights import read_weights, write_weights
@@ -15,6 +16,7 @@ from geopose.weights import read_weights, write_weights
 PACKAGE = Path(__file__).resolve().parents[2]
 SHIPPED = PACKAGE / "Runtime" / "Models" / "geopose-weights.bytes"
 CHECKPOINT = PACKAGE / "Training~" / "checkpoints" / "geopose.pt"
+CONSTANTS = ModelConstants.of_checkpoint({"data": {"standing_hmd_height": 1.61}}, 35, "test")
 
 
 def _sig(v):
@@ -54,7 +56,7 @@ def net():
 
 
 def test_file_alone_reproduces_the_network(net, tmp_path):
-    header, t = read_weights(write_weights(net, tmp_path / "w.bytes"))
+    header, t = read_weights(write_weights(net, CONSTANTS, tmp_path / "w.bytes"))
     assert header["x_dim"] == sk.X_DIM and header["y_dim"] == sk.Y_DIM and len(header["units"]) == net.n_units
     assert [u["cues"] for u in header["units"]] == [cue_sources(k) for k in range(net.n_units)]
     rng = np.random.default_rng(0)
@@ -87,36 +89,54 @@ def test_shipped_weights_are_the_shipped_checkpoint():
 
 def test_checksum_is_written_and_any_damage_is_refused(net, tmp_path):
     import hashlib
-    path = write_weights(net, tmp_path / "w.bytes")
+    path = write_weights(net, CONSTANTS, tmp_path / "w.bytes")
     data = path.read_bytes()
-    assert data[4:8] == (2).to_bytes(4, "little")
+    assert data[4:8] == (3).to_bytes(4, "little")
     assert data[-32:] == hashlib.sha256(data[:-32]).digest()
     for at in (10, len(data) // 2, len(data) - 40, len(data) - 1):
         bad = bytearray(data)
         bad[at] ^= 0x40
         (tmp_path / "bad.bytes").write_bytes(bytes(bad))
-        with pytest.raises(ValueError, match=r"bad.bytes: checksum mismatch: the SHA-256 of bytes 0-\d+ is [0-9a-f]{16}\.\.\."):
+        with pytest.raises(ValueError, match=r"bad.bytes: checksum mismatch: the SHA-256 of bytes 0-\d+ is [0-9a-f]{64}, "
+                                             r"the file records [0-9a-f]{64}"):
             read_weights(tmp_path / "bad.bytes")
     (tmp_path / "cut.bytes").write_bytes(data[:-100])
     with pytest.raises(ValueError, match="cut.bytes: checksum mismatch"):
         read_weights(tmp_path / "cut.bytes")
 
 
-def test_version_1_still_reads_and_its_values_are_checked(net, tmp_path):
+def test_constants_travel_in_the_file(net, tmp_path):
+    header, _ = read_weights(write_weights(net, CONSTANTS, tmp_path / "w.bytes"))
+    c = header["constants"]
+    assert list(c) == ["training_eye_height", "window", "rate_hz", "hmd_offset", "left_controller_offset",
+                       "right_controller_offset", "rest_offsets"]
+    np.testing.assert_allclose(c["training_eye_height"], [1.61], rtol=1e-7)
+    assert c["window"] == [35.0] and c["rate_hz"] == [60.0]
+    np.testing.assert_allclose(c["hmd_offset"], sk.HMD_OFFSET, rtol=1e-7)
+    np.testing.assert_allclose(np.reshape(c["rest_offsets"], (22, 3)), sk.REFERENCE_OFFSETS, rtol=1e-7)
+
+
+@pytest.mark.parametrize("version", [1, 2])
+def test_files_without_constants_are_refused(net, tmp_path, version):
     import struct
-    data = write_weights(net, tmp_path / "w.bytes").read_bytes()
-    v1 = bytearray(data[:-32])
-    v1[4:8] = struct.pack("<i", 1)
-    (tmp_path / "v1.bytes").write_bytes(bytes(v1))
-    header, t = read_weights(tmp_path / "v1.bytes")
-    assert header["version"] == 1
-    _, t2 = read_weights(tmp_path / "w.bytes")
-    for name in t2:
-        np.testing.assert_array_equal(t[name], t2[name])
-    v1[-4:] = struct.pack("<f", 3e38)                 # last float of y_std
-    (tmp_path / "v1.bytes").write_bytes(bytes(v1))
-    with pytest.raises(ValueError, match=r"v1.bytes: y_std\[110\] is 3e\+38: beyond \+-10000"):
-        read_weights(tmp_path / "v1.bytes")
+    data = bytearray(write_weights(net, CONSTANTS, tmp_path / "w.bytes").read_bytes())
+    data[4:8] = struct.pack("<i", version)
+    (tmp_path / "old.bytes").write_bytes(bytes(data))
+    with pytest.raises(ValueError, match=f"old.bytes: format version {version}, this reader reads 3 "
+                                         r"\(older files carry no model constants"):
+        read_weights(tmp_path / "old.bytes")
+
+
+def test_shipped_weights_carry_the_checkpoints_constants():
+    if not SHIPPED.exists():
+        pytest.skip("no shipped weights yet")
+    from geopose.train import load_checkpoint
+    header, _ = read_weights(SHIPPED)
+    expected = ModelConstants.of_checkpoint(load_checkpoint(CHECKPOINT), model_from_checkpoint(CHECKPOINT).window,
+                                            CHECKPOINT).values()
+    assert header["constants"].keys() == expected.keys()
+    for k, v in expected.items():
+        np.testing.assert_allclose(header["constants"][k], v, rtol=1e-7, err_msg=k)
 
 
 @pytest.mark.parametrize("value, message", [(float("nan"), r"is nan: not finite"), (-3.5e37, r"is -3\.5e\+37: beyond \+-10000"),
@@ -126,7 +146,7 @@ def test_writer_refuses_damaged_weights_by_name(tmp_path, value, message):
     with torch.no_grad():
         m.units[2].fc[0].weight[1, 3] = value
     with pytest.raises(ValueError, match=r"w.bytes: units\.2\.fc\.0\.weight\[" + str(1 * m.units[2].fc[0].weight.shape[1] + 3) + r"\] " + message):
-        write_weights(m, tmp_path / "w.bytes")
+        write_weights(m, CONSTANTS, tmp_path / "w.bytes")
     assert not (tmp_path / "w.bytes").exists()
 
 

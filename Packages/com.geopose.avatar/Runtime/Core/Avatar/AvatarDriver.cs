@@ -44,6 +44,7 @@ namespace GeoPose.Core
         public AvatarDriver(IPoseModel model, RigDescription[] rigs, AvatarDriverSettings settings = null, bool ownsModel = false)
         {
             if (model == null) throw new ArgumentNullException(nameof(model));
+            if (model.Constants == null) throw new ArgumentException("the model has no constants (IPoseModel.Constants)", nameof(model));
             if (rigs == null || rigs.Length == 0) throw new ArgumentException("at least one rig", nameof(rigs));
             _settings = settings ?? new AvatarDriverSettings();
             string problem = _settings.Validate();
@@ -54,12 +55,12 @@ namespace GeoPose.Core
                 if (rigs[i] == null) throw new ArgumentNullException(nameof(rigs), "rig " + i + " is null");
                 _avatars[i] = new Avatar
                 {
-                    Height = new HeightCalibration(_settings.TrainingEyeHeight),
+                    Height = new HeightCalibration(model.Constants.TrainingEyeHeight),
                     Solver = new RigSolver(rigs[i], _settings.Rig),
                     Output = new RigPose(rigs[i]),
                 };
             }
-            _pipeline = new PosePipeline(model, Skeleton.Canonical(), rigs.Length, _settings.Pipeline, ownsModel);
+            _pipeline = new PosePipeline(model, model.Constants.Skeleton(), rigs.Length, _settings.Pipeline, ownsModel);
         }
 
         static RigDescription[] Repeat(RigDescription rig, int n)

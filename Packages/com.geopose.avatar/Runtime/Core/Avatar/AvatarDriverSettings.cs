@@ -5,7 +5,8 @@ namespace GeoPose.Core
     /// <summary>
     /// Everything an <see cref="AvatarDriver"/> is tuned by: the input side (device offsets,
     /// height calibration), the pipeline (guard, smoothing) and the retarget solve. The defaults are
-    /// the component's Inspector defaults.
+    /// the component's Inspector defaults. What belongs to the model (the training eye height, the
+    /// canonical skeleton) is not here: the driver reads it from the model (<see cref="IPoseModel.Constants"/>).
     /// </summary>
     [Serializable]
     public sealed class AvatarDriverSettings
@@ -16,8 +17,6 @@ namespace GeoPose.Core
         public DeviceOffsetRotations DeviceOffsets = new DeviceOffsetRotations();
         /// <summary>Measure the user's standing eye height automatically (see <see cref="HeightCalibration"/>).</summary>
         public bool AutoCalibrateHeight = true;
-        /// <summary>Standing eye height of the training data, metres: inputs are scaled to it (the resource set's constant).</summary>
-        public float TrainingEyeHeight = 1.555f;
         /// <summary>Guard and smoothing of the pose pipeline.</summary>
         public PipelineSettings Pipeline = new PipelineSettings();
         /// <summary>The retarget solve.</summary>
@@ -31,8 +30,6 @@ namespace GeoPose.Core
             if (Rig == null) return "Rig is null";
             if (!DeviceOffsets.Head.IsFinite || !DeviceOffsets.Left.IsFinite || !DeviceOffsets.Right.IsFinite || !(DeviceOffsets.Head.NormSquared > 0.5f) || !(DeviceOffsets.Left.NormSquared > 0.5f) || !(DeviceOffsets.Right.NormSquared > 0.5f))
                 return "DeviceOffsets must be unit rotations";
-            if (!(TrainingEyeHeight >= HeightCalibration.MinEyeHeight && TrainingEyeHeight <= HeightCalibration.MaxEyeHeight))
-                return "TrainingEyeHeight must be within [" + HeightCalibration.MinEyeHeight + ", " + HeightCalibration.MaxEyeHeight + "] m (is " + TrainingEyeHeight + ")";
             return Pipeline.Validate() ?? Rig.Validate();
         }
     }

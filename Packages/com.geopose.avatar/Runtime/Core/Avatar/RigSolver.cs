@@ -97,8 +97,8 @@ namespace GeoPose.Core
             Vec3[] p = output.Positions;
             float floor = MathUtil.IsFinite(set.FloorHeight) ? set.FloorHeight : 0f;
             float s = Positive(input.InputScale, 1f);
-            float train = Positive(input.TrainingEyeHeight, 1.555f);
-            float user = Positive(input.UserEyeHeight, train);
+            float user = Positive(input.UserEyeHeight, _rig.EyeHeight);
+            float train = Positive(input.TrainingEyeHeight, s * user);   // the model's (InputScale = train / user)
             float f = set.ScaleToUser ? user / _rig.EyeHeight : 1f;
             float heightMap = _rig.EyeHeight * f / user;      // tracking heights -> rig heights (1 when scaled to the user)
             float ankle = _rig.AnkleHeight * f;

@@ -46,6 +46,9 @@ namespace GeoPose.Core
         /// <summary>Which graph this backend runs.</summary>
         PoseModelKind Kind { get; }
 
+        /// <summary>The constants the network was trained with, read from its model file.</summary>
+        ModelConstants Constants { get; }
+
         /// <summary>Windowed: x [batch, 35, 27] -> y [batch, 111]. Throws NotSupportedException on a streaming model.</summary>
         void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y);
 

@@ -42,9 +42,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer
 
         void Start()
         {
-            if (resources == null || resources.ModelFor(mode) == null)
+            if (resources == null || resources.ModelFor(mode) == null || resources.managedWeights == null)
             {
-                Debug.LogError("GeoPose Multiplayer Sample: assign a GeoPoseResourceSet with the " + mode + " model.", this);
+                Debug.LogError("GeoPose Multiplayer Sample: assign a GeoPoseResourceSet with the " + mode + " model and the weights file (which carries the model's constants).", this);
                 enabled = false;
                 return;
             }
@@ -63,8 +63,8 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             }
             try
             {
-                var model = new InferencePoseModel(resources.ModelFor(mode), mode, InferenceDevice.CPU, remotePlayers, resources.window);
-                _remotes = new RemoteAvatars(model, rigs, spaces, resources.trainingEyeHeight);
+                var model = new InferencePoseModel(resources.ModelFor(mode), mode, InferenceDevice.CPU, resources.Constants(), remotePlayers);
+                _remotes = new RemoteAvatars(model, rigs, spaces);
             }
             catch (Exception e)
             {

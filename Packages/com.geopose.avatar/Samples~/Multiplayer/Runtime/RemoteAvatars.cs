@@ -43,7 +43,7 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         /// (each remote player's room placed where the scene wants it). Senders send tracker poses
         /// (device offsets applied), so the driver applies none.
         /// </summary>
-        public RemoteAvatars(IPoseModel model, Animator[] rigs, Transform[] spaces, float trainingEyeHeight, AvatarDriverSettings settings = null)
+        public RemoteAvatars(IPoseModel model, Animator[] rigs, Transform[] spaces, AvatarDriverSettings settings = null)
         {
             if (rigs == null || spaces == null || rigs.Length != spaces.Length || rigs.Length == 0)
                 throw new ArgumentException("one tracking space per rig, at least one rig");
@@ -58,7 +58,6 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             }
             settings = settings ?? new AvatarDriverSettings();
             settings.ApplyDeviceOffsets = false;
-            settings.TrainingEyeHeight = trainingEyeHeight;
             _driver = new AvatarDriver(model, descriptions, settings, ownsModel: true);
         }
 

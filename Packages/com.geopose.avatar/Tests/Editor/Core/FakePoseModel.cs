@@ -12,11 +12,30 @@ namespace GeoPose.Core.Tests
     sealed class FakePoseModel : IPoseModel
     {
         public PoseModelKind Kind { get; }
+        public ModelConstants Constants { get; set; } = Reference();
         public long Calls;
         public int NaNEvery, ThrowEvery;
         public int LastBatch;
 
         public FakePoseModel(PoseModelKind kind) { Kind = kind; }
+
+        /// <summary>Constants of a stand-in network: the reference adult, trained at <paramref name="eyeHeight"/>.</summary>
+        public static ModelConstants Reference(float eyeHeight = 1.555f)
+        {
+            var rest = new float[3 * CanonicalSkeleton.PointCount];
+            for (int i = 0; i < CanonicalSkeleton.PointCount; i++)
+            {
+                Vec3 o = CanonicalSkeleton.DefaultOffsets[i];
+                rest[3 * i] = o.X; rest[3 * i + 1] = o.Y; rest[3 * i + 2] = o.Z;
+            }
+            return new ModelConstants(new System.Collections.Generic.Dictionary<string, float[]>
+            {
+                ["training_eye_height"] = new[] { eyeHeight }, ["window"] = new float[] { ModelShape.Window },
+                ["rate_hz"] = new float[] { ModelShape.RateHz }, ["hmd_offset"] = new[] { 0f, 0.08f, 0.10f },
+                ["left_controller_offset"] = new[] { -0.08f, 0f, 0f }, ["right_controller_offset"] = new[] { 0.08f, 0f, 0f },
+                ["rest_offsets"] = rest,
+            }, "stand-in model");
+        }
 
         public void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y)
         {

@@ -11,15 +11,31 @@ namespace GeoPose.Core.Tests
     [Timeout(60000)]
     public class HostileWeightsTests
     {
-        // A one-unit weights file with the given tensors, in the format of the given version
-        // (2: a SHA-256 trailer). dataAt receives each tensor's first data byte.
+        // A one-unit weights file with the given tensors and the stand-in model's constants, in
+        // the format of the given version (the header says it; the layout is version 3's, sealed
+        // by a SHA-256 trailer). dataAt receives each tensor's first data byte.
         static byte[] Build(int version, List<int> dataAt, params (string name, int[] shape, float[] data)[] tensors)
         {
             var m = new MemoryStream();
             using (var b = new BinaryWriter(m, System.Text.Encoding.UTF8, leaveOpen: true))
             {
                 b.Write(new[] { (byte)'G', (byte)'P', (byte)'W', (byte)'1' });
-                foreach (int v in new[] { version, 1, 1, 1, 1, 1, 1, 1, 0, tensors.Length }) b.Write(v);
+                foreach (int v in new[] { version, 1, 1, 1, 1, 1, 1, 1, 0 }) b.Write(v);
+                var c = FakePoseModel.Reference();
+                var constants = new Dictionary<string, float[]>
+                {
+                    ["training_eye_height"] = new[] { c.TrainingEyeHeight }, ["window"] = new float[] { c.Window }, ["rate_hz"] = new float[] { c.RateHz },
+                    ["hmd_offset"] = V(c.HmdOffset), ["left_controller_offset"] = V(c.LeftControllerOffset),
+                    ["right_controller_offset"] = V(c.RightControllerOffset), ["rest_offsets"] = new float[66],
+                };
+                b.Write(constants.Count);
+                foreach (var kv in constants)
+                {
+                    byte[] n = System.Text.Encoding.UTF8.GetBytes(kv.Key);
+                    b.Write(n.Length); b.Write(n); b.Write(kv.Value.Length);
+                    foreach (float v in kv.Value) b.Write(v);
+                }
+                b.Write(tensors.Length);
                 foreach (var (name, shape, data) in tensors)
                 {
                     byte[] n = System.Text.Encoding.UTF8.GetBytes(name);
@@ -30,9 +46,11 @@ namespace GeoPose.Core.Tests
                     foreach (float v in data) b.Write(v);
                 }
             }
-            if (version >= 2) Seal(m);
+            Seal(m);
             return m.ToArray();
         }
+
+        static float[] V(Vec3 v) => new[] { v.X, v.Y, v.Z };
 
         static void Seal(MemoryStream m)
         {
@@ -49,15 +67,15 @@ namespace GeoPose.Core.Tests
             return m.ToArray();
         }
 
-        static string Hex16(byte[] bytes, int start, int count)
+        static string Hex(byte[] bytes, int start, int count)
         {
             byte[] h;
             using (var sha = SHA256.Create()) h = sha.ComputeHash(bytes, start, count);
-            return BitConverter.ToString(h, 0, 8).Replace("-", "").ToLowerInvariant();
+            return BitConverter.ToString(h).Replace("-", "").ToLowerInvariant();
         }
 
         static byte[] Small(List<int> at = null) =>
-            Build(2, at, ("a", new[] { 3 }, new[] { 0.5f, -0.25f, 1f }), ("b", new[] { 2, 2 }, new[] { -0.1f, 0.2f, 0.3f, 0.4f }));
+            Build(3, at, ("a", new[] { 3 }, new[] { 0.5f, -0.25f, 1f }), ("b", new[] { 2, 2 }, new[] { -0.1f, 0.2f, 0.3f, 0.4f }));
 
         static string Message(byte[] file, string source) =>
             Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(file, source)).Message;
@@ -68,9 +86,9 @@ namespace GeoPose.Core.Tests
         public void AGoodFile_IsVerified()
         {
             var w = PoseWeights.Parse(Small(), "w.bytes");
-            Assert.That(w.Version, Is.EqualTo(2));
+            Assert.That(w.Version, Is.EqualTo(3));
             Assert.That(w.Checksum, Has.Length.EqualTo(64));
-            Assert.That(w.Warning, Is.Null);
+            Assert.That(w.Constants.TrainingEyeHeight, Is.EqualTo(1.555f));
             Assert.That(w.MaxAbs, Is.EqualTo(1f));
         }
 
@@ -85,8 +103,8 @@ namespace GeoPose.Core.Tests
             Assert.That(BitConverter.ToSingle(flipped, at[1]), Is.LessThan(-3e37f));
             int body = file.Length - 32;
             Assert.That(Message(flipped, "w.bytes"), Is.EqualTo(
-                "w.bytes: checksum mismatch: the SHA-256 of bytes 0-" + (body - 1) + " is " + Hex16(flipped, 0, body) + "..., the file records " +
-                BitConverter.ToString(file, body, 8).Replace("-", "").ToLowerInvariant() + "...: the file is damaged (truncated or altered); " +
+                "w.bytes: checksum mismatch: the SHA-256 of bytes 0-" + (body - 1) + " is " + Hex(flipped, 0, body) + ", the file records " +
+                BitConverter.ToString(file, body, 32).Replace("-", "").ToLowerInvariant() + ": the file is damaged (truncated or altered); " +
                 "export it again with `python3 -m geopose export`"));
             Assert.That(Message(Resealed(flipped), "w.bytes"), Is.EqualTo(
                 "w.bytes: byte " + at[1] + ": b[0] is " + BitConverter.ToSingle(flipped, at[1]).ToString("R", System.Globalization.CultureInfo.InvariantCulture) +
@@ -125,7 +143,7 @@ namespace GeoPose.Core.Tests
             var cut = new byte[file.Length - 10];
             Array.Copy(file, cut, cut.Length);
             int body = cut.Length - 32;
-            Assert.That(Message(cut, "cut.bytes"), Does.StartWith("cut.bytes: checksum mismatch: the SHA-256 of bytes 0-" + (body - 1) + " is " + Hex16(cut, 0, body)));
+            Assert.That(Message(cut, "cut.bytes"), Does.StartWith("cut.bytes: checksum mismatch: the SHA-256 of bytes 0-" + (body - 1) + " is " + Hex(cut, 0, body)));
             var stub = new byte[20];
             Array.Copy(file, stub, stub.Length);
             Assert.That(Message(stub, "stub.bytes"), Is.EqualTo("stub.bytes: byte 8: file ends inside the header (truncated)"));
@@ -133,22 +151,42 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
-        public void Version1_IsReadWithAWarning_ValuesStillChecked_UnknownVersionsRefused()
+        public void FilesWithoutConstants_AndUnknownVersions_AreRefused()
         {
-            var at = new List<int>();
-            byte[] v1 = Build(1, at, ("a", new[] { 2 }, new[] { 0.5f, 0.25f }));
-            var w = PoseWeights.Parse(v1, "old.bytes");
-            Assert.That(w.Version, Is.EqualTo(1));
-            Assert.That(w.Checksum, Is.Null);
-            Assert.That(w.Warning, Is.EqualTo("old.bytes: format version 1 has no checksum, so damage is caught only by the value checks; export it again with `python3 -m geopose export`"));
-            Put(v1, at[0] + 4, 3e38f);
-            Assert.That(Message(v1, "old.bytes"), Does.StartWith("old.bytes: byte " + (at[0] + 4) + ": a[1] is 3E+38, beyond +-10000"));
-            byte[] v3 = Build(3, null, ("a", new[] { 1 }, new[] { 0f }));
-            Assert.That(Message(v3, "v3.bytes"), Is.EqualTo("v3.bytes: byte 8: format version 3, this runtime reads 1 to 2"));
+            foreach (int version in new[] { 1, 2 })
+                Assert.That(Message(Build(version, null, ("a", new[] { 1 }, new[] { 0f })), "old.bytes"), Is.EqualTo("old.bytes: byte 8: format version " + version +
+                    ", this runtime reads 3 (older files carry no model constants): export the checkpoint again with `python3 -m geopose export`"));
+            Assert.That(Message(Build(4, null, ("a", new[] { 1 }, new[] { 0f })), "v4.bytes"), Is.EqualTo("v4.bytes: byte 8: format version 4, this runtime reads 3"));
         }
 
         [Test]
-        public void TheShippedFile_IsVersion2_ItsWeightsFarBelowTheBound_AndAnyFlippedByteIsCaught()
+        public void AMissingOrForeignConstant_IsRefusedByName()
+        {
+            // the window of another pipeline: rebuild the file with window = 30 in the constants block
+            byte[] file = Small();
+            int at = IndexOf(file, System.Text.Encoding.UTF8.GetBytes("window")) + 6 + 4;
+            Put(file, at, 30f);
+            Assert.That(Message(Resealed(file), "w30.bytes"), Is.EqualTo("w30.bytes: model constant window is 30 frames; this runtime's pipeline is built for 35"));
+            file = Small();
+            byte[] name = System.Text.Encoding.UTF8.GetBytes("hmd_offset");
+            int n = IndexOf(file, name);
+            file[n] = (byte)'x';                     // "xmd_offset": an unknown name, and hmd_offset missing
+            Assert.That(Message(Resealed(file), "nohmd.bytes"), Does.StartWith("nohmd.bytes: model constant hmd_offset is missing"));
+        }
+
+        static int IndexOf(byte[] hay, byte[] needle)
+        {
+            for (int i = 0; i + needle.Length <= hay.Length; i++)
+            {
+                int k = 0;
+                while (k < needle.Length && hay[i + k] == needle[k]) k++;
+                if (k == needle.Length) return i;
+            }
+            throw new ArgumentException("not found");
+        }
+
+        [Test]
+        public void TheShippedFile_IsTheCurrentVersion_ItsWeightsFarBelowTheBound_AndAnyFlippedByteIsCaught()
         {
             string path = TestData.FindInPackage("Runtime/Models/geopose-weights.bytes");
             if (path == null) Assert.Ignore("no shipped weights");

@@ -361,7 +361,7 @@ namespace GeoPose.Core.Tests
             var version = (byte[])good.Clone();
             version[4] = 9;
             e = Assert.Throws<InvalidDataException>(() => PoseWeights.Parse(version, "v.bytes"));
-            StringAssert.Contains("format version 9, this runtime reads 1 to 2", e.Message);
+            StringAssert.Contains("format version 9, this runtime reads 3", e.Message);
 
             var nan = new byte[good.Length - 32];
             Array.Copy(good, nan, nan.Length);

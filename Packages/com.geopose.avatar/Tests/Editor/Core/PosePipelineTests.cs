@@ -151,6 +151,7 @@ namespace GeoPose.Core.Tests
         {
             public bool Disposed;
             public PoseModelKind Kind => PoseModelKind.Windowed;
+            public ModelConstants Constants => FakePoseModel.Reference();
             public void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y) { }
             public void RunStreaming(int batch, ReadOnlySpan<float> x, ReadOnlySpan<float> h, ReadOnlySpan<float> c, Span<float> y, Span<float> hOut, Span<float> cOut) { }
             public void Dispose() { Disposed = true; }

@@ -46,8 +46,10 @@ namespace GeoPose.Core
         public int MaxBatch { get; }
         /// <summary>The weights file it was built from.</summary>
         public string Source { get; }
+        /// <summary>The constants of the weights file.</summary>
+        public ModelConstants Constants { get; }
 
-        /// <summary>Reads geopose-weights.bytes and builds the backend for one mode.</summary>
+        /// <summary>Reads geopose-weights.bytes (checked against its folder's <see cref="ModelChecksums.FileName"/>, see <see cref="PoseWeights.Read"/>) and builds the backend for one mode.</summary>
         public static ManagedPoseModel Load(string weightsPath, PoseModelKind kind, int maxBatch = 1, bool slidingWindows = true) =>
             new ManagedPoseModel(PoseWeights.Read(weightsPath), kind, maxBatch, slidingWindows);
 
@@ -68,6 +70,7 @@ namespace GeoPose.Core
             Kind = kind;
             MaxBatch = maxBatch;
             Source = weights.Source;
+            Constants = weights.Constants;
             _hidden = weights.Hidden;
             _gates = 4 * _hidden;
             _rowsPerBatch = kind == PoseModelKind.Windowed ? ModelShape.Window : 1;

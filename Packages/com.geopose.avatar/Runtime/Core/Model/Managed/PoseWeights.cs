@@ -26,21 +26,19 @@ namespace GeoPose.Core
     }
 
     /// <summary>
-    /// geopose-weights.bytes parsed: the network's sizes, its cue topology and every tensor by name
-    /// (format: Documentation~/conventions.md, "Managed weights file"; written by Training~'s
-    /// <c>geopose/weights.py</c> from the same checkpoint as the ONNX graphs). Reading checks the
-    /// magic, version, the SHA-256 of the whole file (version 2), every length, that nothing is
-    /// left over, and every value: a NaN, an infinity or a magnitude over
+    /// geopose-weights.bytes parsed: the network's sizes, its cue topology, the model's constants
+    /// (<see cref="ModelConstants"/>) and every tensor by name (format: Documentation~/conventions.md,
+    /// "Managed weights file"; written by Training~'s <c>geopose/weights.py</c> from the same
+    /// checkpoint as the ONNX graphs). Reading checks the magic, version, the SHA-256 of the whole
+    /// file, every length, that nothing is left over, and every value: a NaN, an infinity or a magnitude over
     /// <see cref="MaxAbsWeight"/> (a flipped exponent bit, a tensor scaled by 1e30) is refused. A
     /// bad file throws <see cref="InvalidDataException"/> naming the file and the field or tensor.
     /// </summary>
     public sealed class PoseWeights
     {
-        /// <summary>The format version written (with a SHA-256 trailer).</summary>
-        public const int FormatVersion = 2;
-        /// <summary>The oldest version still read: version 1 has no checksum (see <see cref="Warning"/>).</summary>
-        public const int OldestFormatVersion = 1;
-        /// <summary>Bytes of the SHA-256 trailer of a version-2 file.</summary>
+        /// <summary>The format version read and written (model constants, SHA-256 trailer); older files are refused.</summary>
+        public const int FormatVersion = 3;
+        /// <summary>Bytes of the SHA-256 trailer.</summary>
         public const int ChecksumLength = 32;
         /// <summary>
         /// Largest magnitude a weight may have. A trained GeoPose network's weights and
@@ -65,12 +63,12 @@ namespace GeoPose.Core
         public int[][] UnitCues { get; private set; }
         /// <summary>Where the weights came from (file name), for messages.</summary>
         public string Source { get; private set; }
-        /// <summary>The file's format version (1 or 2).</summary>
+        /// <summary>The file's format version (<see cref="FormatVersion"/>).</summary>
         public int Version { get; private set; }
-        /// <summary>Lower-case hex SHA-256 the file records and that was verified (version 2), or null (version 1).</summary>
+        /// <summary>Lower-case hex SHA-256 the file records and that was verified.</summary>
         public string Checksum { get; private set; }
-        /// <summary>A problem that did not stop loading (a version-1 file has no checksum), for the caller to log; null when none.</summary>
-        public string Warning { get; private set; }
+        /// <summary>The constants the network was trained with.</summary>
+        public ModelConstants Constants { get; private set; }
         /// <summary>The largest |value| over all tensors.</summary>
         public float MaxAbs { get; private set; }
 
@@ -79,12 +77,22 @@ namespace GeoPose.Core
         /// <summary>Number of units in the chain.</summary>
         public int Units => UnitOutputs.Length;
 
-        /// <summary>Reads a weights file from disk.</summary>
+        /// <summary>
+        /// Reads a weights file from disk; when its folder has a checksum file
+        /// (<see cref="ModelChecksums"/>), the file must be listed there and match it.
+        /// </summary>
         public static PoseWeights Read(string path)
         {
             if (!File.Exists(path)) throw new FileNotFoundException($"{path}: GeoPose weights file not found", path);
-            return Parse(File.ReadAllBytes(path), path);
+            byte[] bytes = File.ReadAllBytes(path);
+            bool verified = ModelChecksums.Verify(path, bytes);
+            var w = Parse(bytes, path);
+            w.ChecksumFileVerified = verified;
+            return w;
         }
+
+        /// <summary>Whether <see cref="Read"/> matched the file against its folder's checksum file (false: the folder has none, or the bytes were parsed directly).</summary>
+        public bool ChecksumFileVerified { get; private set; }
 
         /// <summary>Parses the bytes of a weights file (a Unity TextAsset's bytes, for example).</summary>
         public static PoseWeights Parse(byte[] bytes, string source)
@@ -96,25 +104,21 @@ namespace GeoPose.Core
                 throw r.Error("not a GeoPose weights file (no GPW1 magic); export one with `python3 -m geopose export`");
             r.Pos = 4;
             int version = r.Int("version");
-            if (version < OldestFormatVersion || version > FormatVersion)
-                throw r.Error($"format version {version}, this runtime reads {OldestFormatVersion} to {FormatVersion}");
+            if (version != FormatVersion)
+                throw r.Error($"format version {version}, this runtime reads {FormatVersion}" +
+                    (version >= 1 && version < FormatVersion ? " (older files carry no model constants): export the checkpoint again with `python3 -m geopose export`" : ""));
             var w = new PoseWeights { Source = r.Source, Version = version };
-            if (version >= 2)
-            {
-                int body = bytes.Length - ChecksumLength;
-                if (body < r.Pos) throw r.Error("file ends inside the header (truncated)");
-                byte[] recorded = new byte[ChecksumLength];
-                Array.Copy(bytes, body, recorded, 0, ChecksumLength);
-                byte[] actual;
-                using (var sha = SHA256.Create()) actual = sha.ComputeHash(bytes, 0, body);
-                if (!Same(actual, recorded))
-                    throw new InvalidDataException($"{r.Source}: checksum mismatch: the SHA-256 of bytes 0-{body - 1} is {Hex(actual).Substring(0, 16)}..., " +
-                        $"the file records {Hex(recorded).Substring(0, 16)}...: the file is damaged (truncated or altered); export it again with `python3 -m geopose export`");
-                w.Checksum = Hex(recorded);
-                r.End = body;
-            }
-            else
-                w.Warning = $"{r.Source}: format version 1 has no checksum, so damage is caught only by the value checks; export it again with `python3 -m geopose export`";
+            int body = bytes.Length - ChecksumLength;
+            if (body < r.Pos) throw r.Error("file ends inside the header (truncated)");
+            byte[] recorded = new byte[ChecksumLength];
+            Array.Copy(bytes, body, recorded, 0, ChecksumLength);
+            byte[] actual;
+            using (var sha = SHA256.Create()) actual = sha.ComputeHash(bytes, 0, body);
+            if (!Same(actual, recorded))
+                throw new InvalidDataException($"{r.Source}: checksum mismatch: the SHA-256 of bytes 0-{body - 1} is {Hex(actual)}, " +
+                    $"the file records {Hex(recorded)}: the file is damaged (truncated or altered); export it again with `python3 -m geopose export`");
+            w.Checksum = Hex(recorded);
+            r.End = body;
             w.XDim = r.Positive("x_dim");
             w.YDim = r.Positive("y_dim");
             w.Hidden = r.Positive("lstm_hidden");
@@ -139,6 +143,21 @@ namespace GeoPose.Core
                 }
             }
             if (total != w.YDim) throw r.Error($"unit outputs sum to {total}, y_dim is {w.YDim}");
+            int constants = r.Int("n_constants");
+            if (constants < 0 || constants > 256) throw r.Error($"n_constants {constants} is not plausible");
+            var values = new Dictionary<string, float[]>(StringComparer.Ordinal);
+            for (int i = 0; i < constants; i++)
+            {
+                string name = r.String($"constant {i} name");
+                int count = r.Int($"{name} count");
+                if (count < 0 || count > (r.End - r.Pos) / 4) throw r.Error($"constant {name}: {count} values run past the end of the file");
+                if (values.ContainsKey(name)) throw r.Error($"constant {name} appears twice");
+                var v = new float[count];
+                Buffer.BlockCopy(bytes, r.Pos, v, 0, count * 4);
+                r.Pos += count * 4;
+                values[name] = v;
+            }
+            w.Constants = new ModelConstants(values, r.Source);
             int tensors = r.Int("n_tensors");
             if (tensors < 0 || tensors > 10000) throw r.Error($"n_tensors {tensors} is not plausible");
             for (int i = 0; i < tensors; i++)

@@ -137,10 +137,20 @@ namespace GeoPose.Core.Tests.Avatar
             s.Rig.HeadPositionMaxShift = float.NaN;
             e = Assert.Throws<ArgumentException>(() => Fake(s));
             StringAssert.Contains("HeadPositionMaxShift", e.Message);
-            s = new AvatarDriverSettings { TrainingEyeHeight = 0f };
-            e = Assert.Throws<ArgumentException>(() => Fake(s));
-            StringAssert.Contains("TrainingEyeHeight", e.Message);
             Assert.That(new AvatarDriverSettings().Validate(), Is.Null, "the defaults are valid");
+        }
+
+        [Test]
+        public void TheTrainingEyeHeightAndSkeletonComeFromTheModel()
+        {
+            var model = new FakePoseModel(PoseModelKind.Streaming) { Constants = FakePoseModel.Reference(1.70f) };
+            using (var d = new AvatarDriver(model, RigDescription.Canonical(), DriverRun.RecordingSettings(), 1, ownsModel: true))
+            {
+                Assert.That(d.Height().TrainingEyeHeight, Is.EqualTo(1.70f));
+                d.CalibrateHeight(1.87f);
+                Assert.That(d.Height().InputScale, Is.EqualTo(1.70f / 1.87f).Within(1e-6f));
+                Assert.That(d.Pipeline.Skeleton.Offset(7), Is.EqualTo(model.Constants.RestOffsets[7]));
+            }
         }
 
         [Test]
