@@ -51,7 +51,7 @@ demo: setup-dotnet
 # and the golden pairs, and the replay recording of a test-side trial. Resumes from
 # build/train/geopose/checkpoint.pt after a stop. About an hour on one core of this 2-core machine.
 TRAINED = $(ABS_BUILD)/train
-SHIP_CKPT = $(abspath $(TRAIN_DIR))/checkpoints
+SHIP_CKPT = $(abspath checkpoints)
 DEMO_CLIP = cmu/bvh-cgspeed/09/09_12.bvh.gz
 train: setup-python prepare
 	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/geopose" --config configs/geopose.json

@@ -517,7 +517,7 @@ def test_a_plain_checkpoint_with_floats_loads_and_resumes(tmp_path):
 
 def test_the_committed_checkpoints_load_safely():
     from geopose.train import load_checkpoint, model_from_checkpoint
-    files = sorted((TRAINING / "checkpoints").glob("*.pt"))
+    files = sorted((TRAINING.parents[2] / "checkpoints").rglob("*.pt"))
     assert files
     for f in files:
         assert load_checkpoint(f)["step"] > 0

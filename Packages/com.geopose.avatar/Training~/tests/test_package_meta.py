@@ -79,3 +79,11 @@ def test_no_meta_inside_tilde_folders_is_needed_or_shipped():
         if any(p.endswith("~") for p in parts):
             stray += [os.path.join(dirpath, f) for f in filenames if f.endswith(".meta")]
     assert not stray, "metas inside ~ folders: " + ", ".join(sorted(os.path.relpath(s, PACKAGE) for s in stray))
+
+
+def test_the_package_carries_no_training_checkpoints():
+    # A git-URL install downloads the whole package folder: the checkpoints live in the repository's
+    # top-level checkpoints/ (README), the package keeps what Unity runs and what reproduces it.
+    heavy = [os.path.relpath(os.path.join(d, f), PACKAGE) for d, _, files in os.walk(PACKAGE) for f in files
+             if f.endswith((".pt", ".pth", ".ckpt"))]
+    assert not heavy, "checkpoints inside the package: " + ", ".join(sorted(heavy))

@@ -15,7 +15,7 @@ from geopose.weights import read_weights, write_weights
 
 PACKAGE = Path(__file__).resolve().parents[2]
 SHIPPED = PACKAGE / "Runtime" / "Models" / "geopose-weights.bytes"
-CHECKPOINT = PACKAGE / "Training~" / "checkpoints" / "geopose.pt"
+CHECKPOINT = PACKAGE.parents[1] / "checkpoints" / "geopose.pt"   # outside the package: installs carry none
 CONSTANTS = ModelConstants.of_checkpoint({"data": {"standing_hmd_height": 1.61}}, 35, "test")
 
 
