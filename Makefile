@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet setup-mono bench-mono test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
 setup: setup-python setup-dotnet
 
@@ -130,3 +130,28 @@ headset-recordings: setup-python
 	$(GEOPOSE) recording $(HEADSET_CLIP) --name clock-step-back --eye-height 1.75 --rate 90 --time-jitter 0.002 --time-step-back 1.2 0.05
 	$(GEOPOSE) recording $(HEADSET_CLIP) --name grip-offset --eye-height 1.75 --rate 90 --time-jitter 0.002 --grip-offset 3 10
 	$(GEOPOSE) recording $(HEADSET_CLIP) --name controllers-lost-1s --eye-height 1.75 --rate 90 --time-jitter 0.002 --lost 1.0 1.0 controllers
+
+# The managed backend as Unity's Mono runs it: the avatar driver's frame (GeoPose.MonoBench, one
+# source) on the netstandard2.1 build of Runtime/Core under Debian's Mono and under .NET, written to
+# Documentation~/benchmarks-mono.md. Debian's Mono 6.8 declares ReadOnlySpan<T>'s ref-readonly
+# members without netstandard's modreq, so GeoPose.MonoShim rewrites those call sites first.
+MONO_DEB := mono-runtime mono-mcs mono-devel
+MONO_OUT := $(ABS_BUILD)/monobench
+setup-mono:
+	@missing=$$(for p in $(MONO_DEB); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; fi
+
+bench-mono: setup-dotnet setup-mono
+	dotnet build dotnet/GeoPose.MonoBench -c Release -v q --no-restore
+	dotnet build dotnet/GeoPose.MonoShim -c Release -v q --no-restore
+	mkdir -p "$(MONO_OUT)"
+	dotnet dotnet/GeoPose.MonoShim/bin/Release/net10.0/MonoShim.dll dotnet/GeoPose.Core/bin/Release/netstandard2.1/GeoPose.Core.dll "$(MONO_OUT)/GeoPose.Core.dll"
+	mcs -langversion:6 -optimize+ -nologo -out:"$(MONO_OUT)/GeoPose.MonoBench.exe" -r:"$(MONO_OUT)/GeoPose.Core.dll" \
+	  -r:/usr/lib/mono/4.5/Facades/netstandard.dll dotnet/GeoPose.MonoBench/Program.cs
+	W=$(PKG)/Runtime/Models/geopose-weights.bytes; R=$(PKG)/Tests/Data~/replay.csv; \
+	for m in streaming windowed; do for r in dotnet mono; do \
+	  if [ $$r = mono ]; then mono "$(MONO_OUT)/GeoPose.MonoBench.exe" $$W $$R $$m 10; \
+	  else dotnet dotnet/GeoPose.MonoBench/bin/Release/net10.0/GeoPose.MonoBench.dll $$W $$R $$m 10; fi || exit 1; \
+	done; done > "$(MONO_OUT)/results.jsonl"
+	$(PY) tools/bench_mono.py "$(MONO_OUT)/results.jsonl" "$(PKG)/Documentation~/benchmarks-mono.md"
