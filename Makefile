@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-mono bench-mono test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
 setup: setup-python setup-dotnet
 
@@ -23,12 +23,22 @@ setup-python:
 	fi
 
 setup-dotnet:
-	@command -v dotnet >/dev/null || { echo "the .NET SDK (8 or newer) is required: https://dot.net"; exit 1; }
+	@command -v dotnet >/dev/null || { echo "the .NET SDK 10 is required (every project targets net10.0): https://dot.net"; exit 1; }
 	dotnet restore dotnet/GeoPose.sln -v q
 
 test: setup
 	$(MAKE) test-python
 	$(MAKE) test-dotnet
+	$(MAKE) test-docs
+
+# Numbers in README and Documentation~ come from the commands that measure them (tools/docs.py):
+# `make docs` rewrites every measured span from its source, `test-docs` fails on a stale one.
+docs:
+	$(PY) tools/docs.py
+
+test-docs:
+	$(PY) tools/docs.py --check
+	$(PY) -m pytest -q -p no:cacheprovider tools/test_docs.py
 
 test-python:
 	cd "$(TRAIN_DIR)" && GEOPOSE_DATA="$(ABS_DATA)" $(PY) -m pytest -q -p no:cacheprovider tests
