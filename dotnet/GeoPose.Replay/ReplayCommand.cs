@@ -40,6 +40,8 @@ namespace GeoPose.Replay
             "  --no-ik                no arm IK       --no-feet   no ground contact, foot lock or floor clamp\n" +
             "  --no-rig-scaling       the rig keeps its size instead of matching the user's eye height\n" +
             "  --floor M              the floor's height in tracking space (default 0)\n" +
+            "  --controllers tracker|openxr-grip|openxr-aim|auto   what the hand rotations are (default: the recording's\n" +
+            "                         '# controllers:' line, else tracker); auto estimates the offsets (Documentation~/controllers.md)\n" +
             "  --mode streaming|windowed|both   (default both)\n" +
             "  --backend managed|onnxruntime    whose results are written (default managed)\n" +
             "  --no-compare           do not run the other backend alongside\n" +
@@ -120,6 +122,12 @@ namespace GeoPose.Replay
                     case "--no-feet": o.Feet = false; break;
                     case "--no-rig-scaling": o.ScaleRigToUser = false; break;
                     case "--floor": o.FloorHeight = (float)Number(-10, 10); break;
+                    case "--controllers":
+                        string cv = Value();
+                        if (!ControllerConventions.TryParse(cv, out ControllerConvention conv))
+                            throw new ReplayException("unknown controller convention '" + SafeText.Of(cv) + "': use " + string.Join(", ", ControllerConventions.Names));
+                        o.Controllers = conv;
+                        break;
                     case "--no-compare": o.Compare = false; break;
                     case "--bvh-rate": o.BvhRate = Number(1, 1000); break;
                     case "--no-pictures": o.Pictures = false; break;
@@ -171,6 +179,21 @@ namespace GeoPose.Replay
             else if (truth != null && truth.Offsets != null) { rig = RigDescription.FromSkeleton(Skeleton.CanonicalWithOffsets(truth.Offsets)); rigName = "canonical skeleton with the truth's offsets"; }
             else { rig = RigDescription.Canonical(); rigName = "canonical skeleton (default adult)"; }
 
+            ControllerConvention? declared;
+            using (var header = TrackerInput.Open(o.Recording, o.MaxLineChars)) declared = header.Controllers;
+            if (o.Controllers.HasValue && declared.HasValue && o.Controllers != declared)
+                stderr.WriteLine("note: the recording declares '# controllers: " + ControllerConventions.Name(declared.Value) + "'; --controllers " +
+                                 ControllerConventions.Name(o.Controllers.Value) + " replaces it");
+            o.Controllers ??= declared ?? ControllerConvention.Tracker;
+            if (o.Controllers == ControllerConvention.Auto)
+            {
+                string priorPath = Path.Combine(o.ModelDir, ControllerPrior.FileName);
+                if (!File.Exists(priorPath))
+                    throw new ReplayException("--controllers auto needs " + SafeText.Of(priorPath) + " (written with the models by `python3 -m geopose controller-prior`)");
+                try { o.ControllerPrior = ControllerPrior.Parse(File.ReadAllText(priorPath), priorPath); }
+                catch (InvalidDataException e) { throw new ReplayException(SafeText.Of(e.Message), ReplayException.InputError, e); }
+            }
+
             // 2. One pass over the recording: refuse what cannot be replayed before any model runs.
             string name = SafeText.Of(o.Recording);
             var sw = Stopwatch.StartNew();
@@ -191,7 +214,7 @@ namespace GeoPose.Replay
                 (truth != null ? ", ground truth " + SafeText.Of(truth.Source ?? o.TruthPath) : ", no ground truth"));
             stdout.WriteLine("avatar: " + rigName + "; smoothing " + OnOff(o.Smoothing) + ", height calibration " +
                 (!float.IsNaN(o.EyeHeight) ? "set to " + o.EyeHeight + " m" : OnOff(o.Calibration)) + ", arm IK " + OnOff(o.ArmIK) +
-                ", feet " + OnOff(o.Feet) + "; files from " + o.Backend + (o.Compare ? " (the other backend timed alongside)" : ""));
+                ", feet " + OnOff(o.Feet) + ", controllers " + ControllerConventions.Name(o.Controllers.Value) + "; files from " + o.Backend + (o.Compare ? " (the other backend timed alongside)" : ""));
             stdout.WriteLine();
             stdout.WriteLine("| mode | ms/frame mean | p99 | NaN | foot contact | lowest foot mean m | hand err mean m | head err mean m | eye height m | MPJPE cm |");
             stdout.WriteLine("|---|---|---|---|---|---|---|---|---|---|");
@@ -291,6 +314,7 @@ namespace GeoPose.Replay
                 j.WriteBoolean("feet", o.Feet);
                 j.WriteBoolean("rig_scaled_to_user", o.ScaleRigToUser);
                 Num(j, "floor_height_m", o.FloorHeight, 4);
+                j.WriteString("controllers", ControllerConventions.Name(o.Controllers ?? ControllerConvention.Tracker));
                 if (truth != null && !double.IsNaN(truth.TrackingEyeHeight)) Num(j, "truth_eye_height_m", truth.TrackingEyeHeight, 4);
                 j.WriteStartArray("warnings");
                 foreach (string w in warnings) j.WriteStringValue(w);
@@ -334,6 +358,7 @@ namespace GeoPose.Replay
                     j.WriteNumber("discontinuities", r.Stats.Discontinuities);
                     j.WriteNumber("frames_with_lost_trackers", r.Stats.FramesWithLostTrackers);
                     j.WriteNumber("clock_gaps_cut", r.GapsCut);
+                    WriteOffsetEstimate(j, r);
                     if (o.Compare)
                     {
                         Num(j, other + "_ms_per_frame_mean", r.OtherMs, 5);
@@ -362,6 +387,40 @@ namespace GeoPose.Replay
                 j.WriteEndObject();
             }
             File.WriteAllBytes(path, stream.ToArray());
+        }
+
+        // The auto convention's estimate per hand: Unity Euler degrees (what the Inspector's custom
+        // offsets take), the quaternion, whether it had the evidence to be used, and how far the
+        // estimate after the first half of the rows is from the final one (its drift).
+        static void WriteOffsetEstimate(Utf8JsonWriter j, ModeResult r)
+        {
+            if (r.OffsetEstimate == null) return;
+            string[] hands = { "left", "right" };
+            j.WriteStartObject("controller_offset_estimate_deg");
+            for (int h = 0; h < 2; h++)
+            {
+                Vec3 e = DeviceOffsetRotations.ToEuler(r.OffsetEstimate[h]);
+                j.WriteStartArray(hands[h]);
+                j.WriteNumberValue(Math.Round(e.X, 2)); j.WriteNumberValue(Math.Round(e.Y, 2)); j.WriteNumberValue(Math.Round(e.Z, 2));
+                j.WriteEndArray();
+            }
+            j.WriteEndObject();
+            j.WriteStartObject("controller_offset_estimate_quat");
+            for (int h = 0; h < 2; h++)
+            {
+                Quat q = r.OffsetEstimate[h];
+                j.WriteStartArray(hands[h]);
+                j.WriteNumberValue(Math.Round(q.X, 6)); j.WriteNumberValue(Math.Round(q.Y, 6)); j.WriteNumberValue(Math.Round(q.Z, 6)); j.WriteNumberValue(Math.Round(q.W, 6));
+                j.WriteEndArray();
+            }
+            j.WriteEndObject();
+            j.WriteStartObject("controller_offset_estimated");
+            for (int h = 0; h < 2; h++) j.WriteBoolean(hands[h], r.OffsetEstimated[h]);
+            j.WriteEndObject();
+            j.WriteStartObject("controller_offset_drift_deg");
+            for (int h = 0; h < 2; h++)
+                Num(j, hands[h], r.OffsetEstimateAtHalf != null ? Quat.AngleDeg(r.OffsetEstimateAtHalf[h], r.OffsetEstimate[h]) : double.NaN, 2);
+            j.WriteEndObject();
         }
 
         // JSON has no NaN: a measure that does not exist (no frames of that kind) is null

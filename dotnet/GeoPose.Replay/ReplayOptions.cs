@@ -36,6 +36,11 @@ namespace GeoPose.Replay
         public bool Feet = true;
         /// <summary>Scale the rig to the user (on, the component's default).</summary>
         public bool ScaleRigToUser = true;
+        /// <summary>The controller convention of the recording's hand rotations (--controllers); null: the one its
+        /// <c># controllers:</c> line declares, else <see cref="ControllerConvention.Tracker"/>.</summary>
+        public ControllerConvention? Controllers;
+        /// <summary>The prior of the auto convention, read from the model folder by the command.</summary>
+        public ControllerPrior ControllerPrior;
         /// <summary>The floor's height in tracking space, metres.</summary>
         public float FloorHeight;
         /// <summary>BVH sample rate, Hz (0: the recording's rate).</summary>

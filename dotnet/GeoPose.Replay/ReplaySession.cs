@@ -28,6 +28,10 @@ namespace GeoPose.Replay
         public string BvhPath, TimelinePath, StripPath;
         /// <summary>Input gaps cut out of the replay clock.</summary>
         public long GapsCut;
+        /// <summary>The auto convention's offset estimate per hand (0 left, 1 right) at the end and after the first half of the rows; null for the other conventions.</summary>
+        public Quat[] OffsetEstimate, OffsetEstimateAtHalf;
+        /// <summary>Whether each hand's estimate had enough evidence to be used (else it is the starting offset).</summary>
+        public bool[] OffsetEstimated;
     }
 
     /// <summary>
@@ -42,7 +46,11 @@ namespace GeoPose.Replay
         public static AvatarDriverSettings Settings(ReplayOptions o)
         {
             var s = new AvatarDriverSettings();
-            s.ApplyDeviceOffsets = false;          // a recording holds tracker poses (offsets already applied)
+            ControllerConvention c = o.Controllers ?? ControllerConvention.Tracker;
+            s.ApplyDeviceOffsets = c != ControllerConvention.Tracker;   // tracker poses need no offset
+            s.DeviceOffsets.UseConvention(c);
+            s.EstimateControllerOffsets = c == ControllerConvention.Auto;
+            s.ControllerPrior = o.ControllerPrior;
             s.AutoCalibrateHeight = o.Calibration && float.IsNaN(o.EyeHeight);
             s.Pipeline.Smoothing = o.Smoothing;
             s.Rig.ArmIK = o.ArmIK;
@@ -136,6 +144,8 @@ namespace GeoPose.Replay
                         plots.Add(clock.Now, pose, rig.Hips, floor, trackers.Head.Tracked ? trackers.Head.Position.Y - floor : double.NaN,
                                   Math.Min(pose.LeftSoleHeight, pose.RightSoleHeight), le, re, he, haveTruth ? truthNow : null);
                     }
+                    if (input.Rows == (scan.Rows + 1) / 2 && driver.ControllerOffsets() != null)
+                        r.OffsetEstimateAtHalf = new[] { driver.ControllerOffsets().Offset(0), driver.ControllerOffsets().Offset(1) };
                     if (progress != null && (input.Rows & 1023) == 0) progress(input.Rows);
                 }
                 r.BvhFrames = bvh.Finish();
@@ -144,6 +154,12 @@ namespace GeoPose.Replay
             r.EyeHeight = driver.Height().UserEyeHeight;
             r.EyeHeightCalibrated = driver.Height().IsCalibrated;
             r.GapsCut = clock.GapsCut;
+            ControllerOffsetEstimator est = driver.ControllerOffsets();
+            if (est != null)
+            {
+                r.OffsetEstimate = new[] { est.Offset(0), est.Offset(1) };
+                r.OffsetEstimated = new[] { est.IsReady(0), est.IsReady(1) };
+            }
             if (otherFrames > 0) { r.OtherMs = otherSeconds / otherFrames * 1000; r.OtherMaxDifference = maxDiff; }
             if (r.TruthFrames > 0)
             {

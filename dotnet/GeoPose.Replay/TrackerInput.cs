@@ -23,6 +23,8 @@ namespace GeoPose.Replay
         public string Name => SafeText.Of(Path);
         /// <summary>Rows read so far (good and bad).</summary>
         public long Rows { get; private set; }
+        /// <summary>The controller convention the file declares (<c># controllers:</c>), or null.</summary>
+        public ControllerConvention? Controllers => _csv.Controllers;
         /// <summary>Whether the file has the *_tracked columns.</summary>
         public bool HasTrackedColumns => _csv.HasTrackedColumns;
 

@@ -59,6 +59,8 @@ namespace GeoPose.Avatar.Editor
             {
                 EditorGUILayout.HelpBox("The resource set has no managed weights: assign " + GeoPoseSetup.ModelsFolder + "geopose-weights.bytes.", MessageType.Error);
             }
+            if (avatar.controllers == ControllerOffsets.Auto && avatar.resources != null && avatar.resources.controllerPrior == null)
+                EditorGUILayout.HelpBox("Controllers = Auto needs the resource set's controller prior: assign " + GeoPoseSetup.ModelsFolder + GeoPose.Core.ControllerPrior.FileName + ".", MessageType.Error);
             if (avatar.backend == PoseBackend.Managed)
                 EditorGUILayout.HelpBox("Managed backend: plain C# SIMD. It is fast where System.Numerics vectors are hardware-accelerated (.NET hosts); " +
                     "Unity's Mono and IL2CPP run them without SIMD, so profile it in your player before shipping it there.", MessageType.Info);
@@ -92,6 +94,11 @@ namespace GeoPose.Avatar.Editor
                 if (avatar.Problem != null) EditorGUILayout.HelpBox("Not running: " + avatar.Problem, MessageType.Warning);
                 if (avatar.Height != null)
                     EditorGUILayout.LabelField("User eye height", avatar.Height.IsCalibrated ? avatar.Height.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
+                GeoPose.Core.ControllerOffsetEstimator estimate = avatar.ControllerOffsetEstimate;
+                if (estimate != null)
+                    for (int hand = 0; hand < 2; hand++)
+                        EditorGUILayout.LabelField(hand == 0 ? "Left controller offset" : "Right controller offset",
+                            estimate.IsReady(hand) ? "estimated, Euler " + Degrees(GeoPose.Core.DeviceOffsetRotations.ToEuler(estimate.Offset(hand))) : "gathering (" + estimate.Evidence(hand).ToString("0.0") + " s)");
                 if (GUILayout.Button("Calibrate height (stand straight, look ahead)"))
                 {
                     if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);
@@ -99,6 +106,8 @@ namespace GeoPose.Avatar.Editor
                 if (GUILayout.Button("Re-read the rig's Humanoid definition")) avatar.RebuildRig();
             }
         }
+
+        static string Degrees(GeoPose.Core.Vec3 e) => "(" + e.X.ToString("0") + ", " + e.Y.ToString("0") + ", " + e.Z.ToString("0") + ") deg";
     }
 }
 #endif

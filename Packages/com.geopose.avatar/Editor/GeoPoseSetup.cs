@@ -62,6 +62,7 @@ namespace GeoPose.Avatar.Editor
             set.windowedModel = windowed;
             set.streamingModel = streaming;
             set.managedWeights = weights;
+            set.controllerPrior = AssetDatabase.LoadAssetAtPath<TextAsset>(ModelsFolder + GeoPose.Core.ControllerPrior.FileName);
             AssetDatabase.CreateAsset(set, DefaultResourceSetPath);
             AssetDatabase.SaveAssets();
             Debug.Log("GeoPose: created " + DefaultResourceSetPath + " with the package's models.", set);

@@ -21,6 +21,21 @@ namespace GeoPose.Avatar
         BeforeRender,
     }
 
+    /// <summary>Which device-to-tracker offsets <see cref="GeoPoseAvatar"/> gives the controllers (Documentation~/controllers.md).</summary>
+    public enum ControllerOffsets
+    {
+        /// <summary>The convention the tracker source declares (default).</summary>
+        FromSource,
+        /// <summary>The OpenXR grip pose's, whatever the source says.</summary>
+        OpenXrGrip,
+        /// <summary>The OpenXR aim pose's, whatever the source says.</summary>
+        OpenXrAim,
+        /// <summary>Estimated while the user plays (<see cref="ControllerOffsetEstimator"/>), for devices of unknown convention.</summary>
+        Auto,
+        /// <summary>The Euler angles of <see cref="GeoPoseAvatar.deviceOffsets"/>.</summary>
+        Custom,
+    }
+
     /// <summary>Which implementation runs the network.</summary>
     public enum PoseBackend
     {
@@ -91,8 +106,12 @@ namespace GeoPose.Avatar
         [Tooltip("How the rig follows the trackers: scale to the user, head and arm IK, ground contact, foot lock, floor.")]
         public RigOptions rig = new RigOptions();
 
-        /// <summary>Device-to-tracker rotations.</summary>
-        [Tooltip("Device-to-tracker rotations, applied when the source reports raw device poses.")]
+        /// <summary>Which offsets the controllers get: the source's convention (default), a named one, the estimate, or the custom Euler angles.</summary>
+        [Tooltip("Controller offsets: From Source (the tracker source's convention, e.g. the OpenXR grip pose), OpenXR grip or aim, Auto (estimated while the user plays: for devices of unknown convention) or Custom (the Euler angles below).")]
+        public ControllerOffsets controllers = ControllerOffsets.FromSource;
+
+        /// <summary>Device-to-tracker rotations: the HMD's always, the controllers' with <see cref="ControllerOffsets.Custom"/>.</summary>
+        [Tooltip("Device-to-tracker rotations, applied when the source reports device poses: the HMD's always, the controllers' only with Controllers = Custom.")]
         public DeviceOffsets deviceOffsets = new DeviceOffsets();
 
         readonly AvatarDriverSettings _settings = new AvatarDriverSettings();
@@ -216,6 +235,10 @@ namespace GeoPose.Avatar
             _settings.TrainingEyeHeight = resources.trainingEyeHeight;
             string problem = ApplySettings();
             if (problem != null) return problem;
+            try { _settings.ControllerPrior = resources.ControllerPrior(); }
+            catch (System.IO.InvalidDataException e) { return e.Message; }
+            if (controllers == ControllerOffsets.Auto && _settings.ControllerPrior == null)
+                return "Controllers = Auto needs the resource set's controller prior (" + ControllerPrior.FileName + ")";
             if (_retargeter == null)
             {
                 var humanoid = new HumanoidRetargeter(animator);
@@ -282,7 +305,7 @@ namespace GeoPose.Avatar
             try
             {
                 if (!source.TryGetFrame(ref _frame)) return; // a user's source may throw too
-                _settings.ApplyDeviceOffsets = source.ReportsDevicePoses;
+                UseControllers(source.Controllers);
                 _settings.AutoCalibrateHeight = autoCalibrateHeight;
                 RigPose pose = _driver.Step(in _frame);
                 _retargeter.Apply(pose, source.TrackingSpace);
@@ -293,6 +316,23 @@ namespace GeoPose.Avatar
                 if (!_loggedError) { Debug.LogException(e, this); _loggedError = true; }
             }
         }
+
+        // The offsets of the chosen convention, every frame (the source's may change, and the
+        // Inspector's choice is live); the custom Euler angles are copied by ApplySettings.
+        void UseControllers(ControllerConvention fromSource)
+        {
+            ControllerConvention c = controllers == ControllerOffsets.OpenXrGrip ? ControllerConvention.OpenXrGrip
+                : controllers == ControllerOffsets.OpenXrAim ? ControllerConvention.OpenXrAim
+                : controllers == ControllerOffsets.Auto ? ControllerConvention.Auto
+                : fromSource;
+            bool custom = controllers == ControllerOffsets.Custom;
+            _settings.ApplyDeviceOffsets = custom || c != ControllerConvention.Tracker;
+            if (!custom) _settings.DeviceOffsets.UseConvention(c);
+            _settings.EstimateControllerOffsets = !custom && c == ControllerConvention.Auto && _settings.ControllerPrior != null;
+        }
+
+        /// <summary>The Auto convention's estimate (null unless it runs): <see cref="ControllerOffsetEstimator.Offset"/> per hand.</summary>
+        public ControllerOffsetEstimator ControllerOffsetEstimate => _driver?.ControllerOffsets(0);
 
         /// <summary>Sets the user's standing eye height from the HMD now (the user stands straight, looking ahead). Returns false when implausible.</summary>
         public bool CalibrateHeight() => _driver != null && _driver.CalibrateHeight(0);

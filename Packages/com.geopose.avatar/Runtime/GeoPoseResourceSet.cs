@@ -54,8 +54,26 @@ namespace GeoPose.Avatar
         [Range(0.9f, 2.3f)]
         public float trainingEyeHeight = 1.555f;
 
+        /// <summary>geopose-controller-prior.csv: the training trackers' hand rotations by hand position, for the Auto controller offsets.</summary>
+        [Tooltip("geopose-controller-prior.csv: what the Auto controller offsets are fitted against (written with the models).")]
+        public TextAsset controllerPrior;
+
         PoseWeights _weights;
         TextAsset _weightsFrom;
+        ControllerPrior _prior;
+        TextAsset _priorFrom;
+
+        /// <summary>The parsed <see cref="controllerPrior"/>, read once per asset; null when none is assigned. Throws InvalidDataException naming the asset's line when it is not a prior.</summary>
+        public ControllerPrior ControllerPrior()
+        {
+            if (controllerPrior == null) return null;
+            if (_prior == null || _priorFrom != controllerPrior)
+            {
+                _prior = Core.ControllerPrior.Parse(controllerPrior.text, controllerPrior.name);
+                _priorFrom = controllerPrior;
+            }
+            return _prior;
+        }
 
         /// <summary>
         /// The parsed <see cref="managedWeights"/>, read once per asset and shared by every avatar

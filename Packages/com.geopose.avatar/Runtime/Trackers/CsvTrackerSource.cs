@@ -7,7 +7,8 @@ namespace GeoPose.Avatar
     /// <summary>
     /// Plays a tracker CSV (Runtime/Core's format, e.g. from <see cref="GeoPoseRecorder"/>) into
     /// GeoPoseAvatar in place of live XR input: to reproduce a problem, or to test without a
-    /// headset. Frames are tracker poses already (<see cref="ReportsDevicePoses"/> is false). In
+    /// headset. Frames are in the convention the file declares (<c># controllers:</c>), tracker poses
+    /// when it declares none (<see cref="Controllers"/>). In
     /// real time (default) each call returns the newest recorded frame due at the current play
     /// time (the pipeline resamples to 60 Hz); in step mode each call returns the next frame.
     /// Bad rows arrive as lost tracking, as Runtime/Core's reader marks them.
@@ -27,6 +28,7 @@ namespace GeoPose.Avatar
         public bool stepMode;
 
         TrackerFrame[] _frames;
+        ControllerConvention _controllers = ControllerConvention.Tracker;
         int _next;
         double _playStart = double.NaN, _lapOffset;
 
@@ -34,7 +36,7 @@ namespace GeoPose.Avatar
         public override Transform TrackingSpace => trackingSpace;
 
         /// <inheritdoc/>
-        public override bool ReportsDevicePoses => false;
+        public override ControllerConvention Controllers => _controllers;
 
         /// <inheritdoc/>
         public override string Problem => recording == null && string.IsNullOrEmpty(filePath) ? "no recording assigned" : null;
@@ -65,9 +67,11 @@ namespace GeoPose.Avatar
             if (_frames != null) return _frames.Length > 0;
             try
             {
+                ControllerConvention? declared = null;
                 _frames = recording != null
-                    ? TrackerCsvFile.ParseFrames(recording.text, recording.name)
-                    : !string.IsNullOrEmpty(filePath) ? TrackerCsvFile.ReadFrames(filePath) : Array.Empty<TrackerFrame>();
+                    ? TrackerCsvFile.ParseFrames(recording.text, recording.name, out declared)
+                    : !string.IsNullOrEmpty(filePath) ? TrackerCsvFile.ReadFrames(filePath, out declared) : Array.Empty<TrackerFrame>();
+                _controllers = declared ?? ControllerConvention.Tracker;
             }
             catch (Exception e)
             {

@@ -14,10 +14,12 @@ namespace GeoPose.Avatar
         Transform TrackingSpace { get; }
 
         /// <summary>
-        /// True when the poses are raw device poses (GeoPoseAvatar applies the device-to-tracker
-        /// offsets); false when they already are tracker poses (a recording).
+        /// What the controller rotations are (Documentation~/controllers.md): a device pose convention
+        /// (GeoPoseAvatar applies the device-to-tracker offsets, the HMD's too), or
+        /// <see cref="ControllerConvention.Tracker"/> for poses that already are tracker poses (a
+        /// recording); GeoPoseAvatar's controllers setting may override it.
         /// </summary>
-        bool ReportsDevicePoses { get; }
+        ControllerConvention Controllers { get; }
 
         /// <summary>
         /// Fills the current frame (time in seconds, poses, tracked flags). Must not allocate or
@@ -33,7 +35,7 @@ namespace GeoPose.Avatar
         public abstract Transform TrackingSpace { get; }
 
         /// <inheritdoc/>
-        public virtual bool ReportsDevicePoses => true;
+        public virtual ControllerConvention Controllers => ControllerConvention.OpenXrGrip;
 
         /// <inheritdoc/>
         public abstract bool TryGetFrame(ref TrackerFrame frame);

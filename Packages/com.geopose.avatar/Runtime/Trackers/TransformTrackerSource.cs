@@ -25,9 +25,15 @@ namespace GeoPose.Avatar
         public Transform rightHand;
         /// <summary>Tracking space; null = world. Auto-set to XROrigin.Origin by <see cref="AutoFind"/>.</summary>
         public Transform trackingSpace;
+        /// <summary>What the controller Transforms' rotations are (Documentation~/controllers.md).</summary>
+        [Tooltip("What the controller Transforms' rotations are: a TrackedPoseDriver on devicePosition/deviceRotation gives the OpenXR grip pose, on pointerPosition/pointerRotation the aim pose; Auto estimates unknown ones.")]
+        public ControllerConvention controllers = ControllerConvention.OpenXrGrip;
 
         /// <inheritdoc/>
         public override Transform TrackingSpace => trackingSpace;
+
+        /// <inheritdoc/>
+        public override ControllerConvention Controllers => controllers;
 
         /// <inheritdoc/>
         public override string Problem =>

@@ -11,7 +11,11 @@ namespace GeoPose.Avatar
     /// needed). Device poses are in the XR device's tracking space; with the tracking origin in
     /// Floor mode its floor is y = 0. For Device mode set <see cref="floorOffset"/> to the height
     /// of the tracking origin above the floor. <see cref="trackingSpace"/> carries the poses to
-    /// the world (the XR Origin's Camera Offset, or null for world space).
+    /// the world (the XR Origin's Camera Offset, or null for world space). The controllers are read
+    /// as devicePosition / deviceRotation: with Unity's OpenXR plugin the OpenXR grip pose
+    /// (<see cref="ControllerConvention.OpenXrGrip"/>); with another provider (the legacy Oculus or
+    /// OpenVR plugins) a pose no specification defines, for which GeoPoseAvatar's controllers
+    /// setting should be Auto (Documentation~/controllers.md).
     /// </summary>
     [AddComponentMenu("GeoPose/XR Device Tracker Source")]
     public sealed class XRDeviceTrackerSource : GeoPoseTrackerSource

@@ -34,7 +34,7 @@ namespace GeoPose.Tests.Unity
         {
             int _frame;
             public Transform TrackingSpace => null;
-            public bool ReportsDevicePoses => false;
+            public ControllerConvention Controllers => ControllerConvention.Tracker;
             public bool TryGetFrame(ref TrackerFrame frame)
             {
                 frame = SyntheticTrackers.At(++_frame / 90.0);

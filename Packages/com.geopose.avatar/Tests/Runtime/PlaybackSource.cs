@@ -13,7 +13,7 @@ namespace GeoPose.Tests.Unity
         public PlaybackSource(TrackerFrame[] frames, Transform space) { _frames = frames; TrackingSpace = space; }
 
         public Transform TrackingSpace { get; }
-        public bool ReportsDevicePoses => false; // recordings hold tracker poses
+        public ControllerConvention Controllers => ControllerConvention.Tracker; // recordings hold tracker poses
         public int Index => _next - 1;
         public bool Done => _next >= _frames.Length;
         public TrackerFrame Current => _frames[Index];

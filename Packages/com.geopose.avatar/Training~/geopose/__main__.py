@@ -1,4 +1,4 @@
-"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, ablation, export, golden, render, recording."""
+"""`python3 -m geopose <command>`: prepare, train, ship, evaluate, ablation, export, golden, controller-prior, render, recording."""
 from __future__ import annotations
 
 import argparse
@@ -79,6 +79,12 @@ def _ship(a):
 def _golden(a):
     from .golden import write_frame_golden
     print(write_frame_golden(Path(a.out)))
+    return 0
+
+
+def _controller_prior(a):
+    from .controller_prior import from_dataset
+    print(from_dataset(Path(a.dataset), Path(a.out), a.split))
     return 0
 
 
@@ -180,6 +186,12 @@ def main(argv=None) -> int:
     s = sub.add_parser("golden", help="write golden-frame.json for the C# tests")
     s.add_argument("--out", required=True)
     s.set_defaults(fn=_golden)
+
+    s = sub.add_parser("controller-prior", help="the training trackers' hand rotations by hand position (geopose-controller-prior.csv)")
+    s.add_argument("--dataset", required=True, help="a prepared dataset (prepare --out)")
+    s.add_argument("--out", required=True, help="file or folder (Runtime/Models)")
+    s.add_argument("--split", default="heldout", choices=("heldout", "paper"), help="its train side is used")
+    s.set_defaults(fn=_controller_prior)
 
     s = sub.add_parser("render", help="PNG of one clip's frame: skeleton, trackers, avatar frame")
     s.add_argument("--file", required=True)

@@ -16,6 +16,7 @@ namespace GeoPose.Core
         sealed class Avatar
         {
             public HeightCalibration Height;
+            public ControllerOffsetEstimator Offsets;   // the auto convention's, made when first needed
             public RigSolver Solver;
             public RigPose Output;
             public TrackerFrame Trackers;   // offsets applied, user scale, tracking space
@@ -84,6 +85,8 @@ namespace GeoPose.Core
         public RigPose Output(int avatar = 0) => _avatars[avatar].Output;
         /// <summary>An avatar's canonical pose in tracking space at the training scale (the model's output).</summary>
         public AvatarPose CanonicalPose(int avatar = 0) => _pipeline.Pose(avatar);
+        /// <summary>An avatar's controller offset estimate (<see cref="AvatarDriverSettings.EstimateControllerOffsets"/>); null before its first frame with the estimate on.</summary>
+        public ControllerOffsetEstimator ControllerOffsets(int avatar = 0) => _avatars[avatar].Offsets;
         /// <summary>An avatar's latest tracker frame: device offsets applied, tracking space, the user's scale.</summary>
         public TrackerFrame Trackers(int avatar = 0) => _avatars[avatar].Trackers;
 
@@ -95,11 +98,24 @@ namespace GeoPose.Core
         {
             Avatar a = _avatars[avatar];
             a.Trackers = frame;
-            if (_settings.ApplyDeviceOffsets) _settings.DeviceOffsets.Apply(ref a.Trackers);
             float floor = _settings.Rig.FloorHeight;
             double dtRaw = double.IsNaN(a.LastTime) ? 0.0 : frame.Time - a.LastTime;
             if (MathUtil.IsFinite(frame.Time)) a.LastTime = frame.Time;
             float dt = MathUtil.IsFinite(dtRaw) && dtRaw > 0.0 && dtRaw < 1.0 ? (float)dtRaw : 0f;
+            if (_settings.ApplyDeviceOffsets)
+            {
+                DeviceOffsetRotations offsets = _settings.DeviceOffsets;
+                if (_settings.EstimateControllerOffsets && _settings.ControllerPrior != null)
+                {
+                    // the auto convention: the controllers' offsets are estimated, DeviceOffsets' are the start
+                    if (a.Offsets == null || a.Offsets.Prior != _settings.ControllerPrior)
+                        a.Offsets = new ControllerOffsetEstimator(_settings.ControllerPrior, offsets.Left, offsets.Right);
+                    a.Trackers.Head.Rotation = a.Trackers.Head.Rotation * offsets.Head;
+                    a.Offsets.Add(in a.Trackers, a.Height.InputScale, dt);
+                    a.Offsets.Apply(ref a.Trackers);
+                }
+                else offsets.Apply(ref a.Trackers);
+            }
             TrackerSample head = a.Trackers.Head;
             if (_settings.AutoCalibrateHeight && head.Tracked && head.Position.IsFinite && head.Rotation.IsFinite)
                 a.Height.AddSample(head.Position.Y - floor, head.Rotation * Vec3.UnitZ, dt);
@@ -173,6 +189,7 @@ namespace GeoPose.Core
             Avatar a = _avatars[avatar];
             a.Height.Reset();
             a.Solver.Reset();
+            a.Offsets?.Reset(_settings.DeviceOffsets.Left, _settings.DeviceOffsets.Right);
             a.LastTime = double.NaN;
             a.LastSolveTime = double.NaN;
             a.HistoryScale = float.NaN;

@@ -12,8 +12,16 @@ namespace GeoPose.Core
     {
         /// <summary>Apply <see cref="DeviceOffsets"/> to the input (raw device poses, the XR sources); off for recordings, which hold tracker poses.</summary>
         public bool ApplyDeviceOffsets = true;
-        /// <summary>Device-to-tracker rotations.</summary>
+        /// <summary>Device-to-tracker rotations (<see cref="DeviceOffsetRotations.UseConvention"/> sets a controller convention's).</summary>
         public DeviceOffsetRotations DeviceOffsets = new DeviceOffsetRotations();
+        /// <summary>
+        /// The <see cref="ControllerConvention.Auto"/> convention: estimate the controllers' offsets
+        /// while the user plays (<see cref="ControllerOffsetEstimator"/>, against <see cref="ControllerPrior"/>);
+        /// DeviceOffsets' Left and Right are then only the starting point. Applies with <see cref="ApplyDeviceOffsets"/>.
+        /// </summary>
+        public bool EstimateControllerOffsets;
+        /// <summary>The training trackers' prior the estimate fits against (the resource set's geopose-controller-prior.csv).</summary>
+        public ControllerPrior ControllerPrior;
         /// <summary>Measure the user's standing eye height automatically (see <see cref="HeightCalibration"/>).</summary>
         public bool AutoCalibrateHeight = true;
         /// <summary>Standing eye height of the training data, metres: inputs are scaled to it (the resource set's constant).</summary>
@@ -29,6 +37,7 @@ namespace GeoPose.Core
             if (DeviceOffsets == null) return "DeviceOffsets is null";
             if (Pipeline == null) return "Pipeline is null";
             if (Rig == null) return "Rig is null";
+            if (EstimateControllerOffsets && ControllerPrior == null) return "EstimateControllerOffsets needs a ControllerPrior (" + ControllerPrior.FileName + " beside the models)";
             if (!DeviceOffsets.Head.IsFinite || !DeviceOffsets.Left.IsFinite || !DeviceOffsets.Right.IsFinite || !(DeviceOffsets.Head.NormSquared > 0.5f) || !(DeviceOffsets.Left.NormSquared > 0.5f) || !(DeviceOffsets.Right.NormSquared > 0.5f))
                 return "DeviceOffsets must be unit rotations";
             if (!(TrainingEyeHeight >= HeightCalibration.MinEyeHeight && TrainingEyeHeight <= HeightCalibration.MaxEyeHeight))

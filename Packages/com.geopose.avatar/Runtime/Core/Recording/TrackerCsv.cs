@@ -88,6 +88,8 @@ namespace GeoPose.Core
         LineTooLong,
         /// <summary>A file has more rows than the reader's row limit (<see cref="TrackerCsvReader.DefaultMaxRows"/> unless given).</summary>
         TooManyRows,
+        /// <summary>A <c># controllers:</c> line names no known convention (<see cref="ControllerConventions.Names"/>).</summary>
+        BadControllers,
     }
 
     /// <summary>Whole-file findings of <see cref="TrackerCsvReader"/>: rows that parse but whose times look wrong.</summary>

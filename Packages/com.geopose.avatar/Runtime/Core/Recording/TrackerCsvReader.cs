@@ -60,6 +60,7 @@ namespace GeoPose.Core
                 if (!NextLine(out tooLong)) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.MissingHeader, null));
                 if (tooLong) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.LineTooLong, LineText()));
                 if (!IsSkippable(LineSpan())) break;
+                ReadControllersComment();
             }
             ReadOnlySpan<char> header = LineSpan();
             if (header.Length > 0 && header[0] == '\uFEFF') header = header.Slice(1); // a byte-order mark read as text
@@ -79,6 +80,28 @@ namespace GeoPose.Core
             }
             _fieldCount = count;
         }
+
+        /// <summary>Prefix of the comment line, before the header, that names the file's controller convention.</summary>
+        public const string ControllersComment = "controllers:";
+
+        // "# controllers: NAME" before the header: the convention the controller rotations are in.
+        void ReadControllersComment()
+        {
+            ReadOnlySpan<char> line = LineSpan().Trim();
+            if (line.Length == 0 || line[0] != '#') return;
+            line = line.Slice(1).Trim();
+            if (!line.StartsWith(ControllersComment.AsSpan(), StringComparison.OrdinalIgnoreCase)) return;
+            string name = line.Slice(ControllersComment.Length).Trim().ToString();
+            if (!ControllerConventions.TryParse(name, out ControllerConvention c))
+                throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.BadControllers, name));
+            Controllers = c;
+        }
+
+        /// <summary>
+        /// The controller convention the file declares (a <c># controllers: NAME</c> line before the
+        /// header, NAME one of <see cref="ControllerConventions.Names"/>), or null when it declares none.
+        /// </summary>
+        public ControllerConvention? Controllers { get; private set; }
 
         /// <summary>Opens a file.</summary>
         public static TrackerCsvReader Open(string path) => new TrackerCsvReader(new StreamReader(path), path, ownsReader: true);

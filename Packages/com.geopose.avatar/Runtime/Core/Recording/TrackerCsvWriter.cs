@@ -37,6 +37,13 @@ namespace GeoPose.Core
             _writer.Write('\n');
         }
 
+        /// <summary>Declares the controller convention of the rotations to come (<c># controllers: NAME</c>); call it before the header.</summary>
+        public void WriteControllers(ControllerConvention c)
+        {
+            if (_headerWritten) throw new InvalidOperationException("the controller convention must be written before the header");
+            WriteComment(TrackerCsvReader.ControllersComment + " " + ControllerConventions.Name(c));
+        }
+
         /// <summary>Writes the header if it was not written yet (WriteFrame does it on the first row).</summary>
         public void WriteHeader()
         {

@@ -43,12 +43,13 @@ namespace GeoPose.Tests.Unity
         }
 
         [Test]
-        public void DefaultControllerOffsetsMakeTPoseControllersIdentity()
+        public void DefaultControllerOffsetsMakeTPoseGripPosesIdentity()
         {
-            // In the T-pose the left controller's forward points along the arm (-X), the right one's to +X.
+            // A grip pose held in the T-pose, palms down: its forward (Unity +Z, OpenXR's -Z: little
+            // finger to thumb) points ahead, its up along the arm towards the body.
             var frame = new TrackerFrame(0, new TrackerSample(Vec3.Zero, Quat.Identity),
-                new TrackerSample(Vec3.Zero, UnityConvert.ToCore(Quaternion.LookRotation(Vector3.left, Vector3.up))),
-                new TrackerSample(Vec3.Zero, UnityConvert.ToCore(Quaternion.LookRotation(Vector3.right, Vector3.up))));
+                new TrackerSample(Vec3.Zero, UnityConvert.ToCore(Quaternion.LookRotation(new Vector3(0f, 0f, 1f), Vector3.right))),
+                new TrackerSample(Vec3.Zero, UnityConvert.ToCore(Quaternion.LookRotation(new Vector3(0f, 0f, 1f), Vector3.left))));
             new DeviceOffsets().Apply(ref frame);
             Assert.That(Quat.AngleDeg(frame.Head.Rotation, Quat.Identity), Is.LessThan(0.05f));
             Assert.That(Quat.AngleDeg(frame.Left.Rotation, Quat.Identity), Is.LessThan(0.05f));
