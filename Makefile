@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior
 
 setup: setup-python setup-dotnet
 
@@ -105,6 +105,12 @@ headset-acceptance: setup-python setup-dotnet
 	    dotnet dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll replay "$(HEADSET)/$$r.csv" --truth "$$f" \
 	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-warmup --quiet || exit 1; done; done
 	$(GEOPOSE) acceptance --runs "$(ACCEPT)/runs" --out "$(REPORT)/headset-acceptance.md" --command "make headset-acceptance"
+
+# The auto controller convention's prior (Runtime/Models/geopose-controller-prior.csv) from the
+# train side of the held-out split, and the estimate's error on the test side's clips of 10 s or
+# more (Documentation~/controllers.md). Seconds once the dataset is prepared.
+controller-prior: setup-python prepare
+	$(GEOPOSE) controller-prior --dataset "$(ABS_BUILD)/dataset" --out "$(abspath $(PKG))/Runtime/Models"
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"

@@ -64,6 +64,8 @@ def build(x: np.ndarray) -> dict:
 
 def write(prior: dict, out: Path, source: str) -> Path:
     keys = np.array([k for cells in prior.values() for k in cells])
+    if len(keys) == 0:
+        raise SystemExit(f"controller-prior: no cube holds {MIN_FRAMES} frames of one hand: too little data for a prior")
     lo, hi = keys.min(axis=0), keys.max(axis=0)
     n = hi - lo + 1
     lines = [f"# GeoPose controller prior from {source}: per {CELL:g} m cube of hand position relative to the HMD "
@@ -82,10 +84,75 @@ def write(prior: dict, out: Path, source: str) -> Path:
     return out
 
 
-def from_dataset(dataset: Path, out: Path, split: str = "heldout") -> Path:
-    """The prior from the train side of a prepared dataset's split (no test clip contributes)."""
+def estimate(prior: dict, x: np.ndarray) -> list:
+    """The runtime's estimate (ControllerOffsetEstimator once it has seen every frame) for each hand of
+    tracker inputs X (T, 27) in the avatar frame, where the heading is the identity: the Davenport
+    average of conj(R_hand) P_cube weighted by the cube's weight. None for a hand never in a cube."""
+    out = []
+    for hand, (p, q) in zip(HANDS, _hand_samples(x)):
+        cells = prior[hand]
+        keys = [tuple(int(v) for v in k) for k in np.floor(p / CELL).astype(np.int64)]
+        hit = [i for i, k in enumerate(keys) if k in cells]
+        if not hit:
+            out.append(None)
+            continue
+        mean = np.array([cells[keys[i]][1] for i in hit])
+        w = np.array([cells[keys[i]][2] for i in hit])
+        qc = q[hit] * np.array([-1.0, -1.0, -1.0, 1.0])
+        x1, y1, z1, w1 = qc.T
+        x2, y2, z2, w2 = mean.T
+        s = np.stack([w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2, w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                      w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2, w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2], axis=1)
+        out.append(mean_rotation(s * np.sqrt(w)[:, None] / np.sqrt(w.mean()))[0])
+    return out
+
+
+def heldout_bias(d, prior: dict, split: str, min_frames: int = 600) -> list:
+    """Per test-side clip of at least min_frames (10 s): the estimate's angle from the truth (no
+    offset: the identity), degrees, per hand. Equivariance makes this the error for any offset."""
+    rows = []
+    for c, s, e in d.segments(split, "test"):
+        if e - s < min_frames:
+            continue
+        est = estimate(prior, d.x[d.starts[c] + s:d.starts[c] + e].astype(np.float64))
+        ang = [float(np.degrees(2 * np.arccos(min(1.0, abs(q[3]))))) if q is not None else float("nan") for q in est]
+        rows.append((d.clips[c]["clip"], e - s, ang[0], ang[1]))
+    return rows
+
+
+def hanging_hands(x: np.ndarray) -> list:
+    """What the tracker axes mean on a real hand: over frames where a hand hangs at the side (more
+    than 0.65 m below the HMD, over 0.12 m out to the side, within 0.2 m of it front to back), the
+    mean direction (avatar axes) of the fingers (the tracker's -X left, +X right), of the palm's
+    normal on its inner side (-Y) and of the thumb (+Z): (hand, frames, fingers, palm, thumb)."""
+    rows = []
+    for k, hand, sign in ((1, "left", -1.0), (2, "right", 1.0)):
+        rel = x[:, 9 * k:9 * k + 3] - x[:, 0:3]
+        low = (rel[:, 1] < -0.65) & (np.abs(rel[:, 0]) > 0.12) & (np.abs(rel[:, 2]) < 0.2)
+        r = g.sixd_decode(x[low, 9 * k + 3:9 * k + 9])
+        rows.append((hand, int(low.sum()), (r @ np.array([sign, 0.0, 0.0])).mean(0),
+                     (r @ np.array([0.0, -1.0, 0.0])).mean(0), (r @ np.array([0.0, 0.0, 1.0])).mean(0)))
+    return rows
+
+
+def from_dataset(dataset: Path, out: Path, split: str = "heldout") -> str:
+    """The prior from the train side of a prepared dataset's split (no test clip contributes), and
+    the estimate's error on the test side's clips of 10 s or more."""
     from .dataset import Dataset
     d = Dataset.load(Path(dataset))
     segs = d.segments(split, "train")
     x = np.concatenate([d.x[d.starts[c] + s:d.starts[c] + e] for c, s, e in segs]).astype(np.float64)
-    return write(build(x), out, f"the {split} split's train side ({len(x)} frames)")
+    prior = build(x)
+    path = write(prior, out, f"the {split} split's train side ({len(x)} frames)")
+    rows = heldout_bias(d, prior, split)
+    v = lambda a: "(" + ", ".join(f"{c:+.2f}" for c in a) + ")"
+    lines = [str(path), "hands hanging at the side, mean directions in avatar axes (x right, y up, z forward):"]
+    lines += [f"  {h} ({n} frames): fingers {v(f)}, palm {v(p)}, thumb {v(t)}" for h, n, f, p, t in hanging_hands(x)]
+    lines += [f"auto estimate on the {split} test side, {len(rows)} clips of 10 s or more (degrees from the truth):"]
+    lines += [f"  {clip} ({n} frames): left {l:.1f}, right {r:.1f}" for clip, n, l, r in rows]
+    for k, name in ((2, "left"), (3, "right")):
+        v = np.array([row[k] for row in rows if np.isfinite(row[k])])
+        if len(v):
+            lines.append(f"  {name}: quartiles {np.percentile(v, 25):.1f} / {np.percentile(v, 50):.1f} / {np.percentile(v, 75):.1f}, "
+                         f"within 10 deg: {int((v <= 10).sum())} of {len(v)}")
+    return "\n".join(lines)
