@@ -332,7 +332,7 @@ namespace GeoPose.Avatar
         }
 
         /// <summary>The Auto convention's estimate (null unless it runs): <see cref="ControllerOffsetEstimator.Offset"/> per hand.</summary>
-        public ControllerOffsetEstimator ControllerOffsetEstimate => _driver?.ControllerOffsets(0);
+        public ControllerOffsetEstimator ControllerOffsetEstimate => _settings.EstimateControllerOffsets ? _driver?.ControllerOffsets(0) : null;
 
         /// <summary>Sets the user's standing eye height from the HMD now (the user stands straight, looking ahead). Returns false when implausible.</summary>
         public bool CalibrateHeight() => _driver != null && _driver.CalibrateHeight(0);
