@@ -12,20 +12,24 @@ def _prepare(a):
     s = prepare(Path(a.data), Path(a.out), seed=a.seed, workers=a.workers, force=a.force)
     print_summary(s)
     if s["clips"] == 0:
+        from .errors import EXIT_REFUSED
         print("prepare: no clip could be read", file=sys.stderr)
-        return 1
+        return EXIT_REFUSED
     return 0
 
 
 def _train(a):
-    from .train import TrainConfig, train
-    cfg = TrainConfig.from_dict(json.loads(Path(a.config).read_text())) if a.config else TrainConfig()
+    from .train import TrainConfig, read_config, train
+    cfg = read_config(Path(a.config)) if a.config else TrainConfig()
     for k in ("mode", "frame", "split", "iterations", "batch", "seed", "threads", "init", "max_clips",
               "val_every", "ckpt_every", "chunks"):
         v = getattr(a, k, None)
         if v is not None:
             setattr(cfg, k, v)
-    cfg.__post_init__()
+    try:
+        cfg.__post_init__()
+    except ValueError as e:
+        raise SystemExit(f"train: {e}") from None
     r = train(Path(a.dataset), Path(a.out), cfg)
     print(f"trained {r['step']} iterations at {r['it_per_s']:.2f} it/s on {r['world_size']} process(es)")
     return 0
@@ -37,8 +41,9 @@ def _evaluate(a):
 
 
 def _calibrate_sources(a):
+    from .outputs import check_file
     from .source_calibration import TABLE, write
-    print(write(Path(a.data), Path(a.out) if a.out else TABLE))
+    print(write(Path(a.data), check_file(Path(a.out) if a.out else TABLE, "calibrate-sources: --out")))
     return 0
 
 
@@ -57,6 +62,13 @@ def _ablation(a):
     import sys as _sys
     from .dataset import Dataset
     from .evaluate import ablation_report
+    from .outputs import check_folder, plain_name
+    from .train import model_from_checkpoint
+    if a.name:
+        plain_name(a.name, "ablation: --name")
+    check_folder(Path(a.report), "ablation: --report")
+    for ck in a.models:                # every network is checked before the first is scored
+        model_from_checkpoint(Path(ck))
     cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
     print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note, a.name))
     return 0
@@ -71,14 +83,17 @@ def _export(a):
 
 
 def _ship(a):
+    from .outputs import check_file
     from .train import strip_checkpoint
+    check_file(Path(a.out), "ship: --out")
     print(strip_checkpoint(Path(a.checkpoint), Path(a.out)))
     return 0
 
 
 def _golden(a):
     from .golden import write_frame_golden
-    print(write_frame_golden(Path(a.out)))
+    from .outputs import check_folder
+    print(write_frame_golden(check_folder(Path(a.out), "golden: --out")))
     return 0
 
 
@@ -106,10 +121,20 @@ def _recording(a):
                              grip_offset=tuple(a.grip_offset) if a.grip_offset else (0.0, 0.0),
                              lost=_lost(a.lost),
                              seed=a.seed, decimals=a.decimals, truth_positions=not a.no_truth_positions)
+    warnings = []
     for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate,
-                             model=Path(a.model) if a.model else None, name=a.name, headset=headset):
+                             model=Path(a.model) if a.model else None, name=a.name, headset=headset,
+                             warnings=warnings):
         print(p)
-    return 0
+    return _warned(warnings)
+
+
+def _warned(warnings) -> int:
+    """Print each warning as a WARNING line; EXIT_WARNING if there was one."""
+    from .errors import EXIT_WARNING
+    for w in warnings:
+        print(f"WARNING: {w}", file=sys.stderr)
+    return EXIT_WARNING if warnings else 0
 
 
 def main(argv=None) -> int:
@@ -216,5 +241,27 @@ def main(argv=None) -> int:
     return a.fn(a)
 
 
+def run(argv=None) -> int:
+    """main() as a process: a refusal (SystemExit with a message, a MocapError) prints its message
+    without a traceback and exits EXIT_REFUSED; any other exception is a bug, EXIT_INTERNAL with
+    its traceback."""
+    import traceback
+    from .errors import EXIT_INTERNAL, EXIT_REFUSED, MocapError
+    try:
+        return main(argv)
+    except SystemExit as e:
+        if isinstance(e.code, str):
+            print(e.code, file=sys.stderr)
+            return EXIT_REFUSED
+        raise
+    except MocapError as e:
+        print(e, file=sys.stderr)
+        return EXIT_REFUSED
+    except Exception:
+        traceback.print_exc()
+        print("geopose: internal error (the traceback above is a bug: please report it)", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run())

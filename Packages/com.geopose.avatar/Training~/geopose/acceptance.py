@@ -75,8 +75,8 @@ def table(runs: dict, command: str) -> str:
 
 
 def main(a) -> int:
-    path = Path(a.out)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from .outputs import check_file
+    path = check_file(Path(a.out), "acceptance: --out")
     path.write_text(table(read_runs(Path(a.runs)), a.command or "python3 -m geopose acceptance"))
     print(path)
     return 0

@@ -45,8 +45,45 @@ class ClipInfo:
     description: str = ""
 
 
-def find_motion_files(data: Path) -> list[Path]:
-    return sorted(p for p in data.rglob("*") if p.is_file() and p.name.lower().endswith(MOTION_SUFFIXES))
+def find_motion_files(data: Path, problems: list | None = None) -> list[Path]:
+    """Every motion file under ``data``, following symbolic links to folders. What cannot be read
+    is appended to ``problems`` as (path relative to data, reason): a link back to a folder above
+    it (a loop) or to a folder already read, a broken link, a folder that cannot be listed."""
+    problems = [] if problems is None else problems
+    files, seen, stack = [], {}, [Path(data)]
+    while stack:
+        d = stack.pop()
+        rel = d.relative_to(data).as_posix()
+        try:
+            st = d.stat()
+            key = (st.st_dev, st.st_ino)
+            if key in seen:
+                problems.append((rel, f"{d}: symbolic link to the folder {seen[key]!r}, which is read already "
+                                      f"(a loop, or a second path to the same clips): not followed"))
+                continue
+            seen[key] = rel
+            entries = sorted(os.scandir(d), key=lambda e: e.name)
+        except OSError as e:
+            problems.append((rel, f"{d}: cannot list the folder: {e.strerror or e}"))
+            continue
+        folders = []
+        for e in entries:
+            p = Path(e.path)
+            try:
+                if e.is_dir():
+                    folders.append(p)
+                elif e.is_file():
+                    if e.name.lower().endswith(MOTION_SUFFIXES):
+                        files.append(p)
+                elif e.name.lower().endswith(MOTION_SUFFIXES) and p.exists():
+                    problems.append((p.relative_to(data).as_posix(), f"{p}: not a regular file (a FIFO or device)"))
+                elif e.is_symlink() and not p.exists():
+                    problems.append((p.relative_to(data).as_posix(), f"{p}: broken symbolic link (to "
+                                                                     f"{os.readlink(p)!r})"))
+            except OSError as err:
+                problems.append((p.relative_to(data).as_posix(), f"{p}: {err.strerror or err}"))
+        stack.extend(reversed(folders))
+    return sorted(files)
 
 
 def _stem(p: Path) -> str:
@@ -76,11 +113,20 @@ def describe(path: Path, data: Path, manifest: dict) -> ClipInfo:
 
 
 def read_manifest(data: Path) -> dict:
+    """MANIFEST.tsv's rows by path (UTF-8, a byte-order mark allowed); SystemExit naming the file
+    when it cannot be read or has no 'path' column."""
     f = data / "MANIFEST.tsv"
     if not f.exists():
         return {}
-    with open(f, newline="") as fh:
-        return {r["path"]: r for r in csv.DictReader(fh, delimiter="\t")}
+    try:
+        with open(f, newline="", encoding="utf-8-sig") as fh:
+            rows = list(csv.DictReader(fh, delimiter="\t"))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise SystemExit(f"prepare: {f}: cannot read: {e}") from None
+    if rows and "path" not in rows[0]:
+        raise SystemExit(f"prepare: {f}:1: no 'path' column (columns: {', '.join(map(str, rows[0]))}; "
+                         f"tab-separated)")
+    return {r["path"]: r for r in rows}
 
 
 def _load(args):
@@ -183,7 +229,8 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     if not data.is_dir():
         raise SystemExit(f"prepare: data folder not found: {data}" if not data.exists() else
                          f"prepare: --data {data} is not a folder")
-    files = find_motion_files(data)
+    unreadable = []
+    files = find_motion_files(data, unreadable)
     fp = _fingerprint(files, seed)
     summary_file = out / "summary.json"
     if not force and summary_file.exists():
@@ -198,6 +245,8 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     manifest = read_manifest(data)
     infos = [describe(p, data, manifest) for p in files]
     t0 = time.time()
+    if workers is not None and workers < 0:
+        raise SystemExit(f"prepare: --workers {workers} must be >= 1 (0 or none: up to 4)")
     workers = workers or min(os.cpu_count() or 1, 4)
     results = []
     jobs = list(zip(files, infos))
@@ -214,6 +263,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     bar.close()
     ok = [(i, a) for i, a in results if isinstance(a, dict)]
     skipped = [(i, a) for i, a in results if not isinstance(a, dict)]
+    skipped += [(ClipInfo(rel, "", "", "", "", rel), why) for rel, why in unreadable]
     namings = {i.clip: i.naming for i, _ in ok}
     kept, dups = dedupe([i for i, _ in ok], namings)
     arrays = {i.clip: a for i, a in ok}
@@ -297,11 +347,19 @@ class Dataset:
         f = folder / "data.npz"
         if not f.exists():
             raise SystemExit(f"no prepared dataset in {folder}: run `prepare` first")
-        d = np.load(f)
-        with open(folder / "manifest.tsv", newline="") as fh:
-            clips = list(csv.DictReader(fh, delimiter="\t"))
-        return cls(folder, d["x"], d["y"], d["origin"], d["m"], d["offsets"], d["starts"], clips,
-                   json.loads((folder / "splits.json").read_text()))
+        try:
+            d = np.load(f)
+            arrays = [d[k] for k in ("x", "y", "origin", "m", "offsets", "starts")]
+            with open(folder / "manifest.tsv", newline="") as fh:
+                clips = list(csv.DictReader(fh, delimiter="\t"))
+            splits = json.loads((folder / "splits.json").read_text())
+        except Exception as e:          # a damaged or half-copied dataset folder
+            raise SystemExit(f"dataset {folder} is damaged or incomplete ({type(e).__name__}: {e}): "
+                             f"run `prepare` again with --force") from None
+        if len(clips) + 1 != len(arrays[5]):
+            raise SystemExit(f"dataset {folder} is damaged: manifest.tsv lists {len(clips)} clips, data.npz "
+                             f"holds {len(arrays[5]) - 1}: run `prepare` again with --force")
+        return cls(folder, *arrays, clips, splits)
 
     def segments(self, split: str, side: str) -> list:
         if split == "all":

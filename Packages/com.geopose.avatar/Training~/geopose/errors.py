@@ -21,3 +21,10 @@ class MocapError(Exception):
 
     def __reduce__(self):  # picklable across worker processes
         return (MocapError, (self.file, self.line, self.reason))
+
+
+# Exit codes of `python3 -m geopose` (the same meanings as the replay CLI's; Documentation~/index.md,
+# "Exit codes"). argparse's own usage errors are 2 as well.
+EXIT_REFUSED = 2    # input, argument or output place that cannot give a true result: named, nothing written
+EXIT_WARNING = 3    # the outputs were written, but a WARNING line says why they are doubtful
+EXIT_INTERNAL = 70  # a bug: a traceback, never a refusal

@@ -23,6 +23,7 @@ from . import skeleton as sk
 from .dataset import Dataset, prepare
 from .export import RATE_HZ
 from .inference import run_streaming, run_windowed
+from .outputs import check_folder, plain_name
 from .smoothing import smooth_pose
 
 PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
@@ -98,6 +99,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
     net = model_from_checkpoint(model_path)
     net_b = model_from_checkpoint(head_world) if head_world else None
     segs = ds.segments(split, "test") if split != "all" else ds.segments("all", "")
+    require_test_frames(ds, split, segs)
     train_side = ds.segments(split, "train") if split != "all" else segs
     ratio = hung_pelvis_ratio(ds, train_side)
     by_clip: dict = {}
@@ -302,6 +304,14 @@ def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip, name):
     return out
 
 
+def require_test_frames(ds: Dataset, split: str, segs) -> None:
+    """SystemExit when the split's test side holds no frame: there is nothing to score, and a
+    report of no methods must not be written."""
+    if sum(e - s for _, s, e in segs) <= 0:
+        raise SystemExit(f"evaluate: split '{split}' of the dataset {ds.folder} has no test frames "
+                         f"({len(ds.clips)} clip(s)): nothing to score (use --split all, or a dataset with more trials)")
+
+
 def require_finite_predictions(name: str, preds: list, clips: list, ds: Dataset) -> None:
     """SystemExit naming the first clip on which a network's output is not finite: a NaN 6D
     decodes to a fixed, plausible-looking rotation, so it must stop here, not reach a metric."""
@@ -316,7 +326,9 @@ def main(a) -> int:
     for p in (a.model, a.head_world):   # a missing, unsafe or non-finite network stops before any data is read
         if p:
             model_from_checkpoint(Path(p))
-    report = Path(a.report)
+    if a.tag:
+        plain_name(a.tag, "evaluate: --tag")
+    report = check_folder(Path(a.report), "evaluate: --report")
     dataset = Path(a.dataset) if a.dataset else report.parent / "dataset"
     if a.data:
         s = prepare(Path(a.data), dataset)
@@ -325,6 +337,13 @@ def main(a) -> int:
             for r in s["skipped"]:
                 print("  " + r["reason"], file=sys.stderr)
     ds = Dataset.load(dataset)
+    if a.plot_clip:
+        test = sorted({ds.clips[c]["clip"] for c, _, _ in
+                       (ds.segments(a.split, "test") if a.split != "all" else ds.segments("all", ""))})
+        if a.plot_clip not in test:
+            raise SystemExit(f"evaluate: --plot-clip {a.plot_clip!r} is not a test clip of split '{a.split}' in "
+                             f"{dataset} (manifest.tsv names the clips; {len(test)} on the test side"
+                             + (f", e.g. {test[0]!r})" if test else ")"))
     res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None,
                    windowed=not a.streaming_only)
     cmd = a.command or "python3 -m geopose " + " ".join(sys.argv[1:])

@@ -16,6 +16,7 @@ from torch import nn
 
 from . import jsonio
 from . import skeleton as sk
+from .outputs import AtomicFiles, check_folder
 from .train import model_from_checkpoint
 from .weights import write_weights
 
@@ -99,28 +100,44 @@ def require_finite_output(net, x, source) -> None:
 
 
 def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed: int = 0) -> list[Path]:
-    net = model_from_checkpoint(checkpoint)      # refuses NaN / inf parameters and buffers by name
+    """Both graphs, the weights file and their checksums into ``out`` (golden-model.json into
+    ``golden``), all or nothing: every check runs before anything is written, the files are written
+    under temporary names and renamed together at the end, so a failed export leaves the previous
+    model files, which the checksum file must match, as they were."""
+    net = model_from_checkpoint(checkpoint)      # refuses NaN / inf / absurd parameters and buffers by name
     n, hdim = net.n_units, net.cfg.lstm_hidden
     win, stream = Windowed(net).eval(), Streaming(net).eval()
     x = torch.zeros(2, WINDOW, sk.X_DIM) + net.x_mean
     require_finite_output(net, x, f"checkpoint {checkpoint}")
-    out.mkdir(parents=True, exist_ok=True)
-    paths = [
-        _export(win, (x,), out / "geopose-windowed.onnx", ["x"], ["y"], {"x": {0: "batch"}, "y": {0: "batch"}},
-                "windowed"),
-        _export(stream, (x[:, 0], torch.zeros(n, 2, hdim), torch.zeros(n, 2, hdim)), out / "geopose-streaming.onnx",
+    check_folder(out, "export: --out")
+    if golden is not None:
+        check_folder(golden, "export: --golden")
+    names = ["geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes"]
+    with AtomicFiles() as files:
+        tmp = [files.tmp(out / name) for name in names]
+        _export(win, (x,), tmp[0], ["x"], ["y"], {"x": {0: "batch"}, "y": {0: "batch"}}, "windowed")
+        _export(stream, (x[:, 0], torch.zeros(n, 2, hdim), torch.zeros(n, 2, hdim)), tmp[1],
                 ["x", "h", "c"], ["y", "h_out", "c_out"],
                 {"x": {0: "batch"}, "h": {1: "batch"}, "c": {1: "batch"}, "y": {0: "batch"},
-                 "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming"),
-        write_weights(net, out / "geopose-weights.bytes"),
-    ]
-    paths.append(write_checksums(paths))
-    if golden is not None:
-        paths.append(write_model_golden(net, golden, seed))
-    return paths
+                 "h_out": {1: "batch"}, "c_out": {1: "batch"}}, "streaming")
+        try:
+            write_weights(net, tmp[2])
+        except ValueError as e:                  # a value check of the weights file
+            raise SystemExit(f"export: {e}") from None
+        files.tmp(out / CHECKSUM_FILE).write_bytes(checksum_text(dict(zip(names, tmp))))
+        if golden is not None:
+            write_model_golden(net, golden, seed, target=files.tmp(golden / GOLDEN_FILE))
+        return files.commit()
 
 
 CHECKSUM_FILE = "geopose-models.sha256"
+GOLDEN_FILE = "golden-model.json"
+
+
+def checksum_text(files: dict) -> bytes:
+    """The checksum file's bytes for {name in the folder: file holding its bytes}."""
+    return "".join(f"{hashlib.sha256(Path(p).read_bytes()).hexdigest()}  {name}\n"
+                   for name, p in files.items()).encode("ascii")
 
 
 def write_checksums(paths: list[Path]) -> Path:
@@ -129,20 +146,20 @@ def write_checksums(paths: list[Path]) -> Path:
     (a NaN in an initializer, a truncated copy) is refused by name instead of loading silently.
     `sha256sum -c geopose-models.sha256` checks the folder by hand."""
     folder = paths[0].parent
-    lines = []
     for p in paths:
         if p.parent != folder:
             raise ValueError(f"{p}: not in {folder}; the checksum file lists one folder")
-        lines.append(f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}\n")
     out = folder / CHECKSUM_FILE
-    out.write_bytes("".join(lines).encode("ascii"))
+    out.write_bytes(checksum_text({p.name: p for p in paths}))
     return out
 
 
 @torch.no_grad()
-def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | None = None) -> Path:
+def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | None = None,
+                       target: Path | None = None) -> Path:
     """Input/output pairs from PyTorch for both graphs (ONNX Runtime must match within 1e-4).
-    Inputs are plausible X: the normalisation mean plus noise, unless real X are given."""
+    Inputs are plausible X: the normalisation mean plus noise, unless real X are given. Written to
+    ``target`` when given (export's temporary name), else to folder/golden-model.json."""
     rng = np.random.default_rng(seed)
     mean, std = net.x_mean.numpy(), net.x_std.numpy()
     if inputs is None:
@@ -165,7 +182,7 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
                      "Model files: Runtime/Models/geopose-{windowed,streaming}.onnx. Tolerance 1e-4.",
            "windowed": win_cases, "streaming": stream}
     folder.mkdir(parents=True, exist_ok=True)
-    path = folder / "golden-model.json"
+    path = target or folder / GOLDEN_FILE
     path.write_text(jsonio.dumps(doc))          # strict: a non-finite golden value is refused
     return path
 

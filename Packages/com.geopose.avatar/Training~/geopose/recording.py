@@ -24,6 +24,7 @@ from . import metrics as MX
 from . import skeleton as sk
 from .readers import load_motion
 from .geometry import slerp
+from .outputs import AtomicFiles, check_file, check_folder, plain_name
 
 HEADER = ["t"] + [f"{t}_{c}" for t in sk.TRACKERS for c in ("px", "py", "pz", "qx", "qy", "qz", "qw")] + \
          [f"{t}_tracked" for t in sk.TRACKERS]
@@ -59,6 +60,17 @@ class HeadsetOptions:
             raise SystemExit(f"recording: --lost tracker '{self.lost[2]}' is not one of {', '.join(TRACKER_NAMES)}")
         if not (3 <= self.decimals <= 9):
             raise SystemExit(f"recording: --decimals {self.decimals} must be 3-9")
+        if not abs(self.floor_offset) <= 1.0:                                   # also NaN
+            raise SystemExit(f"recording: --floor-offset {self.floor_offset} m must be within +-1 m")
+        if self.time_step_back is not None and not (0 <= self.time_step_back[0] < 1e6 and 0 < self.time_step_back[1] <= 60):
+            raise SystemExit(f"recording: --time-step-back AT BY {self.time_step_back}: AT must be 0-1e6 s, "
+                             f"BY in (0, 60] s")
+        cm, deg = self.grip_offset
+        if not (abs(cm) <= 30 and abs(deg) <= 180):
+            raise SystemExit(f"recording: --grip-offset CM DEG {self.grip_offset}: CM must be within +-30, DEG +-180")
+        if self.lost is not None and not (0 <= self.lost[0] < 1e6 and 0 < self.lost[1] < 1e6):
+            raise SystemExit(f"recording: --lost AT SECONDS {self.lost[0]} {self.lost[1]}: AT must be 0-1e6 s, "
+                             f"SECONDS in (0, 1e6) s")
 
 
 def _interp(tp, tq, times, fps):
@@ -168,15 +180,36 @@ def headset_session(tp, tq, fps: float, rate: float, o: HeadsetOptions):
 
 def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 0.0, rate: float = 60.0,
                     model: Path | None = None, name: str = "replay",
-                    headset: HeadsetOptions | None = None) -> list[Path]:
+                    headset: HeadsetOptions | None = None, warnings: list | None = None) -> list[Path]:
+    """The CSV and truth file of ``seconds`` of the clip from ``start``. A clip shorter than that
+    gives what it has, with a line appended to ``warnings``."""
     o = headset or HeadsetOptions()
     if not (1.0 <= rate <= 1000.0):
         raise SystemExit(f"recording: --rate {rate} Hz must be within 1-1000")
+    if not (0 < seconds <= 3600 and 0 <= start < float("inf")):                # also NaN
+        raise SystemExit(f"recording: --seconds {seconds} must be in (0, 3600] and --start {start} finite and >= 0")
+    plain_name(name, "recording: --name")
+    check_folder(out, "recording: --out")
+    csv_path, truth_path = check_file(out / f"{name}.csv", "recording:"), check_file(out / f"{name}-truth.json", "recording:")
+    if model is not None:
+        from .train import model_from_checkpoint
+        model_from_checkpoint(model)              # a bad --model stops before the clip is read
     clip = F.canonicalize(load_motion(str(file)))
     f0 = int(round(start * clip.fps))
+    last = (clip.frames - 35) / clip.fps          # the latest start that leaves one window
+    if f0 > clip.frames - 35:
+        raise SystemExit(f"recording: --start {start:g} s is out of range: {file} has {clip.frames} frames at "
+                         f"{clip.fps:g} Hz ({clip.frames / clip.fps:.2f} s), so --start must be 0-{max(last, 0):.2f} s "
+                         f"(a recording needs at least 35 frames)" if last >= 0 else
+                         f"recording: {file} has only {clip.frames} frames at {clip.fps:g} Hz, fewer than the 35 a "
+                         f"recording needs")
     n = min(int(round(seconds * clip.fps)), clip.frames - f0)
     if n < 35:
-        raise SystemExit(f"recording: {file} has only {clip.frames - f0} frames after {start} s")
+        raise SystemExit(f"recording: --seconds {seconds:g} gives {n} frames at {clip.fps:g} Hz, fewer than the 35 "
+                         f"a recording needs")
+    if n < int(round(seconds * clip.fps)) and warnings is not None:
+        warnings.append(f"recording: --seconds {seconds:g} asked, but {file} has only {n / clip.fps:.2f} s after "
+                        f"--start {start:g} s: wrote {n} frames")
     clip = replace(clip, rotations=clip.rotations[f0:f0 + n], positions=clip.positions[f0:f0 + n])
     tp0, tr0 = F.trackers(clip)
     source_eye, _ = standing_eye_height(tp0, tr0, clip.fps)
@@ -187,19 +220,24 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
     eye -= o.floor_offset      # above the real floor
     x, y, origin, m = F.features(clip)
     tq = g.mat_to_quat(tr)
-    out.mkdir(parents=True, exist_ok=True)
     stamps, times, pos, quat, tracked = headset_session(tp, tq, clip.fps, rate, o)
     facts = {"rate_hz": rate, "rows": len(stamps), "eye_height_m": round(eye, 5),
              "floor_offset_m": o.floor_offset, "tracking_eye_height_m": round(eye + o.floor_offset, 5),
              "scale": round(scale, 6), "source_eye_height_m": round(source_eye, 5),
              "standing_seconds": round(float(standing.sum()) / clip.fps, 3),
              "options": {k: v for k, v in asdict(o).items() if k not in ("decimals", "truth_positions")}}
-    csv_path = out / f"{name}.csv"
     comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames), {rate:g} Hz, "
                f"Unity tracking space, metres, seconds\n"
                f"player eye height {eye:.3f} m (clip scaled by {scale:.4f}); tracking floor {o.floor_offset:+.3f} m "
                f"below the real one; {json.dumps(facts['options'], separators=(',', ':'))}")
-    write_csv(csv_path, stamps, pos, quat, comment, tracked, o.decimals)
+    with AtomicFiles() as files:         # the CSV and its truth file are one pair: both or neither
+        write_csv(files.tmp(csv_path), stamps, pos, quat, comment, tracked, o.decimals)
+        _write_truth(files.tmp(truth_path), file, f0, n, clip, facts, o, y, origin, m, x, model)
+        files.commit()
+    return [csv_path, truth_path]
+
+
+def _write_truth(path: Path, file, f0, n, clip, facts, o, y, origin, m, x, model) -> None:
     truth = {"schema": "offsets [22][3] canonical skeleton of the clip (parent frame, m); positions [frames][22][3] "
                        "ground-truth world positions (tracking space) at the 60 Hz ticks t = i/60 of motion time, which "
                        "is the recording's time unless its clock stepped (recording.options); recording: how the "
@@ -214,9 +252,7 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
         truth["positions"] = np.round(true_p, 5).tolist()
     if model is not None:
         truth["expected"] = expected_metrics(model, x, y, origin, m, clip.offsets)
-    truth_path = out / f"{name}-truth.json"
-    truth_path.write_text(json.dumps(truth))
-    return [csv_path, truth_path]
+    path.write_text(json.dumps(truth))
 
 
 def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:

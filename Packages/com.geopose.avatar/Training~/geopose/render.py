@@ -8,6 +8,7 @@ import numpy as np
 
 from . import features as F
 from . import skeleton as sk
+from .outputs import check_folder
 from .readers import load_motion
 
 BONE_COLORS = {"left": "#d9534f", "right": "#3a7bd5", "centre": "#444444"}
@@ -21,8 +22,11 @@ def render_clip(file: Path, out: Path, frame: int = 60) -> list[Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    check_folder(out, "render: --out")
     clip = F.canonicalize(load_motion(str(file)))
-    frame = int(np.clip(frame, 0, clip.frames - 1))
+    if not 0 <= frame < clip.frames:
+        raise SystemExit(f"render: --frame {frame} is out of range: {file} has {clip.frames} frames at "
+                         f"{clip.fps:g} Hz, so --frame must be 0-{clip.frames - 1}")
     tp, tr = F.trackers(clip)
     origin, m = F.avatar_frame(tp, tr)
     _, y, _, _ = F.features(clip)

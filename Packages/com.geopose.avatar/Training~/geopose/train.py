@@ -4,6 +4,8 @@ sequences with the LSTM state carried). Single process, or data-parallel under `
 config; a run resumes from its checkpoint after a stop."""
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import pickle
 import shutil
@@ -23,6 +25,7 @@ from .dataset import Dataset
 from .inference import run_streaming
 from .loss import LossWeights, geopose_loss
 from .model import GeoPoseNet, ModelConfig
+from .outputs import check_folder
 from .progress import bar as progress_bar
 from .sampler import SequenceSampler
 
@@ -75,18 +78,32 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.frame: '{self.frame}' is not avatar|head-world")
         if self.split not in ("paper", "heldout"):
             raise ValueError(f"TrainConfig.split: '{self.split}' is not paper|heldout")
-        for f in ("iterations", "batch", "window", "chunks", "lr_every"):
-            if getattr(self, f) <= 0:
-                raise ValueError(f"TrainConfig.{f} must be positive, got {getattr(self, f)}")
+        for f, hi in (("iterations", 10 ** 9), ("batch", 65536), ("window", 1000), ("chunks", 100),
+                      ("lr_every", 10 ** 9), ("val_every", 10 ** 9), ("ckpt_every", 10 ** 9)):
+            if not 0 < getattr(self, f) <= hi:
+                raise ValueError(f"TrainConfig.{f} must be 1-{hi}, got {getattr(self, f)}")
+        for f in ("seed", "threads", "max_clips"):
+            if getattr(self, f) < 0:
+                raise ValueError(f"TrainConfig.{f} must be >= 0, got {getattr(self, f)}")
+        if not 0 < self.lr <= 1:                                   # also NaN
+            raise ValueError(f"TrainConfig.lr must be in (0, 1], got {self.lr}")
+        if not 0 < self.lr_decay <= 1:
+            raise ValueError(f"TrainConfig.lr_decay must be in (0, 1], got {self.lr_decay}")
+        if not 0 < self.val_fraction < 1:
+            raise ValueError(f"TrainConfig.val_fraction must be in (0, 1): the validation share selects the "
+                             f"checkpoint, got {self.val_fraction}")
         if self.sampler not in ("cover", "full"):
             raise ValueError(f"TrainConfig.sampler: '{self.sampler}' is not cover|full")
         for f in ("warp", "scale"):
             v = getattr(self, f)
-            if len(v) != 2 or not 0 < v[0] <= v[1]:
-                raise ValueError(f"TrainConfig.{f} must be [low, high] with 0 < low <= high, got {v}")
-        for f in ("l1", "l2", "l3", "l4", "grip_m", "grip_deg", "noise_m", "noise_deg", "weight_decay"):
-            if not getattr(self, f) >= 0:
-                raise ValueError(f"TrainConfig.{f} must be >= 0, got {getattr(self, f)}")
+            if len(v) != 2 or not 0.1 <= v[0] <= v[1] <= 10:
+                raise ValueError(f"TrainConfig.{f} must be [low, high] with 0.1 <= low <= high <= 10, got {v}")
+        for f, hi in (("l1", 1e6), ("l2", 1e6), ("l3", 1e6), ("l4", 1e6), ("grip_m", 1.0), ("grip_deg", 180.0),
+                      ("noise_m", 1.0), ("noise_deg", 180.0), ("weight_decay", 1.0)):
+            if not 0 <= getattr(self, f) <= hi:                    # also NaN
+                raise ValueError(f"TrainConfig.{f} must be in [0, {hi:g}], got {getattr(self, f)}")
+        if not all(isinstance(k, int) and not isinstance(k, bool) and k > 0 for k in self.snapshots):
+            raise ValueError(f"TrainConfig.snapshots must be a list of positive steps, got {self.snapshots}")
 
     @property
     def loss_weights(self) -> LossWeights:
@@ -99,11 +116,49 @@ class TrainConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> "TrainConfig":
-        known = {f.name for f in fields(cls)}
-        unknown = set(d) - known
+        """A config from JSON: every field checked for its type (an int where a float is
+        expected is accepted; a string or a bool where a number is expected is not)."""
+        if not isinstance(d, dict):
+            raise ValueError(f"TrainConfig: a JSON object of fields is expected, got {type(d).__name__}")
+        known = {f.name: f for f in fields(cls)}
+        unknown = set(d) - set(known)
         if unknown:
             raise ValueError(f"TrainConfig: unknown fields {sorted(unknown)}")
+        defaults = cls()
+        for k, v in d.items():
+            want = type(getattr(defaults, k))
+            ok = isinstance(v, want) and not (isinstance(v, bool) and want is not bool)
+            if want is float and isinstance(v, int) and not isinstance(v, bool):
+                ok = True
+            if want is list and ok:
+                ok = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+            if not ok:
+                raise ValueError(f"TrainConfig.{k}: {v!r} is a {type(v).__name__}, expected a {want.__name__}"
+                                 + (" of numbers" if want is list else ""))
         return cls(**d)
+
+
+def read_config(path: Path) -> TrainConfig:
+    """The TrainConfig of a JSON file (UTF-8, a byte-order mark allowed); SystemExit naming the
+    file, and the line and column or the field, on anything else."""
+    try:
+        if not Path(path).is_file():          # a FIFO or /dev/zero would block or never end
+            raise SystemExit(f"train: --config {path} is not a file")
+        if Path(path).stat().st_size > 1 << 20:
+            raise SystemExit(f"train: --config {path} is over 1 MiB: not a config")
+        text = Path(path).read_bytes().decode("utf-8-sig")
+    except OSError as e:
+        raise SystemExit(f"train: --config {path}: cannot read: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise SystemExit(f"train: --config {path}: not UTF-8 text (byte {e.start})") from None
+    try:
+        d = json.loads(text, parse_constant=lambda t: float(t))
+    except json.JSONDecodeError as e:
+        raise SystemExit(f"train: --config {path}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
+    try:
+        return TrainConfig.from_dict(d)
+    except (TypeError, ValueError) as e:
+        raise SystemExit(f"train: --config {path}: {e}") from None
 
 
 def train_runs(ds: Dataset, cfg: TrainConfig, with_clip: bool = False):
@@ -158,9 +213,11 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     elif device.type == "cpu":
         torch.set_num_threads(max(1, (os.cpu_count() or 1) // world))
     torch.manual_seed(cfg.seed)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     ds = Dataset.load(dataset)
+    out = check_folder(Path(out), "train: --out")
+    fingerprint = run_fingerprint(cfg, Path(dataset))
+    ckpt = out / "checkpoint.pt"
+    resume = resumable(ckpt, fingerprint) if ckpt.exists() else None   # before any long work
     x_all, y_all, frame_o, frame_m = load_arrays(ds, cfg)
     train_r, val_r = train_runs(ds, cfg, with_clip=True)
     train_r2 = [(a, b) for a, b, _ in train_r]
@@ -170,8 +227,15 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         train_r2 = [(a, b) for a, b in train_r2 if b - a >= seq]
         if not train_r2:
             raise SystemExit(f"train: no training sequence of {seq} frames in split '{cfg.split}'")
+    if not train_r2:
+        raise SystemExit(f"train: split '{cfg.split}' of {dataset} leaves no training frames "
+                         f"(max_clips {cfg.max_clips}, val_fraction {cfg.val_fraction})")
     train_idx = np.concatenate([np.arange(a, b) for a, b in train_r2])
     val = Validation(ds, x_all, y_all, frame_o, frame_m, val_r, cfg.window)
+    if len(val.starts) == 0:
+        raise SystemExit(f"train: the validation share (val_fraction {cfg.val_fraction} of the {len(train_r)} "
+                         f"training runs of split '{cfg.split}') holds no run of {cfg.window} frames, so no "
+                         f"checkpoint could be selected: raise val_fraction or train on more clips")
 
     model = GeoPoseNet(ModelConfig())
     with torch.no_grad():
@@ -186,9 +250,8 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         del xs, ys
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     step, history, best = 0, [], None
-    ckpt = out / "checkpoint.pt"
-    if ckpt.exists():
-        state = load_checkpoint(ckpt)
+    if resume is not None:
+        state = resume
         model.load_state_dict(state["model"])
         opt.load_state_dict(state["optimizer"])
         step, history = state["step"], state.get("history", [])
@@ -263,7 +326,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                 f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
                 f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
         if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best):
-            save_checkpoint(ckpt, model, opt, step, cfg, history, best)
+            save_checkpoint(ckpt, model, opt, step, cfg, history, best, fingerprint)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
             if is_best:
@@ -332,12 +395,53 @@ class Validation:
         return out
 
 
-def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None):
+def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None, fingerprint=None):
     tmp = Path(str(path) + ".tmp")
     torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "step": step,
                 "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history,
-                "best": best}, tmp)
+                "best": best, "fingerprint": fingerprint}, tmp)
     os.replace(tmp, path)
+
+
+# Config fields a resumed run may change: they decide how long and how often, not what is learnt.
+RESUME_FREE = ("iterations", "threads", "val_every", "ckpt_every", "snapshots")
+
+
+def dataset_fingerprint(folder: Path) -> str:
+    """SHA-256 over the prepared dataset's files (arrays, clip list, splits): the very frames trained on."""
+    h = hashlib.sha256()
+    for name in ("data.npz", "manifest.tsv", "splits.json"):
+        with open(Path(folder) / name, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+    return h.hexdigest()
+
+
+def run_fingerprint(cfg: TrainConfig, dataset: Path) -> dict:
+    """What a checkpoint must have been trained with for a run to resume from it."""
+    learnt = {k: v for k, v in asdict(cfg).items() if k not in RESUME_FREE}
+    return {"config": learnt, "dataset": dataset_fingerprint(dataset)}
+
+
+def resumable(ckpt: Path, fingerprint: dict) -> dict:
+    """The checkpoint's state, if this run may resume from it; SystemExit naming what differs
+    (the config fields, or the dataset) otherwise: resuming another run's checkpoint silently
+    trains a mixture of both."""
+    state = load_checkpoint(ckpt)
+    theirs = state.get("fingerprint")
+    if not isinstance(theirs, dict) or not isinstance(theirs.get("config"), dict):
+        raise SystemExit(f"train: {ckpt} records no config and dataset fingerprint (written before they were "
+                         f"recorded), so resuming it cannot be checked: use another --out, or delete it to start over")
+    diff = sorted(k for k in set(theirs["config"]) | set(fingerprint["config"])
+                  if theirs["config"].get(k) != fingerprint["config"].get(k))
+    if diff:
+        shown = ", ".join(f"{k} {theirs['config'].get(k)!r} -> {fingerprint['config'].get(k)!r}" for k in diff[:6])
+        raise SystemExit(f"train: {ckpt} was trained with another config ({shown}): refusing to resume it; "
+                         f"use another --out, or the run's own config")
+    if theirs.get("dataset") != fingerprint["dataset"]:
+        raise SystemExit(f"train: {ckpt} was trained on another dataset (fingerprint {str(theirs.get('dataset'))[:16]}, "
+                         f"this one {fingerprint['dataset'][:16]}): refusing to resume it; use another --out")
+    return state
 
 
 class _Refused(pickle.UnpicklingError):
@@ -426,12 +530,21 @@ def load_checkpoint(path: Path) -> dict:
 
 
 def require_finite(net: torch.nn.Module, source) -> None:
-    """SystemExit naming the first parameter or buffer that holds a NaN or an infinity."""
+    """SystemExit naming the first parameter or buffer that holds a NaN, an infinity or a value
+    beyond weights.MAX_ABS_WEIGHT (one flipped exponent bit makes a trained 1.4 into 1.4e37: finite,
+    and every output it touches is then garbage)."""
+    from .weights import MAX_ABS_WEIGHT
     for name, t in list(net.named_parameters()) + list(net.named_buffers()):
         bad = ~torch.isfinite(t)
         if bool(bad.any()):
             raise SystemExit(f"{source}: tensor '{name}' has {int(bad.sum())} non-finite value(s) (NaN or inf) "
                              f"of {t.numel()}: refusing to use this network")
+        huge = t.abs() > MAX_ABS_WEIGHT
+        if bool(huge.any()):
+            i = int(torch.nonzero(huge.reshape(-1))[0])
+            raise SystemExit(f"{source}: tensor '{name}' has {int(huge.sum())} value(s) beyond +-{MAX_ABS_WEIGHT:g} "
+                             f"(first: [{i}] = {float(t.reshape(-1)[i]):.4g}), which no trained network holds "
+                             f"(a damaged file or a diverged run): refusing to use this network")
 
 
 def strip_checkpoint(src: Path, dst: Path) -> Path:

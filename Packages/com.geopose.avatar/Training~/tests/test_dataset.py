@@ -72,7 +72,7 @@ def test_cli_exits_non_zero_only_when_nothing_was_read(tmp_path, small_data):
     (bad / "x.bvh").write_text("HIERARCHY\nROOT Hips\n{\n")
     cmd = [sys.executable, "-m", "geopose", "prepare", "--data", str(bad), "--out", str(tmp_path / "o"), "--workers", "1"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=str(small_data.parent.parent), env=_env())
-    assert r.returncode == 1 and "x.bvh" in r.stdout + r.stderr
+    assert r.returncode == 2 and "x.bvh" in r.stdout + r.stderr       # EXIT_REFUSED
     shutil.copy(small_data / "cmu/bvh-cgspeed/02/02_01.bvh.gz", bad / "02_01.bvh.gz")
     r = subprocess.run(cmd + ["--force"], capture_output=True, text=True, env=_env())
     assert r.returncode == 0, r.stderr

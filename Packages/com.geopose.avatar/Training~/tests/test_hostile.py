@@ -257,7 +257,8 @@ def _write_bytes(p, data):
 def test_binary_garbage_and_a_folder_named_like_a_clip(tmp_path):
     noise = bytes(range(256)) * 64
     p = _write_bytes(tmp_path / "noise.bvh", noise)
-    expect(p, len(noise.decode("latin-1").splitlines()), "no MOTION section")
+    breaks = noise.count(b"\n") + noise.count(b"\r") - noise.count(b"\r\n")   # an editor's lines: LF, CRLF, CR
+    expect(p, breaks + 1, "no MOTION section")                                    # + the unterminated last one
     p = _write_bytes(tmp_path / "ctrl.bvh", b"HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 \x07\x1b[2J 0\nMOTION\n")
     err = expect(p, 4, "not a number")
     assert "\x1b" not in str(err) and "\\x1b" in str(err)
@@ -556,9 +557,12 @@ def test_export_writes_nothing_from_a_nan_or_overflowing_network(tmp_path):
     net.load_state_dict(state["model"])
     assert not torch.isfinite(net(torch.zeros(1, 35, 27))[0]).all()
     torch.save(state, tmp_path / "huge.pt")
-    with pytest.raises(SystemExit, match="output is not finite"):
+    with pytest.raises(SystemExit, match="tensor 'final.0.weight' has .* beyond \\+-10000"):
         export_models(tmp_path / "huge.pt", out, golden=out)
     assert not out.exists()
+    from geopose.export import require_finite_output       # the last guard, behind the bound
+    with pytest.raises(SystemExit, match="output is not finite"):
+        require_finite_output(net, torch.zeros(1, 35, 27), "huge")
 
 
 def test_evaluate_refuses_a_nan_network_before_reading_data(tmp_path):
@@ -607,3 +611,474 @@ def test_evaluate_report_is_strict_json_with_undefined_metrics_as_null(tmp_path)
     for method in r["methods"].values():
         for k, v in method["all"].items():
             assert v is None or math.isfinite(v), k
+
+
+# --- round 3: readers -------------------------------------------------------------------------------
+
+HEAD_END = _index(BVH, "End Site")                          # the Head's End Site (the first one)
+
+
+def test_a_joint_inside_an_end_site_is_named(tmp_path):
+    """It raised "TypeError: '>=' not supported" with no line."""
+    lines = BVH[:HEAD_END + 3] + ["JOINT Extra", "{", "OFFSET 0 1 0", "CHANNELS 0", "}"] + BVH[HEAD_END + 3:]
+    expect(S.write(tmp_path / "joint-in-end.bvh", lines), HEAD_END + 4, "JOINT 'Extra' inside an End Site")
+    lines = BVH[:HEAD_END + 3] + ["End Site", "{", "OFFSET 0 1 0", "}"] + BVH[HEAD_END + 3:]
+    expect(S.write(tmp_path / "end-in-end.bvh", lines), HEAD_END + 4, "End Site inside an End Site")
+
+
+@pytest.mark.limit(60)
+def test_a_rig_5000_joints_deep_loads_without_recursion(tmp_path):
+    """Five times Python's recursion limit: a reader that recursed on depth would fail. Deeper,
+    the hierarchy's token bound gives the named error."""
+    depth = 5_000
+    chain = []
+    for k in range(depth):
+        chain += [f"JOINT Extra{k}", "{", "OFFSET 0 0.001 0", "CHANNELS 0"]
+    chain += ["End Site", "{", "OFFSET 0 0.001 0", "}"] + ["}"] * depth
+    lines = BVH[:HEAD_END] + chain + BVH[HEAD_END + 4:]     # the chain replaces the Head's End Site
+    m = load_motion(S.write(tmp_path / "deep.bvh", lines))
+    assert m.positions.shape == (120, 22, 3)
+    lines = BVH[:HEAD_END] + ["JOINT E", "{", "OFFSET 0 0 0", "CHANNELS 0"] * 30_000 + BVH[HEAD_END:]
+    total, line = 0, None
+    for k, l in enumerate(lines):           # the line on which the hierarchy passes 100,000 tokens
+        total += len(l.split())
+        if total > 100_000:
+            line = k + 1
+            break
+    expect(S.write(tmp_path / "deeper.bvh", lines), line, "longer than 100000 tokens")
+
+
+def _amc_without(lines, bone):
+    return [l for l in lines if not l.startswith(bone + " ")]
+
+
+@pytest.mark.parametrize("bone", ["lfemur", "root"])
+def test_an_amc_that_never_moves_a_bone_is_refused(tmp_path, bone):
+    """The bone stood still in its rest pose (no root: the pelvis stayed at the origin) and it loaded."""
+    _, amc_path = _amc_pair(tmp_path, amc=_amc_without(AMC, bone))
+    expect(amc_path, _index(AMC, "1") + 1, f"no line for bone(s) ['{bone}']")
+
+
+def test_an_hdm05_amc_beside_another_subjects_asf_is_refused(tmp_path):
+    """The only ASF in the folder was taken, whoever's it was (same bone names, other lengths)."""
+    S.write(tmp_path / "90.asf", ASF)
+    for name in ("HDM_bd_walk_001_120.amc", "91_01.amc"):
+        p = S.write(tmp_path / name, AMC)
+        expect(p, None, "no ASF skeleton found", "the 90.asf beside it is another subject's skeleton")
+    assert load_motion(S.write(tmp_path / "take.amc", AMC)).source_frames == S.FRAMES - 1   # a name of no dataset
+
+
+def _bytes_case(tmp_path, name, data):
+    p = tmp_path / name
+    p.write_bytes(data)
+    return p
+
+
+def test_encodings_and_line_ends_of_a_bvh(tmp_path):
+    """A UTF-8 byte-order mark or UTF-16 (as Windows tools save) gave "expected HIERARCHY"; CRLF
+    and lone-CR files keep their line numbers."""
+    text = "\n".join(BVH) + "\n"
+    for name, data in {"bom.bvh": b"\xef\xbb\xbf" + text.encode(), "utf16.bvh": text.encode("utf-16"),
+                       "crlf.bvh": text.replace("\n", "\r\n").encode(), "cr.bvh": text.replace("\n", "\r").encode(),
+                       "bom.bvh.gz": gzip.compress(b"\xef\xbb\xbf" + text.encode())}.items():
+        assert load_motion(_bytes_case(tmp_path, name, data)).source_frames == S.FRAMES, name
+    bad = "\n".join(_frame_value(BVH, FIRST + 9, 12, "1.2.3e")) + "\n"
+    for name, data in {"bad-crlf.bvh": bad.replace("\n", "\r\n").encode(), "bad-utf16.bvh": bad.encode("utf-16"),
+                       "bad-cr.bvh": bad.replace("\n", "\r").encode()}.items():
+        expect(_bytes_case(tmp_path, name, data), FIRST + 10, "'1.2.3e'")
+    expect(_bytes_case(tmp_path, "odd-utf16.bvh", b"\xff\xfe" + text.encode("utf-16-le")[:-1]), None, "UTF-16")
+
+
+def test_a_form_feed_or_latin1_nel_byte_does_not_shift_line_numbers(tmp_path):
+    """str.splitlines broke lines at \\x0c and at the Latin-1 byte 0x85 too: every later error
+    was reported one line off what an editor shows."""
+    for junk in (b"\x0c", b"\x85", b"\x1d", b"\x0b"):
+        lines = _frame_value(BVH, FIRST + 9, 12, "1.2.3e")
+        data = ("\n".join(lines) + "\n").encode().replace(b"HIERARCHY\n", b"HIERARCHY" + junk + b"\n", 1)
+        expect(_bytes_case(tmp_path, "junk.bvh", data), FIRST + 10, "'1.2.3e'")
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs on this system")
+def test_a_fifo_named_like_a_clip_is_refused_not_waited_on(tmp_path):
+    """open() of a FIFO blocks until a writer comes: prepare hung for ever."""
+    from geopose.dataset import prepare
+    S.write_clips(tmp_path / "mocap")
+    fifo = tmp_path / "mocap" / "bvh" / "91_01.bvh"
+    os.mkfifo(fifo)
+    expect(fifo, None, "not a regular file")
+    s = prepare(tmp_path / "mocap", tmp_path / "out", workers=1, progress=False)
+    assert s["clips"] == 1
+    assert any(r["clip"] == "bvh/91_01.bvh" and "not a regular file" in r["reason"] for r in s["skipped"]), s["skipped"]
+
+
+# --- round 3: the commands --------------------------------------------------------------------------
+
+def _trials(root: Path, n: int) -> Path:
+    """n CMU-named trials of the synthetic clip (BVH) under root."""
+    for k in range(n):
+        S.write(root / "bvh" / f"{90 + k}_01.bvh", BVH)
+    return root
+
+
+@pytest.fixture(scope="module")
+def eight_trials(tmp_path_factory):
+    """(mocap folder, prepared dataset folder) of eight trials: heldout has one test trial."""
+    from geopose.dataset import prepare
+    root = tmp_path_factory.mktemp("eight")
+    _trials(root / "mocap", 8)
+    prepare(root / "mocap", root / "ds", workers=1, progress=False)
+    return root / "mocap", root / "ds"
+
+
+@pytest.fixture(scope="module")
+def one_trial(tmp_path_factory):
+    from geopose.dataset import prepare
+    root = tmp_path_factory.mktemp("one")
+    _trials(root / "mocap", 1)
+    prepare(root / "mocap", root / "ds", workers=1, progress=False)
+    return root / "mocap", root / "ds"
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links on this system")
+def test_symlinked_folders_are_read_and_loops_and_broken_links_reported(tmp_path):
+    """A symlinked sub-folder was skipped silently (not in `skipped`)."""
+    from geopose.dataset import prepare
+    S.write_clips(tmp_path / "elsewhere")
+    data = tmp_path / "mocap"
+    data.mkdir()
+    (data / "linked").symlink_to(tmp_path / "elsewhere", target_is_directory=True)
+    (data / "linked" / "bvh" / "loop").symlink_to(data, target_is_directory=True)
+    (data / "gone.bvh").symlink_to(tmp_path / "nowhere.bvh")
+    s = prepare(data, tmp_path / "out", workers=1, progress=False)
+    assert s["clips"] == 1 and s["duplicates"] == 1 and s["files"] == 2, s
+    why = {r["clip"]: r["reason"] for r in s["skipped"]}
+    assert set(why) == {"linked/bvh/loop", "gone.bvh"}, why
+    assert "symbolic link to the folder '.', which is read already" in why["linked/bvh/loop"]
+    assert why["gone.bvh"] == f"{data / 'gone.bvh'}: broken symbolic link (to {str(tmp_path / 'nowhere.bvh')!r})"
+
+
+def _evaluate(ds, report, *extra, model=None):
+    from geopose.__main__ import main
+    return main(["evaluate", "--dataset", str(ds), "--model", str(model), "--report", str(report), *extra])
+
+
+def _no_scoring(monkeypatch):
+    import geopose.evaluate as E
+
+    def fail(*a, **k):
+        raise AssertionError("a network was run before the arguments were checked")
+    monkeypatch.setattr(E, "evaluate", fail)
+
+
+def test_evaluate_with_no_test_frames_is_a_named_error_and_writes_no_report(tmp_path, one_trial):
+    """A traceback and a partial report with `methods {}` before."""
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
+    with pytest.raises(SystemExit) as e:
+        _evaluate(one_trial[1], tmp_path / "report", "--split", "heldout", model=tmp_path / "net.pt")
+    assert f"split 'heldout' of the dataset {one_trial[1]} has no test frames" in str(e.value), str(e.value)
+    assert not list((tmp_path / "report").glob("report-*"))
+
+
+def test_unwritable_outputs_are_named_before_any_work(tmp_path, one_trial, monkeypatch):
+    """A raw PermissionError / NotADirectoryError traceback, evaluate only after computing everything."""
+    import geopose.export as X
+    from geopose.__main__ import main
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
+    a_file = _write_bytes(tmp_path / "file", b"keep")
+    _no_scoring(monkeypatch)
+    with pytest.raises(SystemExit, match=re.escape(f"cannot write to evaluate: --report {a_file / 'r'}")):
+        _evaluate(one_trial[1], a_file / "r", "--split", "all", model=tmp_path / "net.pt")
+    with pytest.raises(SystemExit, match=re.escape(f"evaluate: --report {a_file} exists and is not a folder")):
+        _evaluate(one_trial[1], a_file, "--split", "all", model=tmp_path / "net.pt")
+    monkeypatch.setattr(X, "_export", lambda *a, **k: pytest.fail("a graph was exported before --out was checked"))
+    for flag, where in (("--out", a_file / "m"), ("--golden", a_file)):
+        args = {"--out": str(tmp_path / "m"), "--golden": str(tmp_path / "g"), flag: str(where)}
+        with pytest.raises(SystemExit, match=re.escape(f"export: {flag} {where}")):
+            main(["export", "--checkpoint", str(tmp_path / "net.pt"), *[x for kv in args.items() for x in kv]])
+    for cmd in (["ship", "--checkpoint", str(tmp_path / "net.pt"), "--out", str(a_file / "x.pt")],
+                ["golden", "--out", str(a_file / "g")],
+                ["acceptance", "--runs", str(tmp_path), "--out", str(tmp_path)],
+                ["render", "--file", str(one_trial[0] / "bvh" / "90_01.bvh"), "--out", str(a_file)],
+                ["train", "--dataset", str(one_trial[1]), "--out", str(a_file)]):
+        with pytest.raises(SystemExit, match="exists and is not a folder|cannot write to|is a folder, not a file"):
+            main(cmd)
+    assert a_file.read_bytes() == b"keep"
+    if os.name == "posix" and os.geteuid() != 0:         # root writes anywhere
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o500)
+        try:
+            with pytest.raises(SystemExit, match="cannot write to evaluate: --report"):
+                _evaluate(one_trial[1], ro / "r", "--split", "all", model=tmp_path / "net.pt")
+        finally:
+            ro.chmod(0o700)
+
+
+def _flipped_exponent_checkpoint(tmp_path):
+    """One weight with one exponent bit flipped, as a damaged disk or copy does it: finite, ~1e38."""
+    state = _plain_checkpoint()
+    w = state["model"]["units.2.fc.0.weight"].view(-1)
+    k = int(torch.nonzero((w.abs() > 0.01) & (w.abs() < 1.0))[0])      # exponent 126 or less: stays finite
+    bits = w[k:k + 1].view(torch.int32)
+    bits ^= 1 << 30
+    assert torch.isfinite(w[k]) and abs(float(w[k])) > 1e30
+    torch.save(state, tmp_path / "flipped.pt")
+    return tmp_path / "flipped.pt"
+
+
+def test_a_flipped_exponent_bit_is_refused_by_evaluate_and_export(tmp_path, one_trial, monkeypatch):
+    """Evaluate used a weight of 1.4e37 silently; export wrote both graphs, then died with a
+    traceback, leaving the old weights and checksums beside the new graphs."""
+    from geopose.__main__ import main
+    p = _flipped_exponent_checkpoint(tmp_path)
+    _no_scoring(monkeypatch)
+    with pytest.raises(SystemExit, match=r"tensor 'units.2.fc.0.weight' has 1 value\(s\) beyond \+-10000"):
+        _evaluate(one_trial[1], tmp_path / "report", "--split", "all", model=p)
+    models = tmp_path / "models"
+    models.mkdir()
+    old = {n: _write_bytes(models / n, b"old " + n.encode()) for n in
+           ("geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes", "geopose-models.sha256")}
+    with pytest.raises(SystemExit, match="units.2.fc.0.weight"):
+        main(["export", "--checkpoint", str(p), "--out", str(models)])
+    assert {f.name: f.read_bytes() for f in models.iterdir()} == {n: b"old " + n.encode() for n in old}
+
+
+@pytest.mark.limit(120)
+def test_a_failed_export_leaves_the_old_model_files_intact(tmp_path, monkeypatch):
+    """Export writes every file under a temporary name and renames them together: a failure at
+    the last file (here the golden pairs) leaves the previous set, which its checksums match."""
+    import geopose.export as X
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
+    models = tmp_path / "models"
+    X.export_models(tmp_path / "net.pt", models)
+    before = {f.name: f.read_bytes() for f in models.iterdir()}
+    assert set(before) == {"geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes",
+                           "geopose-models.sha256"}
+
+    def broken(*a, **k):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(X, "write_model_golden", broken)
+    state = _plain_checkpoint()
+    state["model"]["final.2.bias"] += 0.5                        # another network
+    torch.save(state, tmp_path / "other.pt")
+    with pytest.raises(OSError, match="No space left"):
+        X.export_models(tmp_path / "other.pt", models, golden=models)
+    assert {f.name: f.read_bytes() for f in models.iterdir()} == before     # no temporary file left either
+
+
+def _train_cfg(**kw):
+    from geopose.train import TrainConfig
+    base = dict(mode="windowed", split="heldout", iterations=2, batch=4, val_every=1, ckpt_every=1, threads=1,
+                val_fraction=0.5, lr=1e-3)
+    base.update(kw)
+    return TrainConfig(**base)
+
+
+@pytest.mark.limit(180)
+def test_resuming_with_another_config_or_dataset_is_refused(tmp_path, eight_trials):
+    """It continued silently: the config rewritten, the loss 4.0 -> 1871."""
+    from geopose.dataset import prepare
+    from geopose.train import train
+    quiet = dict(progress=False, log=lambda *_: None)
+    run = tmp_path / "run"
+    assert train(eight_trials[1], run, _train_cfg(), **quiet)["step"] == 2
+    with pytest.raises(SystemExit, match=re.escape("trained with another config (lr 0.001 -> 0.002)")):
+        train(eight_trials[1], run, _train_cfg(lr=2e-3), **quiet)
+    with pytest.raises(SystemExit, match=r"trained with another config \(.*mode 'windowed' -> 'streaming'"):
+        train(eight_trials[1], run, _train_cfg(mode="streaming", chunks=2), **quiet)
+    _trials(tmp_path / "seven", 7)
+    prepare(tmp_path / "seven", tmp_path / "ds7", workers=1, progress=False)
+    with pytest.raises(SystemExit, match="trained on another dataset"):
+        train(tmp_path / "ds7", run, _train_cfg(), **quiet)
+    r = train(eight_trials[1], run, _train_cfg(iterations=3, val_every=2), **quiet)   # more steps: allowed
+    assert r["step"] == 3 and r["history"][0]["step"] == 0
+    state = torch.load(run / "checkpoint.pt")
+    del state["fingerprint"]                                    # a checkpoint from before fingerprints
+    torch.save(state, run / "checkpoint.pt")
+    with pytest.raises(SystemExit, match="records no config and dataset fingerprint"):
+        train(eight_trials[1], run, _train_cfg(iterations=4), **quiet)
+
+
+def test_an_empty_validation_share_is_an_error(tmp_path, eight_trials):
+    """`val nan` was printed, no best.pt written, exit 0."""
+    from geopose.train import TrainConfig, train
+    with pytest.raises(SystemExit, match=r"the validation share \(val_fraction 0.001 of the \d+ training runs"):
+        train(eight_trials[1], tmp_path / "run", _train_cfg(val_fraction=0.001), progress=False, log=lambda *_: None)
+    assert not (tmp_path / "run" / "checkpoint.pt").exists()
+    for v in (0.0, 1.0, float("nan")):
+        with pytest.raises(ValueError, match="val_fraction must be in"):
+            TrainConfig(val_fraction=v)
+
+
+def test_recording_name_must_be_a_plain_file_name(tmp_path, one_trial):
+    """`--name ../../escape` wrote outside --out."""
+    from geopose.__main__ import main
+    clip = one_trial[0] / "bvh" / "90_01.bvh"
+    for name in ("../../escape", "sub/x", "..", ".hidden", "", "a\\b", "tab\tname"):
+        with pytest.raises(SystemExit, match="must be a plain file name"):
+            main(["recording", "--file", str(clip), "--out", str(tmp_path / "out"), "--name", name])
+    assert not (tmp_path / "escape.csv").exists() and not list(tmp_path.rglob("*.csv"))
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")           # the report names of evaluate and ablation too
+    with pytest.raises(SystemExit, match="evaluate: --tag '../x' must be a plain file name"):
+        _evaluate(one_trial[1], tmp_path / "r", "--tag", "../x", model=tmp_path / "net.pt")
+    with pytest.raises(SystemExit, match="ablation: --name '../../x' must be a plain file name"):
+        main(["ablation", "--dataset", str(one_trial[1]), "--models", str(tmp_path / "net.pt"), "--report",
+              str(tmp_path / "r"), "--name", "../../x"])
+    assert not list(tmp_path.rglob("*.md"))
+
+
+def test_frame_and_start_out_of_range_name_the_real_range(tmp_path, one_trial):
+    """`render --frame 100000` or `-5` was clamped silently; `recording --start 1e9` said "has only
+    -59999999861 frames"."""
+    from geopose.__main__ import main
+    clip = one_trial[0] / "bvh" / "90_01.bvh"                 # 120 frames at 60 Hz
+    for f in ("100000", "-5", "120"):
+        with pytest.raises(SystemExit, match=re.escape(f"render: --frame {f} is out of range: {clip} has 120 frames "
+                                                       f"at 60 Hz, so --frame must be 0-119")):
+            main(["render", "--file", str(clip), "--out", str(tmp_path / "png"), "--frame", f])
+    for start in ("1e9", "1.5"):
+        with pytest.raises(SystemExit, match=re.escape(f"--start {float(start):g} s is out of range: {clip} has 120 "
+                                                       f"frames at 60 Hz (2.00 s), so --start must be 0-1.42 s")):
+            main(["recording", "--file", str(clip), "--out", str(tmp_path / "rec"), "--start", start])
+    for args in (["--start", "-1"], ["--start", "nan"], ["--seconds", "inf"], ["--seconds", "0"]):
+        with pytest.raises(SystemExit, match=r"--seconds .* must be in \(0, 3600\] and --start .* finite and >= 0"):
+            main(["recording", "--file", str(clip), "--out", str(tmp_path / "rec"), *args])
+    assert not list(tmp_path.rglob("*.csv")) and not list(tmp_path.rglob("*.png"))
+
+
+def test_a_recording_shorter_than_asked_warns_with_exit_3(tmp_path, one_trial, capsys):
+    from geopose.__main__ import main
+    clip = one_trial[0] / "bvh" / "90_01.bvh"
+    assert main(["recording", "--file", str(clip), "--out", str(tmp_path), "--seconds", "1.5"]) == 0
+    assert main(["recording", "--file", str(clip), "--out", str(tmp_path), "--seconds", "10", "--start", "0.5"]) == 3
+    err = capsys.readouterr().err
+    assert f"WARNING: recording: --seconds 10 asked, but {clip} has only 1.50 s after --start 0.5 s: wrote 90 frames" \
+        in err, err
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--floor-offset", "nan"], "--floor-offset nan m must be within +-1 m"),
+    (["--floor-offset", "1e9"], "--floor-offset 1000000000.0 m"),
+    (["--lost", "nan", "1", "head"], "--lost AT SECONDS nan 1.0"),
+    (["--lost", "1", "inf", "head"], "--lost AT SECONDS 1.0 inf"),
+    (["--time-step-back", "1", "-0.5"], "--time-step-back AT BY"),
+    (["--grip-offset", "inf", "0"], "--grip-offset CM DEG"),
+])
+def test_absurd_recording_options_are_named(tmp_path, args, words):
+    from geopose.__main__ import main
+    with pytest.raises(SystemExit) as e:
+        main(["recording", "--file", str(tmp_path / "not-read.bvh"), "--out", str(tmp_path / "o"), *args])
+    assert words in str(e.value), str(e.value)
+
+
+def test_evaluate_plot_clip_must_be_a_test_clip(tmp_path, eight_trials, monkeypatch):
+    """An unknown --plot-clip silently plotted another clip."""
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
+    _no_scoring(monkeypatch)
+    with pytest.raises(SystemExit, match=r"--plot-clip 'bvh/nope.bvh' is not a test clip of split 'heldout'.*1 on the"):
+        _evaluate(eight_trials[1], tmp_path / "r", "--split", "heldout", "--plot-clip", "bvh/nope.bvh",
+                  model=tmp_path / "net.pt")
+
+
+def _config(tmp_path, text, name="cfg.json", raw=None):
+    p = tmp_path / name
+    p.write_bytes(raw if raw is not None else text.encode())
+    return p
+
+
+@pytest.mark.parametrize("name,raw,words", [
+    ("string-number", b'{"iterations": "100"}', "TrainConfig.iterations: '100' is a str, expected a int"),
+    ("bool-number", b'{"batch": true}', "TrainConfig.batch: True is a bool"),
+    ("list-of-text", b'{"warp": ["a", 1]}', "TrainConfig.warp: ['a', 1] is a list, expected a list of numbers"),
+    ("val-every-0", b'{"val_every": 0}', "TrainConfig.val_every must be 1-"),
+    ("ckpt-every-0", b'{"ckpt_every": 0}', "TrainConfig.ckpt_every must be 1-"),
+    ("seed-negative", b'{"seed": -20000}', "TrainConfig.seed must be >= 0"),
+    ("lr-nan", b'{"lr": NaN}', "TrainConfig.lr must be in (0, 1]"),
+    ("lr-infinite", b'{"lr": 1e999}', "TrainConfig.lr must be in (0, 1]"),
+    ("batch-huge", b'{"batch": 1000000000}', "TrainConfig.batch must be 1-65536"),
+    ("noise-huge", b'{"noise_m": 1e300}', "TrainConfig.noise_m must be in [0, 1]"),
+    ("warp-infinite", b'{"warp": [1, 1e999]}', "TrainConfig.warp must be [low, high]"),
+    ("snapshot-text", b'{"snapshots": [true]}', "TrainConfig.snapshots"),
+    ("not-an-object", b'[1, 2]', "a JSON object of fields is expected, got list"),
+    ("syntax", b'{"iterations": 3,\n "batch": }', "cfg.json:2:11: not JSON"),
+    ("empty", b'', "cfg.json:1:1: not JSON"),
+    ("latin1", b'{"init": "caf\xe9"}', "not UTF-8 text (byte 13)"),
+])
+def test_a_bad_train_config_is_named_before_any_work(tmp_path, name, raw, words):
+    """A JSON string where a number belongs gave "TypeError: '<=' not supported"; val_every 0 a
+    ZeroDivisionError after the first validation; a negative seed numpy's ValueError."""
+    from geopose.__main__ import main
+    with pytest.raises(SystemExit) as e:
+        main(["train", "--dataset", str(tmp_path / "not-read"), "--out", str(tmp_path / "run"), "--config",
+              str(_config(tmp_path, "", raw=raw))])
+    assert words in str(e.value), str(e.value)
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_config_with_a_byte_order_mark_loads_and_a_device_is_refused(tmp_path):
+    from geopose.train import read_config
+    assert read_config(_config(tmp_path, "", raw=b'\xef\xbb\xbf{"iterations": 7}')).iterations == 7
+    with pytest.raises(SystemExit, match="is not a file"):
+        read_config(Path("/dev/zero"))
+    with pytest.raises(SystemExit, match="cannot read|is not a file"):
+        read_config(tmp_path / "missing.json")
+
+
+def test_a_damaged_manifest_or_dataset_folder_is_named(tmp_path, one_trial):
+    """A MANIFEST.tsv saved with a byte-order mark gave KeyError 'path'; a half-copied dataset
+    folder a FileNotFoundError traceback."""
+    import shutil
+    from geopose.dataset import Dataset, prepare
+    data = tmp_path / "mocap"
+    shutil.copytree(one_trial[0], data)
+    (data / "MANIFEST.tsv").write_bytes(b"\xef\xbb\xbfpath\tdataset\tcategory\nbvh/90_01.bvh\tCMU\twalk\n")
+    s = prepare(data, tmp_path / "ds", workers=1, progress=False)
+    assert s["clips"] == 1
+    (data / "MANIFEST.tsv").write_bytes(b"file\tdataset\nbvh/90_01.bvh\tCMU\n")
+    with pytest.raises(SystemExit, match=re.escape(f"{data / 'MANIFEST.tsv'}:1: no 'path' column")):
+        prepare(data, tmp_path / "ds2", workers=1, progress=False, force=True)
+    (data / "MANIFEST.tsv").write_bytes(b"path\tdataset\nbvh/90_01.bvh\tCMU\xe9\n")
+    with pytest.raises(SystemExit, match="MANIFEST.tsv: cannot read"):
+        prepare(data, tmp_path / "ds2", workers=1, progress=False, force=True)
+    with pytest.raises(SystemExit, match="-1 must be >= 1"):
+        prepare(one_trial[0], tmp_path / "ds3", workers=-1, progress=False)
+    half = tmp_path / "half"
+    shutil.copytree(one_trial[1], half)
+    (half / "splits.json").unlink()
+    with pytest.raises(SystemExit, match=f"dataset {half} is damaged or incomplete"):
+        Dataset.load(half)
+    (half / "data.npz").write_bytes((one_trial[1] / "data.npz").read_bytes()[:1000])
+    with pytest.raises(SystemExit, match="damaged or incomplete"):
+        Dataset.load(half)
+
+
+@pytest.mark.limit(60)
+def test_the_cli_exit_codes(tmp_path):
+    """2: refused, the message without a traceback (it was 1 with a traceback for a ValueError);
+    argparse's usage errors are 2 as well."""
+    bad = _config(tmp_path, '{"iterations": -5}')
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    r = subprocess.run([sys.executable, "-m", "geopose", "train", "--dataset", str(tmp_path), "--out",
+                        str(tmp_path / "run"), "--config", str(bad)], cwd=TRAINING, capture_output=True, text=True,
+                       timeout=LIMIT_S, env=env)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "TrainConfig.iterations must be 1-1000000000, got -5" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    from geopose.__main__ import run
+    assert run(["render", "--file", str(tmp_path / "missing.bvh"), "--out", str(tmp_path / "png")]) == 2
+
+
+def test_a_failed_recording_leaves_the_old_pair_intact(tmp_path, one_trial, monkeypatch):
+    """The CSV was written, then the truth file failed: a new CSV beside an old truth file."""
+    import geopose.recording as R
+    from geopose.__main__ import main
+    clip = one_trial[0] / "bvh" / "90_01.bvh"
+    assert main(["recording", "--file", str(clip), "--out", str(tmp_path), "--seconds", "1"]) == 0
+    before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
+    monkeypatch.setattr(R, "_write_truth", lambda *a, **k: (_ for _ in ()).throw(OSError(28, "No space left")))
+    with pytest.raises(OSError):
+        main(["recording", "--file", str(clip), "--out", str(tmp_path), "--seconds", "1.5"])
+    assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before
+    (tmp_path / "dir").mkdir()
+    (tmp_path / "dir" / "replay.csv").mkdir()
+    with pytest.raises(SystemExit, match=re.escape(f"recording: {tmp_path / 'dir' / 'replay.csv'} is a folder")):
+        main(["recording", "--file", str(clip), "--out", str(tmp_path / "dir")])

@@ -13,6 +13,7 @@ The rate is not in the file: 120 Hz unless told (``amc_fps``).
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Dict, List, Optional
 
@@ -21,7 +22,7 @@ import numpy as np
 from ..errors import MocapError
 from . import namings
 from .motion import (MAX_ABS_VALUE, axis_rotation, build_motion, check_duration, check_rate,
-                     read_text)
+                     read_text, split_lines)
 
 _ROT = {"rx": "x", "ry": "y", "rz": "z"}
 
@@ -61,7 +62,7 @@ def _ordered_rotation(order: str, angles_rad: np.ndarray) -> np.ndarray:
 
 
 def parse_asf(path) -> Skeleton:
-    lines = read_text(path).splitlines()
+    lines = split_lines(read_text(path))
     sk = Skeleton()
     section = None
     bone: Optional[_Bone] = None
@@ -180,7 +181,7 @@ def _isnum(t):
 def parse_amc(path, sk: Skeleton):
     """Returns {bone: (F, ndof) values}, frames, degrees flag."""
     text = read_text(path)
-    lines = text.splitlines()
+    lines = split_lines(text)
     degrees = sk.degrees
     start = None
     for n, l in enumerate(lines):
@@ -211,6 +212,14 @@ def parse_amc(path, sk: Skeleton):
             raise MocapError(path, ln, f"unknown bone {b!r} (not in the ASF)")
         if c != need:
             raise MocapError(path, ln, f"{c} values for {b!r}, the ASF gives it {need} dofs")
+    # A bone the ASF moves but the frames never mention would stand still in its rest pose (a
+    # missing root: the pelvis never leaves the origin), a silently wrong clip.
+    moving = (["root"] if sk.root_order else []) + [b for b in sk.order[1:] if sk.bones[b].dof]
+    absent = [b for b in moving if b not in bones]
+    if absent:
+        raise MocapError(path, start + 1, f"frame {lines[start].strip()!r} has no line for bone(s) {absent}, which "
+                                          f"the ASF gives dofs (an AMC lists every moving bone in each frame; "
+                                          f"is this the skeleton the clip was captured with?)")
     body = "\n".join(lines[start:])
     tokens = body.split()
     per = 1 + sum(1 + c for c in counts)
@@ -331,10 +340,15 @@ def find_asf(amc_path) -> Path:
         if c.is_file():
             return c
     here = sorted(p.parent.glob("*.asf"))
-    if len(here) == 1:
+    # A CMU (SS_TT) or HDM05 (HDM_xx_...) name says whose skeleton it needs; another subject's
+    # ASF beside it has the same bone names and loads, with the wrong bone lengths.
+    named = re.match(r"^\d+_\d+$", stem) or re.match(r"^HDM_[a-z]{2}_", stem)
+    if len(here) == 1 and not named:
         return here[0]
     raise MocapError(str(amc_path), None, "no ASF skeleton found; looked for " +
-                     ", ".join(str(c) for c in cands) + " (pass asf_path)")
+                     ", ".join(str(c) for c in cands) +
+                     (f" (the {here[0].name} beside it is another subject's skeleton)" if len(here) == 1 else "") +
+                     " (pass asf_path)")
 
 
 def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps=120.0):

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import MocapError
 from . import namings
 from .motion import (FPS_RANGE, MAX_ABS_VALUE, build_motion, check_duration, euler_matrix,
-                     read_text)
+                     read_text, split_lines)
 
 _CHANNELS = {"xposition", "yposition", "zposition", "xrotation", "yrotation", "zrotation"}
 MAX_HIERARCHY_TOKENS = 100_000   # a real skeleton has a few thousand; bounds a hostile hierarchy
@@ -53,7 +53,7 @@ def _parse_hierarchy(path, lines):
     if motion_line is None:
         raise MocapError(path, len(lines), "no MOTION section (file truncated?)")
     joints: List[_Joint] = []
-    stack: List[Optional[int]] = []  # joint index per open brace; None for an End Site
+    stack: List[Optional[int]] = []  # joint index per open brace; ("end", joint index) for an End Site
     pending = None  # ("joint", idx) or ("end", parent idx) awaiting "{"
     i = 0
 
@@ -82,6 +82,9 @@ def _parse_hierarchy(path, lines):
             if u == "ROOT" and joints:
                 raise MocapError(path, ln, "only one ROOT is supported")
             parent = stack[-1] if stack else -1
+            if isinstance(parent, tuple):
+                raise MocapError(path, ln, f"{t} {toks[i + 1][0]!r} inside an End Site (an End Site holds "
+                                           f"only its OFFSET; a joint below it needs the End Site turned into a JOINT)")
             if u == "JOINT" and (parent is None or parent == -1):
                 raise MocapError(path, ln, "JOINT outside a joint")
             joints.append(_Joint(toks[i + 1][0], parent, ln))
@@ -89,8 +92,10 @@ def _parse_hierarchy(path, lines):
             i += 2
         elif u == "END":
             need(i + 1, "Site")
-            if not stack or stack[-1] is None:
+            if not stack:
                 raise MocapError(path, ln, "End Site outside a joint")
+            if isinstance(stack[-1], tuple):
+                raise MocapError(path, ln, "End Site inside an End Site")
             pending = ("end", stack[-1])
             i += 2
         elif t == "{":
@@ -245,7 +250,7 @@ def _fk(joints, values):
 
 def load_bvh(path, target_fps=60.0, keep_tpose=False, naming=None):
     text = read_text(path)
-    lines = text.splitlines()
+    lines = split_lines(text)
     joints, motion_line = _parse_hierarchy(path, lines)
     names = [j.name for j in joints]
     if naming is None:

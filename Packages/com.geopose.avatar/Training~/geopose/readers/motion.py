@@ -147,14 +147,30 @@ def check_duration(path, line, frames, fps, target_fps):
                                      f"{target_fps:g} Hz): split the take or check the frame time")
 
 
+def split_lines(text: str) -> list:
+    """Lines as an editor numbers them: broken at LF, CRLF and a lone CR only. str.splitlines also
+    breaks at form feeds, vertical tabs and the Latin-1 byte 0x85, which would shift the line
+    numbers of every error after one."""
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
 def read_text(path) -> str:
     """A text file, plain or gzip-compressed (told apart by its magic bytes), of at most
-    MAX_TEXT_BYTES after decompression (a gzip bomb stops there, never in memory)."""
+    MAX_TEXT_BYTES after decompression (a gzip bomb stops there, never in memory). A UTF-8
+    byte-order mark is dropped and a UTF-16 file (with its mark, as Windows tools write it) is
+    decoded; any other byte is read as Latin-1, so that an error can quote it."""
     import gzip
     import zlib
     from ..errors import MocapError
+    import os
+    import stat
     packed = False
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):      # a FIFO or a device would block or never end
+            raise MocapError(path, None, "cannot read: not a regular file (a folder, FIFO or device)")
         with open(path, "rb") as f:
             packed = f.read(2) == b"\x1f\x8b"
             f.seek(0)
@@ -169,4 +185,12 @@ def read_text(path) -> str:
         raise MocapError(path, None, f"more than {MAX_TEXT_BYTES / 2 ** 20:g} MiB of text"
                                      f"{' after decompression' if packed else ''}: too large for one "
                                      f"clip (split the take)")
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    elif data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        try:
+            return data.decode("utf-16")
+        except UnicodeDecodeError as e:
+            raise MocapError(path, None, f"UTF-16 text (it starts with the UTF-16 byte-order mark) that does "
+                                         f"not decode: {e.reason} at byte {e.start}") from None
     return data.decode("latin-1")
