@@ -28,11 +28,16 @@ def _passes(value, bound, kind) -> bool:
 def read_runs(root: Path) -> dict:
     """root/<candidate>/<recording>/summary.json -> {candidate: {recording: summary}}."""
     out: dict = {}
+    if not Path(root).is_dir():
+        raise SystemExit(f"acceptance: --runs {root} is not a folder")
     for cand in sorted(p for p in Path(root).iterdir() if p.is_dir()):
         for rec in sorted(p for p in cand.iterdir() if p.is_dir()):
             f = rec / "summary.json"
             if f.exists():
-                out.setdefault(cand.name, {})[rec.name] = json.loads(f.read_text())
+                try:
+                    out.setdefault(cand.name, {})[rec.name] = json.loads(f.read_text())
+                except (OSError, ValueError) as e:          # a replay that stopped half-way
+                    raise SystemExit(f"acceptance: {f}: unreadable summary ({e})") from None
     if not out:
         raise SystemExit(f"acceptance: no <candidate>/<recording>/summary.json under {root}")
     return out

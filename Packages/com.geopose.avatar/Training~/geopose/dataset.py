@@ -356,6 +356,10 @@ class Dataset:
         except Exception as e:          # a damaged or half-copied dataset folder
             raise SystemExit(f"dataset {folder} is damaged or incomplete ({type(e).__name__}: {e}): "
                              f"run `prepare` again with --force") from None
+        for name, a in zip(("x", "y", "origin", "m", "offsets"), arrays):
+            if not np.isfinite(a).all():
+                raise SystemExit(f"dataset {folder}: data.npz's {name} holds non-finite values (prepare never "
+                                 f"writes them): run `prepare` again with --force")
         if len(clips) + 1 != len(arrays[5]):
             raise SystemExit(f"dataset {folder} is damaged: manifest.tsv lists {len(clips)} clips, data.npz "
                              f"holds {len(arrays[5]) - 1}: run `prepare` again with --force")

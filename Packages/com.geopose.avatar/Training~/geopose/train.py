@@ -89,9 +89,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.lr must be in (0, 1], got {self.lr}")
         if not 0 < self.lr_decay <= 1:
             raise ValueError(f"TrainConfig.lr_decay must be in (0, 1], got {self.lr_decay}")
-        if not 0 < self.val_fraction < 1:
-            raise ValueError(f"TrainConfig.val_fraction must be in (0, 1): the validation share selects the "
-                             f"checkpoint, got {self.val_fraction}")
+        if not 0 <= self.val_fraction < 1:        # 0 only for looking at the runs: train() refuses it
+            raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
         if self.sampler not in ("cover", "full"):
             raise ValueError(f"TrainConfig.sampler: '{self.sampler}' is not cover|full")
         for f in ("warp", "scale"):
@@ -218,6 +217,10 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     fingerprint = run_fingerprint(cfg, Path(dataset))
     ckpt = out / "checkpoint.pt"
     resume = resumable(ckpt, fingerprint) if ckpt.exists() else None   # before any long work
+    init = model_from_checkpoint(Path(cfg.init)) if cfg.init and resume is None else None
+    if init is not None and init.cfg != ModelConfig():
+        raise SystemExit(f"train: --init {cfg.init} is a network of another shape ({init.cfg.to_dict()}); this run "
+                         f"trains {ModelConfig().to_dict()}")
     x_all, y_all, frame_o, frame_m = load_arrays(ds, cfg)
     train_r, val_r = train_runs(ds, cfg, with_clip=True)
     train_r2 = [(a, b) for a, b, _ in train_r]
@@ -257,10 +260,9 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         step, history = state["step"], state.get("history", [])
         best = state.get("best")
         log(f"resumed {ckpt} at step {step}")
-    elif cfg.init:
-        state = load_checkpoint(Path(cfg.init))
-        model.load_state_dict(state["model"])
-        log(f"initialised from {cfg.init} (step {state['step']})")
+    elif init is not None:
+        model.load_state_dict(init.state_dict())
+        log(f"initialised from {cfg.init}")
     model.to(device)
     net = model
     if world > 1:
@@ -550,6 +552,7 @@ def require_finite(net: torch.nn.Module, source) -> None:
 def strip_checkpoint(src: Path, dst: Path) -> Path:
     """A model-only copy (no optimizer state) of a finished run, small enough to commit; it still
     holds step, config and the loss history, and loads with model_from_checkpoint."""
+    model_from_checkpoint(src)                  # a network no command would load is not shipped
     state = load_checkpoint(src)
     state.pop("optimizer", None)
     dst.parent.mkdir(parents=True, exist_ok=True)
@@ -557,14 +560,32 @@ def strip_checkpoint(src: Path, dst: Path) -> Path:
     return dst
 
 
+def require_config_matches_tensors(path, cfg: ModelConfig, tensors: dict) -> None:
+    """SystemExit unless model_config agrees with the stored tensors, checked before the network
+    is built: a config of absurd sizes (lstm_hidden 10^6) would allocate terabytes first."""
+    from . import skeleton as sk
+    expect = {"x_mean": (cfg.x_dim,), "y_mean": (cfg.y_dim,), "units.0.lstm.weight_hh_l0": (4 * cfg.lstm_hidden, cfg.lstm_hidden),
+              "units.0.fc.0.weight": (cfg.unit_fc, cfg.lstm_hidden), "final.0.weight": (cfg.final_fc, None)}
+    if (cfg.x_dim, cfg.y_dim) != (sk.X_DIM, sk.Y_DIM):
+        raise SystemExit(f"checkpoint {path}: model_config x_dim {cfg.x_dim}, y_dim {cfg.y_dim}: the runtime's "
+                         f"are {sk.X_DIM} and {sk.Y_DIM}")
+    for name, shape in expect.items():
+        t = tensors.get(name)
+        if t is None or len(t.shape) != len(shape) or any(w is not None and w != d for w, d in zip(shape, t.shape)):
+            raise SystemExit(f"checkpoint {path}: model_config {cfg.to_dict()} does not match tensor {name!r} "
+                             f"({'missing' if t is None else list(t.shape)})")
+
+
 def model_from_checkpoint(path: Path) -> GeoPoseNet:
     """The network of a checkpoint, in eval mode; SystemExit if it is unusable (see load_checkpoint)
     or any of its tensors is not finite."""
     state = load_checkpoint(path)
     try:
-        model = GeoPoseNet(ModelConfig(**state["model_config"]))
+        cfg = ModelConfig(**state["model_config"])
     except (TypeError, ValueError) as e:
         raise SystemExit(f"checkpoint {path}: bad model_config: {e}") from None
+    require_config_matches_tensors(path, cfg, state["model"])
+    model = GeoPoseNet(cfg)
     try:
         model.load_state_dict(state["model"])
     except RuntimeError as e:

@@ -105,8 +105,8 @@ def read_weights(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
             raise ValueError(f"{path}: truncated inside the header")
         actual, recorded = hashlib.sha256(data[:end]).hexdigest(), data[end:].hex()
         if actual != recorded:
-            raise ValueError(f"{path}: checksum mismatch: the SHA-256 of bytes 0-{end - 1} is {actual[:16]}..., "
-                             f"the file records {recorded[:16]}...: the file is damaged (truncated or altered)")
+            raise ValueError(f"{path}: checksum mismatch: the SHA-256 of bytes 0-{end - 1} is {actual}, "
+                             f"the file records {recorded}: the file is damaged (truncated or altered)")
     x_dim, y_dim, hidden, unit_fc, final_fc, n_units = ints(6)
     units = []
     for _ in range(n_units):

@@ -12,7 +12,7 @@ from geopose.train import TrainConfig, train
 def tiny_model(small_dataset, tmp_path_factory):
     out = tmp_path_factory.mktemp("tiny")
     cfg = TrainConfig(mode="streaming", chunks=2, iterations=6, batch=16, val_every=3, ckpt_every=3, threads=1,
-                      split="heldout")
+                      split="heldout", val_fraction=0.5)
     train(small_dataset[0], out, cfg, progress=False, log=lambda *_: None)
     return out / "checkpoint.pt"
 

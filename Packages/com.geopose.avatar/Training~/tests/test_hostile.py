@@ -902,11 +902,12 @@ def test_resuming_with_another_config_or_dataset_is_refused(tmp_path, eight_tria
 def test_an_empty_validation_share_is_an_error(tmp_path, eight_trials):
     """`val nan` was printed, no best.pt written, exit 0."""
     from geopose.train import TrainConfig, train
-    with pytest.raises(SystemExit, match=r"the validation share \(val_fraction 0.001 of the \d+ training runs"):
-        train(eight_trials[1], tmp_path / "run", _train_cfg(val_fraction=0.001), progress=False, log=lambda *_: None)
+    for v in (0.001, 0.0):
+        with pytest.raises(SystemExit, match=rf"the validation share \(val_fraction {v} of the \d+ training runs"):
+            train(eight_trials[1], tmp_path / "run", _train_cfg(val_fraction=v), progress=False, log=lambda *_: None)
     assert not (tmp_path / "run" / "checkpoint.pt").exists()
-    for v in (0.0, 1.0, float("nan")):
-        with pytest.raises(ValueError, match="val_fraction must be in"):
+    for v in (1.0, -0.1, float("nan")):
+        with pytest.raises(ValueError, match=r"val_fraction must be in \[0, 1\)"):
             TrainConfig(val_fraction=v)
 
 
@@ -1082,3 +1083,87 @@ def test_a_failed_recording_leaves_the_old_pair_intact(tmp_path, one_trial, monk
     (tmp_path / "dir" / "replay.csv").mkdir()
     with pytest.raises(SystemExit, match=re.escape(f"recording: {tmp_path / 'dir' / 'replay.csv'} is a folder")):
         main(["recording", "--file", str(clip), "--out", str(tmp_path / "dir")])
+
+
+ASF_AXIS = [i for i, l in enumerate(ASF) if l.strip().startswith("axis 0 0 0")][2]
+ASF_DOF = [i for i, l in enumerate(ASF) if l.strip().startswith("dof")][4]
+ASF_ORDER = _index(ASF, "order TX")
+
+
+@pytest.mark.parametrize("name,asf,line,words", [
+    ("axis-order-typo", _set(ASF, ASF_AXIS, "     axis 0 0 0  XYQ"), ASF_AXIS + 1, ["axis order 'XYQ' is not an order"]),
+    ("axis-order-short", _set(ASF, ASF_AXIS, "     axis 0 0 0  XY"), ASF_AXIS + 1, ["axis order 'XY'"]),
+    ("root-axis", _set(ASF, _index(ASF, "axis XYZ"), "   axis XXZ"), _index(ASF, "axis XYZ") + 1, ["axis order 'XXZ'"]),
+    ("dof-typo", _set(ASF, ASF_DOF, "    dof rx ry rzz"), ASF_DOF + 1, ["unknown dof 'rzz'"]),
+    ("dof-repeated", _set(ASF, ASF_DOF, "    dof rx rx rz"), ASF_DOF + 1, ["repeated dof in rx rx rz"]),
+    ("root-order-typo", _set(ASF, ASF_ORDER, "   order TX TY TZ RX RY RW"), ASF_ORDER + 1, ["unknown dof 'rw'"]),
+])
+def test_asf_axis_orders_and_dofs_are_checked(tmp_path, name, asf, line, words):
+    """A dof typo ("rzz") was dropped silently, the bone then never turned about z; an axis order
+    typo raised a bare KeyError with no line."""
+    asf_path, amc_path = _amc_pair(tmp_path, asf=asf)
+    with pytest.raises(MocapError) as e:
+        load_motion(amc_path)
+    assert (e.value.file, e.value.line) == (str(asf_path), line), str(e.value)
+    for w in words:
+        assert w in e.value.reason, str(e.value)
+
+
+def test_a_bvh_joint_without_a_name_is_named(tmp_path):
+    """`JOINT` then `{` took the brace as the name and the OFFSET went to the parent joint."""
+    k = _index(BVH, "JOINT Spine")
+    lines = _set(BVH, k, "\tJOINT")
+    expect(S.write(tmp_path / "noname.bvh", lines), k + 1, "JOINT without a name (found '{')")
+
+
+def test_a_model_config_of_absurd_size_is_refused_before_any_allocation(tmp_path):
+    """lstm_hidden 10^6 made the loader build a 16 TB network first (a RuntimeError traceback)."""
+    from geopose.train import model_from_checkpoint
+    for bad, words in (({"lstm_hidden": 10 ** 6}, "does not match tensor 'units.0.lstm.weight_hh_l0' ([400, 100])"),
+                       ({"final_fc": 10 ** 9}, "does not match tensor 'final.0.weight'"),
+                       ({"x_dim": 28}, "x_dim 28, y_dim 111: the runtime's are 27 and 111")):
+        state = _plain_checkpoint()
+        state["model_config"].update(bad)
+        torch.save(state, tmp_path / "cfg.pt")
+        with pytest.raises(SystemExit) as e:
+            model_from_checkpoint(tmp_path / "cfg.pt")
+        assert words in str(e.value), str(e.value)
+
+
+def test_train_init_and_ship_check_the_network_first(tmp_path, eight_trials):
+    """--init of another shape raised load_state_dict's RuntimeError traceback; ship copied a NaN network."""
+    from geopose.__main__ import main
+    from geopose.model import GeoPoseNet, ModelConfig
+    net = GeoPoseNet(ModelConfig(lstm_hidden=50))
+    torch.save({**_plain_checkpoint(), "model": net.state_dict(), "model_config": net.cfg.to_dict()}, tmp_path / "small.pt")
+    with pytest.raises(SystemExit, match="--init .*small.pt is a network of another shape"):
+        main(["train", "--dataset", str(eight_trials[1]), "--out", str(tmp_path / "run"), "--init", str(tmp_path / "small.pt")])
+    with pytest.raises(SystemExit, match="tensor 'units.3.lstm.weight_hh_l0' has 1 non-finite"):
+        main(["ship", "--checkpoint", str(_nan_checkpoint(tmp_path)), "--out", str(tmp_path / "shipped.pt")])
+    assert not (tmp_path / "shipped.pt").exists() and not (tmp_path / "run" / "checkpoint.pt").exists()
+
+
+def test_a_dataset_with_non_finite_values_is_refused(tmp_path, one_trial):
+    import shutil
+    from geopose.dataset import Dataset
+    ds = tmp_path / "ds"
+    shutil.copytree(one_trial[1], ds)
+    with np.load(ds / "data.npz") as d:
+        arrays = {k: d[k] for k in d.files}
+    arrays["y"][7, 3] = np.nan
+    np.savez(ds / "data.npz", **arrays)
+    with pytest.raises(SystemExit, match=re.escape(f"dataset {ds}: data.npz's y holds non-finite values")):
+        Dataset.load(ds)
+
+
+def test_acceptance_names_a_missing_runs_folder_or_a_broken_summary(tmp_path):
+    """A FileNotFoundError or JSONDecodeError traceback."""
+    from geopose.__main__ import main
+    with pytest.raises(SystemExit, match=re.escape(f"acceptance: --runs {tmp_path / 'none'} is not a folder")):
+        main(["acceptance", "--runs", str(tmp_path / "none"), "--out", str(tmp_path / "a.md")])
+    f = tmp_path / "runs" / "geopose" / "eye175" / "summary.json"
+    f.parent.mkdir(parents=True)
+    f.write_text('{"streaming": {')
+    with pytest.raises(SystemExit, match=re.escape(f"acceptance: {f}: unreadable summary")):
+        main(["acceptance", "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "a.md")])
+    assert not (tmp_path / "a.md").exists()

@@ -1,6 +1,7 @@
 """geopose-weights.bytes (the managed C# backend's model file): complete, exact, and the shipped one
 is the shipped checkpoint. The network is recomputed here in plain numpy from the file alone, an
 independent path from PyTorch's LSTM kernels."""
+import re
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +96,10 @@ def test_checksum_is_written_and_any_damage_is_refused(net, tmp_path):
         bad = bytearray(data)
         bad[at] ^= 0x40
         (tmp_path / "bad.bytes").write_bytes(bytes(bad))
-        with pytest.raises(ValueError, match=r"bad.bytes: checksum mismatch: the SHA-256 of bytes 0-\d+ is [0-9a-f]{16}\.\.\."):
+        # both digests in full: a flip in the trailer's last byte leaves their first 16 digits equal
+        actual, recorded = hashlib.sha256(bytes(bad[:-32])).hexdigest(), bytes(bad[-32:]).hex()
+        with pytest.raises(ValueError, match=re.escape(f"bad.bytes: checksum mismatch: the SHA-256 of bytes "
+                                                       f"0-{len(data) - 33} is {actual}, the file records {recorded}:")):
             read_weights(tmp_path / "bad.bytes")
     (tmp_path / "cut.bytes").write_bytes(data[:-100])
     with pytest.raises(ValueError, match="cut.bytes: checksum mismatch"):

@@ -80,6 +80,20 @@ def parse_asf(path) -> Skeleton:
                 raise MocapError(path, ln, f"{t!r} is not a finite number within {MAX_ABS_VALUE:g}")
         return v
 
+    def axis_order(t, ln):
+        if sorted(t.upper()) != ["X", "Y", "Z"]:
+            raise MocapError(path, ln, f"axis order {t!r} is not an order of X, Y and Z")
+        return t.upper()
+
+    def dofs(tokens, ln, allowed):
+        out = [t.lower() for t in tokens]
+        for t in out:
+            if t not in allowed:
+                raise MocapError(path, ln, f"unknown dof {t!r} (expected {' '.join(allowed)})")
+        if len(set(out)) != len(out):
+            raise MocapError(path, ln, f"repeated dof in {' '.join(tokens)}")
+        return out
+
     hier_seen = False
     for n, raw in enumerate(lines, start=1):
         s = raw.split("#", 1)[0].split()
@@ -111,9 +125,9 @@ def parse_asf(path) -> Skeleton:
                 sk.degrees = s[1].lower().startswith("deg") if len(s) > 1 else True
         elif section == ":root":
             if key == "order":
-                sk.root_order = [t.lower() for t in s[1:]]
+                sk.root_order = dofs(s[1:], n, ("tx", "ty", "tz", "rx", "ry", "rz"))
             elif key == "axis":
-                sk.root_axis = s[1].upper() if len(s) > 1 else "XYZ"
+                sk.root_axis = axis_order(s[1] if len(s) > 1 else "XYZ", n)
             elif key == "orientation":
                 sk.root_orientation = np.array(floats(s[1:], n, 3))
         elif section == ":bonedata":
@@ -135,9 +149,9 @@ def parse_asf(path) -> Skeleton:
                     bone.length = floats(s[1:], n, 1)[0]
                 elif key == "axis":
                     bone.axis = np.array(floats(s[1:], n, 3))
-                    bone.axis_order = s[4].upper() if len(s) > 4 else "XYZ"
+                    bone.axis_order = axis_order(s[4] if len(s) > 4 else "XYZ", n)
                 elif key == "dof":
-                    bone.dof = [t.lower() for t in s[1:]]
+                    bone.dof = dofs(s[1:], n, ("rx", "ry", "rz", "tx", "ty", "tz", "l"))
         elif section == ":hierarchy":
             if key in ("begin", "end"):
                 continue

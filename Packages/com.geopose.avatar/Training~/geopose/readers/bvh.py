@@ -24,6 +24,7 @@ from .motion import (FPS_RANGE, MAX_ABS_VALUE, build_motion, check_duration, eul
                      read_text, split_lines)
 
 _CHANNELS = {"xposition", "yposition", "zposition", "xrotation", "yrotation", "zrotation"}
+_KEYWORDS = {"ROOT", "JOINT", "END", "OFFSET", "CHANNELS", "MOTION"}
 MAX_HIERARCHY_TOKENS = 100_000   # a real skeleton has a few thousand; bounds a hostile hierarchy
 
 
@@ -79,6 +80,8 @@ def _parse_hierarchy(path, lines):
         u = t.upper()
         if u in ("ROOT", "JOINT"):
             need(i + 1, "a joint name")
+            if toks[i + 1][0] in ("{", "}") or toks[i + 1][0].upper() in _KEYWORDS:
+                raise MocapError(path, ln, f"{t} without a name (found {toks[i + 1][0]!r})")
             if u == "ROOT" and joints:
                 raise MocapError(path, ln, "only one ROOT is supported")
             parent = stack[-1] if stack else -1
