@@ -49,6 +49,8 @@ def _calibrate_sources(a):
 
 def _pelvis_pitch(a):
     from .source_calibration import pelvis_pitch_by_source
+    if a.every < 1:
+        raise SystemExit(f"pelvis-pitch: --every {a.every} must be >= 1")
     print(json.dumps(pelvis_pitch_by_source(Path(a.data), a.every), indent=1))
     return 0
 

@@ -245,6 +245,8 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
     manifest = read_manifest(data)
     infos = [describe(p, data, manifest) for p in files]
     t0 = time.time()
+    if seed < 0:                                    # numpy's generators take no negative seed
+        raise SystemExit(f"prepare: --seed {seed} must be >= 0")
     if workers is not None and workers < 0:
         raise SystemExit(f"prepare: --workers {workers} must be >= 1 (0 or none: up to 4)")
     workers = workers or min(os.cpu_count() or 1, 4)

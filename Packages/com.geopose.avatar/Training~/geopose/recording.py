@@ -58,6 +58,8 @@ class HeadsetOptions:
             raise SystemExit(f"recording: --time-jitter {self.time_jitter} s must be in [0, 0.1)")
         if self.lost is not None and self.lost[2] not in TRACKER_NAMES:
             raise SystemExit(f"recording: --lost tracker '{self.lost[2]}' is not one of {', '.join(TRACKER_NAMES)}")
+        if self.seed < 0:
+            raise SystemExit(f"recording: --seed {self.seed} must be >= 0")
         if not (3 <= self.decimals <= 9):
             raise SystemExit(f"recording: --decimals {self.decimals} must be 3-9")
         if not abs(self.floor_offset) <= 1.0:                                   # also NaN

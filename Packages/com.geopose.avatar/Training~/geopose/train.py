@@ -82,9 +82,9 @@ class TrainConfig:
                       ("lr_every", 10 ** 9), ("val_every", 10 ** 9), ("ckpt_every", 10 ** 9)):
             if not 0 < getattr(self, f) <= hi:
                 raise ValueError(f"TrainConfig.{f} must be 1-{hi}, got {getattr(self, f)}")
-        for f in ("seed", "threads", "max_clips"):
-            if getattr(self, f) < 0:
-                raise ValueError(f"TrainConfig.{f} must be >= 0, got {getattr(self, f)}")
+        for f, hi in (("seed", 2 ** 32), ("threads", 1024), ("max_clips", 10 ** 9)):
+            if not 0 <= getattr(self, f) <= hi:
+                raise ValueError(f"TrainConfig.{f} must be 0-{hi}, got {getattr(self, f)}")
         if not 0 < self.lr <= 1:                                   # also NaN
             raise ValueError(f"TrainConfig.lr must be in (0, 1], got {self.lr}")
         if not 0 < self.lr_decay <= 1:
@@ -137,6 +137,14 @@ class TrainConfig:
         return cls(**d)
 
 
+def _no_repeated_keys(pairs):
+    keys = [k for k, _ in pairs]
+    repeated = sorted({k for k in keys if keys.count(k) > 1})
+    if repeated:                     # json keeps the last silently: which one was meant?
+        raise ValueError(f"field(s) {repeated} given twice")
+    return dict(pairs)
+
+
 def read_config(path: Path) -> TrainConfig:
     """The TrainConfig of a JSON file (UTF-8, a byte-order mark allowed); SystemExit naming the
     file, and the line and column or the field, on anything else."""
@@ -151,9 +159,11 @@ def read_config(path: Path) -> TrainConfig:
     except UnicodeDecodeError as e:
         raise SystemExit(f"train: --config {path}: not UTF-8 text (byte {e.start})") from None
     try:
-        d = json.loads(text, parse_constant=lambda t: float(t))
+        d = json.loads(text, parse_constant=lambda t: float(t), object_pairs_hook=_no_repeated_keys)
     except json.JSONDecodeError as e:
         raise SystemExit(f"train: --config {path}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
+    except ValueError as e:
+        raise SystemExit(f"train: --config {path}: {e}") from None
     try:
         return TrainConfig.from_dict(d)
     except (TypeError, ValueError) as e:

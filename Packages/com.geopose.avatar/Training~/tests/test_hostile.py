@@ -993,7 +993,9 @@ def _config(tmp_path, text, name="cfg.json", raw=None):
     ("list-of-text", b'{"warp": ["a", 1]}', "TrainConfig.warp: ['a', 1] is a list, expected a list of numbers"),
     ("val-every-0", b'{"val_every": 0}', "TrainConfig.val_every must be 1-"),
     ("ckpt-every-0", b'{"ckpt_every": 0}', "TrainConfig.ckpt_every must be 1-"),
-    ("seed-negative", b'{"seed": -20000}', "TrainConfig.seed must be >= 0"),
+    ("seed-negative", b'{"seed": -20000}', "TrainConfig.seed must be 0-4294967296, got -20000"),
+    ("threads-huge", b'{"threads": 100000}', "TrainConfig.threads must be 0-1024"),
+    ("repeated-field", b'{"lr": 0.001, "batch": 8, "lr": 0.1}', "field(s) ['lr'] given twice"),
     ("lr-nan", b'{"lr": NaN}', "TrainConfig.lr must be in (0, 1]"),
     ("lr-infinite", b'{"lr": 1e999}', "TrainConfig.lr must be in (0, 1]"),
     ("batch-huge", b'{"batch": 1000000000}', "TrainConfig.batch must be 1-65536"),
@@ -1167,3 +1169,20 @@ def test_acceptance_names_a_missing_runs_folder_or_a_broken_summary(tmp_path):
     with pytest.raises(SystemExit, match=re.escape(f"acceptance: {f}: unreadable summary")):
         main(["acceptance", "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "a.md")])
     assert not (tmp_path / "a.md").exists()
+
+
+def test_negative_seeds_and_steps_are_named_before_any_work(tmp_path, monkeypatch):
+    """`prepare --seed -1` read every clip, then numpy refused the seed with a traceback;
+    `recording --seed -1` the same after loading the clip; `pelvis-pitch --every 0` a bare
+    "slice step cannot be zero"."""
+    from geopose.__main__ import main
+    from geopose.dataset import prepare
+    S.write_clips(tmp_path / "mocap")
+    _no_clip_may_be_read(monkeypatch)
+    with pytest.raises(SystemExit, match="prepare: --seed -1 must be >= 0"):
+        prepare(tmp_path / "mocap", tmp_path / "out", seed=-1, workers=1, progress=False)
+    with pytest.raises(SystemExit, match="recording: --seed -1 must be >= 0"):
+        main(["recording", "--file", str(tmp_path / "mocap" / "bvh" / "90_01.bvh"), "--out", str(tmp_path / "r"),
+              "--seed", "-1"])
+    with pytest.raises(SystemExit, match="pelvis-pitch: --every 0 must be >= 1"):
+        main(["pelvis-pitch", "--data", str(tmp_path / "mocap"), "--every", "0"])
