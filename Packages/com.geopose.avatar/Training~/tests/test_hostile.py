@@ -848,61 +848,56 @@ def test_a_failed_export_leaves_the_old_model_files_intact(tmp_path, monkeypatch
     """Export writes every file under a temporary name and renames them together: a failure at
     the last file (here the golden pairs) leaves the previous set, which its checksums match."""
     import geopose.export as X
-    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
     models = tmp_path / "models"
-    X.export_models(tmp_path / "net.pt", models)
-    before = {f.name: f.read_bytes() for f in models.iterdir()}
-    assert set(before) == {"geopose-windowed.onnx", "geopose-streaming.onnx", "geopose-weights.bytes",
-                           "geopose-models.sha256"}
+    models.mkdir()
+    before = {n: f"the previous {n}".encode() for n in ("geopose-windowed.onnx", "geopose-streaming.onnx",
+                                                          "geopose-weights.bytes", "geopose-models.sha256")}
+    for n, b in before.items():
+        (models / n).write_bytes(b)
 
     def broken(*a, **k):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(X, "write_model_golden", broken)
-    state = _plain_checkpoint()
-    state["model"]["final.2.bias"] += 0.5                        # another network
-    torch.save(state, tmp_path / "other.pt")
-    with pytest.raises(OSError, match="No space left"):
-        X.export_models(tmp_path / "other.pt", models, golden=models)
+    torch.save(_plain_checkpoint(), tmp_path / "net.pt")
+    with pytest.raises(OSError, match="No space left"):          # after both graphs and the weights
+        X.export_models(tmp_path / "net.pt", models, golden=models)
     assert {f.name: f.read_bytes() for f in models.iterdir()} == before     # no temporary file left either
 
 
 def _train_cfg(**kw):
     from geopose.train import TrainConfig
-    base = dict(mode="windowed", split="heldout", iterations=2, batch=4, val_every=1, ckpt_every=1, threads=1,
-                val_fraction=0.5, lr=1e-3)
+    base = dict(mode="windowed", split="heldout", iterations=1, batch=4, val_every=1, ckpt_every=1, threads=1,
+                val_fraction=0.25, lr=1e-3)                   # one validation run of the seven training trials
     base.update(kw)
     return TrainConfig(**base)
 
 
 @pytest.mark.limit(180)
-def test_resuming_with_another_config_or_dataset_is_refused(tmp_path, eight_trials):
+def test_resuming_with_another_config_or_dataset_is_refused(tmp_path, eight_trials, one_trial):
     """It continued silently: the config rewritten, the loss 4.0 -> 1871."""
-    from geopose.dataset import prepare
     from geopose.train import train
     quiet = dict(progress=False, log=lambda *_: None)
     run = tmp_path / "run"
-    assert train(eight_trials[1], run, _train_cfg(), **quiet)["step"] == 2
+    assert train(eight_trials[1], run, _train_cfg(), **quiet)["step"] == 1
     with pytest.raises(SystemExit, match=re.escape("trained with another config (lr 0.001 -> 0.002)")):
         train(eight_trials[1], run, _train_cfg(lr=2e-3), **quiet)
     with pytest.raises(SystemExit, match=r"trained with another config \(.*mode 'windowed' -> 'streaming'"):
         train(eight_trials[1], run, _train_cfg(mode="streaming", chunks=2), **quiet)
-    _trials(tmp_path / "seven", 7)
-    prepare(tmp_path / "seven", tmp_path / "ds7", workers=1, progress=False)
     with pytest.raises(SystemExit, match="trained on another dataset"):
-        train(tmp_path / "ds7", run, _train_cfg(), **quiet)
-    r = train(eight_trials[1], run, _train_cfg(iterations=3, val_every=2), **quiet)   # more steps: allowed
-    assert r["step"] == 3 and r["history"][0]["step"] == 0
+        train(one_trial[1], run, _train_cfg(), **quiet)
+    r = train(eight_trials[1], run, _train_cfg(iterations=2, val_every=2), **quiet)   # more steps: allowed
+    assert r["step"] == 2 and r["history"][0]["step"] == 0
     state = torch.load(run / "checkpoint.pt")
     del state["fingerprint"]                                    # a checkpoint from before fingerprints
     torch.save(state, run / "checkpoint.pt")
     with pytest.raises(SystemExit, match="records no config and dataset fingerprint"):
-        train(eight_trials[1], run, _train_cfg(iterations=4), **quiet)
+        train(eight_trials[1], run, _train_cfg(iterations=3), **quiet)
 
 
 def test_an_empty_validation_share_is_an_error(tmp_path, eight_trials):
     """`val nan` was printed, no best.pt written, exit 0."""
     from geopose.train import TrainConfig, train
-    for v in (0.001, 0.0):
+    for v in (0.2, 0.0):                                          # 0.2 of seven trials picks none
         with pytest.raises(SystemExit, match=rf"the validation share \(val_fraction {v} of the \d+ training runs"):
             train(eight_trials[1], tmp_path / "run", _train_cfg(val_fraction=v), progress=False, log=lambda *_: None)
     assert not (tmp_path / "run" / "checkpoint.pt").exists()
