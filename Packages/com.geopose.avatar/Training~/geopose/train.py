@@ -119,12 +119,14 @@ class TrainConfig:
         expected is accepted; a string or a bool where a number is expected is not)."""
         if not isinstance(d, dict):
             raise ValueError(f"TrainConfig: a JSON object of fields is expected, got {type(d).__name__}")
-        known = {f.name: f for f in fields(cls)}
-        unknown = set(d) - set(known)
+        known = {f.name for f in fields(cls)}
+        unknown = set(d) - known
         if unknown:
             raise ValueError(f"TrainConfig: unknown fields {sorted(unknown)}")
         defaults = cls()
         for k, v in d.items():
+            if getattr(defaults, k) is None:          # an optional field: no type to hold it to
+                continue
             want = type(getattr(defaults, k))
             ok = isinstance(v, want) and not (isinstance(v, bool) and want is not bool)
             if want is float and isinstance(v, int) and not isinstance(v, bool):
