@@ -13,6 +13,7 @@ The rate is not in the file: 120 Hz unless told (``amc_fps``).
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Dict, List, Optional
 
@@ -21,7 +22,7 @@ import numpy as np
 from ..errors import MocapError
 from . import namings
 from .motion import (MAX_ABS_VALUE, axis_rotation, build_motion, check_duration, check_rate,
-                     read_text)
+                     read_text, split_lines)
 
 _ROT = {"rx": "x", "ry": "y", "rz": "z"}
 
@@ -61,7 +62,7 @@ def _ordered_rotation(order: str, angles_rad: np.ndarray) -> np.ndarray:
 
 
 def parse_asf(path) -> Skeleton:
-    lines = read_text(path).splitlines()
+    lines = split_lines(read_text(path))
     sk = Skeleton()
     section = None
     bone: Optional[_Bone] = None
@@ -78,6 +79,20 @@ def parse_asf(path) -> Skeleton:
             if not abs(x) <= MAX_ABS_VALUE:  # also NaN
                 raise MocapError(path, ln, f"{t!r} is not a finite number within {MAX_ABS_VALUE:g}")
         return v
+
+    def axis_order(t, ln):
+        if sorted(t.upper()) != ["X", "Y", "Z"]:
+            raise MocapError(path, ln, f"axis order {t!r} is not an order of X, Y and Z")
+        return t.upper()
+
+    def dofs(tokens, ln, allowed):
+        out = [t.lower() for t in tokens]
+        for t in out:
+            if t not in allowed:
+                raise MocapError(path, ln, f"unknown dof {t!r} (expected {' '.join(allowed)})")
+        if len(set(out)) != len(out):
+            raise MocapError(path, ln, f"repeated dof in {' '.join(tokens)}")
+        return out
 
     hier_seen = False
     for n, raw in enumerate(lines, start=1):
@@ -110,9 +125,9 @@ def parse_asf(path) -> Skeleton:
                 sk.degrees = s[1].lower().startswith("deg") if len(s) > 1 else True
         elif section == ":root":
             if key == "order":
-                sk.root_order = [t.lower() for t in s[1:]]
+                sk.root_order = dofs(s[1:], n, ("tx", "ty", "tz", "rx", "ry", "rz"))
             elif key == "axis":
-                sk.root_axis = s[1].upper() if len(s) > 1 else "XYZ"
+                sk.root_axis = axis_order(s[1] if len(s) > 1 else "XYZ", n)
             elif key == "orientation":
                 sk.root_orientation = np.array(floats(s[1:], n, 3))
         elif section == ":bonedata":
@@ -134,9 +149,9 @@ def parse_asf(path) -> Skeleton:
                     bone.length = floats(s[1:], n, 1)[0]
                 elif key == "axis":
                     bone.axis = np.array(floats(s[1:], n, 3))
-                    bone.axis_order = s[4].upper() if len(s) > 4 else "XYZ"
+                    bone.axis_order = axis_order(s[4] if len(s) > 4 else "XYZ", n)
                 elif key == "dof":
-                    bone.dof = [t.lower() for t in s[1:]]
+                    bone.dof = dofs(s[1:], n, ("rx", "ry", "rz", "tx", "ty", "tz", "l"))
         elif section == ":hierarchy":
             if key in ("begin", "end"):
                 continue
@@ -180,7 +195,7 @@ def _isnum(t):
 def parse_amc(path, sk: Skeleton):
     """Returns {bone: (F, ndof) values}, frames, degrees flag."""
     text = read_text(path)
-    lines = text.splitlines()
+    lines = split_lines(text)
     degrees = sk.degrees
     start = None
     for n, l in enumerate(lines):
@@ -211,6 +226,14 @@ def parse_amc(path, sk: Skeleton):
             raise MocapError(path, ln, f"unknown bone {b!r} (not in the ASF)")
         if c != need:
             raise MocapError(path, ln, f"{c} values for {b!r}, the ASF gives it {need} dofs")
+    # A bone the ASF moves but the frames never mention would stand still in its rest pose (a
+    # missing root: the pelvis never leaves the origin), a silently wrong clip.
+    moving = (["root"] if sk.root_order else []) + [b for b in sk.order[1:] if sk.bones[b].dof]
+    absent = [b for b in moving if b not in bones]
+    if absent:
+        raise MocapError(path, start + 1, f"frame {lines[start].strip()!r} has no line for bone(s) {absent}, which "
+                                          f"the ASF gives dofs (an AMC lists every moving bone in each frame; "
+                                          f"is this the skeleton the clip was captured with?)")
     body = "\n".join(lines[start:])
     tokens = body.split()
     per = 1 + sum(1 + c for c in counts)
@@ -331,10 +354,15 @@ def find_asf(amc_path) -> Path:
         if c.is_file():
             return c
     here = sorted(p.parent.glob("*.asf"))
-    if len(here) == 1:
+    # A CMU (SS_TT) or HDM05 (HDM_xx_...) name says whose skeleton it needs; another subject's
+    # ASF beside it has the same bone names and loads, with the wrong bone lengths.
+    named = re.match(r"^\d+_\d+$", stem) or re.match(r"^HDM_[a-z]{2}_", stem)
+    if len(here) == 1 and not named:
         return here[0]
     raise MocapError(str(amc_path), None, "no ASF skeleton found; looked for " +
-                     ", ".join(str(c) for c in cands) + " (pass asf_path)")
+                     ", ".join(str(c) for c in cands) +
+                     (f" (the {here[0].name} beside it is another subject's skeleton)" if len(here) == 1 else "") +
+                     " (pass asf_path)")
 
 
 def load_asf_amc(path, asf_path=None, target_fps=60.0, keep_tpose=False, amc_fps=120.0):
