@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance arms-over-standing
 
 setup: setup-python setup-dotnet
 
@@ -120,6 +120,12 @@ bench-quick: setup-dotnet
 # three headset rates with frame-time jitter, and with a floor calibrated 10 cm low, a zero first
 # frame, the clock stepping back 50 ms, controllers held 3 cm / 10 deg off, both controllers lost for 1 s.
 HEADSET = $(abspath $(PKG))/Tests/Data~/headset
+# Tests/Data~/arms-over-standing: 4 s of CMU 29_07 (standing, basketball signals) moving the arms of
+# 17_10 (boxing) from its 15th second on, at 90 Hz, with the truth (the stance test replays it).
+ARMS_OVER_STANDING = --file "$(ABS_DATA)/cmu/asf-amc/29/29_07.amc.gz" --arms-from "$(ABS_DATA)/cmu/asf-amc/17/17_10.amc.gz" --arms-start 15 --seconds 4 --rate 90 --eye-height 1.75 --decimals 5 --model "$(SHIP_CKPT)/geopose.pt" --name arms-over-standing --out "$(abspath $(PKG))/Tests/Data~/arms-over-standing"
+arms-over-standing: setup-python
+	$(GEOPOSE) recording $(ARMS_OVER_STANDING)
+
 HEADSET_CLIP = --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 2.4 --decimals 5 --no-truth-positions --out "$(HEADSET)"
 headset-recordings: setup-python
 	$(GEOPOSE) recording $(HEADSET_CLIP) --name eye150-72hz --eye-height 1.50 --rate 72 --time-jitter 0.002

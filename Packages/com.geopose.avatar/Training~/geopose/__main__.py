@@ -14,6 +14,19 @@ def _prepare(a):
     if s["clips"] == 0:
         print("prepare: no clip could be read", file=sys.stderr)
         return 1
+    if a.split:
+        from .dataset import Dataset
+        ds = Dataset.load(Path(a.out))
+        for name in a.split:
+            print(f"  split {name}: " + "; ".join(f"{d} train {v['train']}, test {v['test']} frames"
+                                                 for d, v in ds.split_frames(name).items()))
+    return 0
+
+
+def _splits(a):
+    from .splits import LISTS, write_lists
+    for p in write_lists(Path(a.dataset), Path(a.data), Path(a.out) if a.out else LISTS, a.seed):
+        print(p)
     return 0
 
 
@@ -107,12 +120,14 @@ def _recording(a):
                              lost=_lost(a.lost),
                              seed=a.seed, decimals=a.decimals, truth_positions=not a.no_truth_positions)
     for p in write_recording(Path(a.file), Path(a.out), seconds=a.seconds, start=a.start, rate=a.rate,
-                             model=Path(a.model) if a.model else None, name=a.name, headset=headset):
+                             model=Path(a.model) if a.model else None, name=a.name, headset=headset,
+                             arms_from=Path(a.arms_from) if a.arms_from else None, arms_start=a.arms_start):
         print(p)
     return 0
 
 
 def main(argv=None) -> int:
+    from .train import split_names
     p = argparse.ArgumentParser(prog="geopose", description="GeoPose Avatar training side")
     sub = p.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("prepare", help="mocap folder -> dataset (X, Y, splits)")
@@ -121,7 +136,16 @@ def main(argv=None) -> int:
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--workers", type=int, default=None)
     s.add_argument("--force", action="store_true")
+    s.add_argument("--split", action="append", choices=split_names(),
+                   help="check a split (a committed list of splits/ too) against the data and print its frames per side")
     s.set_defaults(fn=_prepare)
+
+    s = sub.add_parser("splits", help="write the split lists of splits/ from a prepared dataset (their one-time origin)")
+    s.add_argument("--dataset", required=True)
+    s.add_argument("--data", required=True, help="the mocap folder (its MANIFEST.tsv lists the trials not read yet)")
+    s.add_argument("--out", help="default: Training~/splits")
+    s.add_argument("--seed", type=int, default=0)
+    s.set_defaults(fn=_splits)
 
     s = sub.add_parser("train", help="train the p-LSTM chain")
     s.add_argument("--dataset", required=True)
@@ -129,7 +153,7 @@ def main(argv=None) -> int:
     s.add_argument("--config", help="JSON TrainConfig (command-line flags override it)")
     s.add_argument("--mode", choices=["windowed", "streaming"])
     s.add_argument("--frame", choices=["avatar", "head-world"])
-    s.add_argument("--split", choices=["paper", "heldout"])
+    s.add_argument("--split", choices=split_names())
     for k in ("iterations", "batch", "seed", "threads", "max_clips", "val_every", "ckpt_every", "chunks"):
         s.add_argument("--" + k.replace("_", "-"), dest=k, type=int)
     s.add_argument("--init")
@@ -153,7 +177,7 @@ def main(argv=None) -> int:
     s = sub.add_parser("ablation", help="one table of several checkpoints (validation and streaming test metrics)")
     s.add_argument("--dataset", required=True)
     s.add_argument("--models", nargs="+", required=True, help="checkpoints, in the order of the table")
-    s.add_argument("--split", default="heldout", choices=["paper", "heldout"])
+    s.add_argument("--split", default="heldout", choices=split_names())
     s.add_argument("--report", required=True)
     s.add_argument("--command")
     s.add_argument("--note", default="")
@@ -210,6 +234,8 @@ def main(argv=None) -> int:
     s.add_argument("--decimals", type=int, default=6, help="decimals of positions and quaternions in the CSV")
     s.add_argument("--no-truth-positions", action="store_true",
                    help="truth file without per-frame positions (only the recording's facts; small)")
+    s.add_argument("--arms-from", metavar="CLIP", help="the arms (collars to wrists) of this clip over the body of --file")
+    s.add_argument("--arms-start", type=float, default=0.0, help="seconds into --arms-from where its arms start")
     s.set_defaults(fn=_recording)
 
     a = p.parse_args(argv)

@@ -304,6 +304,20 @@ class Dataset:
                    json.loads((folder / "splits.json").read_text()))
 
     def segments(self, split: str, side: str) -> list:
+        """[clip, start, end) segments of a side: `all` (every frame), the splits prepare drew
+        (paper, heldout), or a committed list of splits/ (splits.py) by its name."""
         if split == "all":
             return [[c, 0, int(self.starts[c + 1] - self.starts[c])] for c in range(len(self.clips))]
+        if split not in self.splits or not isinstance(self.splits[split], dict):
+            from . import splits as lists
+            self.splits[split] = lists.segments(lists.list_path(split), self.clips)
         return self.splits[split][side]
+
+    def split_frames(self, split: str) -> dict:
+        """{dataset: {side: frames}} of a split over this dataset."""
+        out = {}
+        for side in ("train", "test"):
+            for c, s, e in self.segments(split, side):
+                d = out.setdefault(self.clips[c]["dataset"], {"train": 0, "test": 0})
+                d[side] += e - s
+        return out

@@ -187,9 +187,9 @@ def forward_kinematics(pelvis_pos, local, offsets):
     return pos, glob
 
 
-def decode_y(y, origin, m, offsets):
-    """Inverse path (Eqs. 8-9 + FK): Y (T, 111) + avatar frame + skeleton -> world (positions (T, 22, 3),
-    global rotations (T, 18, 3, 3))."""
+def decode_locals(y, origin, m):
+    """Y (T, 111) + avatar frame -> the pelvis world position (T, 3) and the local rotations
+    (T, 18, 3, 3) (pelvis: global, in world): the pose before forward kinematics (Eqs. 8-9)."""
     y = np.asarray(y, dtype=np.float64)
     t = y.shape[0]
     a_t = np.swapaxes(m, -1, -2)
@@ -197,7 +197,13 @@ def decode_y(y, origin, m, offsets):
     loc = np.empty((t, sk.N_ROT, 3, 3))
     loc[:, 0] = a_t @ g.sixd_decode(y[:, 3:9])
     loc[:, 1:] = g.sixd_decode(y[:, 9:].reshape(t, sk.N_ROT - 1, 6))
-    return forward_kinematics(pel_p, loc, offsets)
+    return pel_p, loc
+
+
+def decode_y(y, origin, m, offsets):
+    """Inverse path (Eqs. 8-9 + FK): Y (T, 111) + avatar frame + skeleton -> world (positions (T, 22, 3),
+    global rotations (T, 18, 3, 3))."""
+    return forward_kinematics(*decode_locals(y, origin, m), offsets)
 
 
 def to_world(p_a, r_a, origin, m):

@@ -9,6 +9,9 @@ are exact model ticks; another rate (a headset's 72/90/120 Hz) interpolates the 
 another eye height (the clip scaled), a floor calibrated wrong, irregular frame times, a zero first
 frame, a clock stepping backwards, controllers held with a grip offset, tracking lost for a while.
 Every choice is written into the truth file's "recording" object so a test can read what to expect.
+
+`arms_from` gives the recording the arms of another clip over the clip's own body (augment.compose_arms,
+the training augmentation): fast arm motion over still legs, with its ground truth.
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ from . import features as F
 from . import geometry as g
 from . import metrics as MX
 from . import skeleton as sk
+from .augment import compose_arms
 from .readers import load_motion
 from .geometry import slerp
 
@@ -168,7 +172,8 @@ def headset_session(tp, tq, fps: float, rate: float, o: HeadsetOptions):
 
 def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 0.0, rate: float = 60.0,
                     model: Path | None = None, name: str = "replay",
-                    headset: HeadsetOptions | None = None) -> list[Path]:
+                    headset: HeadsetOptions | None = None, arms_from: Path | None = None,
+                    arms_start: float = 0.0) -> list[Path]:
     o = headset or HeadsetOptions()
     if not (1.0 <= rate <= 1000.0):
         raise SystemExit(f"recording: --rate {rate} Hz must be within 1-1000")
@@ -178,6 +183,8 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
     if n < 35:
         raise SystemExit(f"recording: {file} has only {clip.frames - f0} frames after {start} s")
     clip = replace(clip, rotations=clip.rotations[f0:f0 + n], positions=clip.positions[f0:f0 + n])
+    if arms_from is not None:
+        clip = _with_arms_of(clip, Path(arms_from), arms_start)
     tp0, tr0 = F.trackers(clip)
     source_eye, _ = standing_eye_height(tp0, tr0, clip.fps)
     scale = scale_for_eye_height(clip, o.eye_height) if o.eye_height is not None else 1.0
@@ -195,7 +202,9 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
              "standing_seconds": round(float(standing.sum()) / clip.fps, 3),
              "options": {k: v for k, v in asdict(o).items() if k not in ("decimals", "truth_positions")}}
     csv_path = out / f"{name}.csv"
-    comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames), {rate:g} Hz, "
+    arms = "" if arms_from is None else (f" with the arms of {Path(arms_from).name} from frame "
+                                         f"{int(round(arms_start * clip.fps))}")
+    comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames){arms}, {rate:g} Hz, "
                f"Unity tracking space, metres, seconds\n"
                f"player eye height {eye:.3f} m (clip scaled by {scale:.4f}); tracking floor {o.floor_offset:+.3f} m "
                f"below the real one; {json.dumps(facts['options'], separators=(',', ':'))}")
@@ -207,7 +216,9 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
                        "floor y = 0); expected: Python's metrics for this recording with the shipped model (windowed: "
                        "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE root-aligned "
                        "over 22 points, all frames).",
-             "source": Path(file).name, "start_frame": f0, "frames": n, "rate_hz": clip.fps, "points": list(sk.POINTS),
+             "source": Path(file).name, "start_frame": f0, "frames": n,
+             "arms_from": None if arms_from is None else {"source": Path(arms_from).name,
+                                                          "start_frame": int(round(arms_start * clip.fps))}, "rate_hz": clip.fps, "points": list(sk.POINTS),
              "offsets": np.round(clip.offsets, 6).tolist(), "recording": facts}
     if o.truth_positions:
         true_p, _ = F.decode_y(y, origin, m, clip.offsets)
@@ -217,6 +228,19 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
     truth_path = out / f"{name}-truth.json"
     truth_path.write_text(json.dumps(truth))
     return [csv_path, truth_path]
+
+
+def _with_arms_of(body: F.Clip, arms_file: Path, start: float) -> F.Clip:
+    """The body clip moving the arms of `arms_file` from `start` seconds on, frame for frame."""
+    arms = F.canonicalize(load_motion(str(arms_file)))
+    a0 = int(round(start * arms.fps))
+    if start < 0 or arms.frames - a0 < body.frames:
+        raise SystemExit(f"recording: --arms-from {arms_file} has {max(arms.frames - a0, 0)} frames after "
+                         f"--arms-start {start} s, the recording needs {body.frames}")
+    arms = replace(arms, rotations=arms.rotations[a0:a0 + body.frames], positions=arms.positions[a0:a0 + body.frames])
+    xa, ya, _, _ = F.features(arms)
+    _, yb, ob, mb = F.features(body)
+    return replace(compose_arms(xa, ya, yb, ob, mb, body.offsets), name=body.name, fps=body.fps)
 
 
 def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:

@@ -18,13 +18,19 @@ import torch
 from . import features as F
 from . import jsonio
 from . import metrics as MX
-from .augment import AugmentConfig, SequenceAugmenter, mirror_arrays
+from .augment import ArmComposer, ArmConfig, AugmentConfig, SequenceAugmenter, mirror_arrays
 from .dataset import Dataset
 from .inference import run_streaming
 from .loss import LossWeights, geopose_loss
 from .model import GeoPoseNet, ModelConfig
 from .progress import bar as progress_bar
 from .sampler import SequenceSampler
+from .splits import available as _listed
+
+
+def split_names() -> list[str]:
+    """The splits a run or an evaluation may name: prepare's two draws and the committed lists."""
+    return ["paper", "heldout"] + [n for n in _listed() if n not in ("paper", "heldout")]
 
 # Checkpoint selection: the validation score is the sum of the four headline metrics (streaming,
 # validation runs of the train side), each divided by its target on held-out trials, so that one
@@ -36,7 +42,7 @@ SELECT_SCALE = {"mpjpe": 7.0, "mpjre": 14.0, "root_pe": 6.0, "root_re": 9.0}
 class TrainConfig:
     mode: str = "windowed"        # windowed | streaming
     frame: str = "avatar"         # avatar | head-world (baseline: the same net on head-relative world inputs)
-    split: str = "paper"          # paper | heldout
+    split: str = "paper"          # paper | heldout (drawn by prepare) | a list of splits/ (splits.py)
     iterations: int = 3100
     batch: int = 256              # global batch (split across data-parallel ranks)
     window: int = 35
@@ -67,14 +73,16 @@ class TrainConfig:
     noise_m: float = 0.0          # tracker noise std per frame, position (m)
     noise_deg: float = 0.0        # ... and rotation (deg)
     weight_decay: float = 0.0     # Adam weight decay (L2)
+    arms: dict = field(default_factory=dict)   # arm composition (augment.ArmConfig): {"p", "still_m_per_s"}
 
     def __post_init__(self):
         if self.mode not in ("windowed", "streaming"):
             raise ValueError(f"TrainConfig.mode: '{self.mode}' is not windowed|streaming")
         if self.frame not in ("avatar", "head-world"):
             raise ValueError(f"TrainConfig.frame: '{self.frame}' is not avatar|head-world")
-        if self.split not in ("paper", "heldout"):
-            raise ValueError(f"TrainConfig.split: '{self.split}' is not paper|heldout")
+        names = split_names()
+        if self.split not in names:
+            raise ValueError(f"TrainConfig.split: '{self.split}' is not {'|'.join(names)}")
         for f in ("iterations", "batch", "window", "chunks", "lr_every"):
             if getattr(self, f) <= 0:
                 raise ValueError(f"TrainConfig.{f} must be positive, got {getattr(self, f)}")
@@ -87,6 +95,7 @@ class TrainConfig:
         for f in ("l1", "l2", "l3", "l4", "grip_m", "grip_deg", "noise_m", "noise_deg", "weight_decay"):
             if not getattr(self, f) >= 0:
                 raise ValueError(f"TrainConfig.{f} must be >= 0, got {getattr(self, f)}")
+        ArmConfig.from_dict(self.arms)
 
     @property
     def loss_weights(self) -> LossWeights:
@@ -96,6 +105,10 @@ class TrainConfig:
     def augment(self) -> AugmentConfig:
         return AugmentConfig(mirror=self.mirror, scale=tuple(self.scale), grip_m=self.grip_m,
                              grip_deg=self.grip_deg, noise_m=self.noise_m, noise_deg=self.noise_deg)
+
+    @property
+    def arm_config(self) -> ArmConfig:
+        return ArmConfig.from_dict(self.arms)
 
     @classmethod
     def from_dict(cls, d: dict) -> "TrainConfig":
@@ -225,18 +238,24 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     sampler = SequenceSampler(train_r2, cfg.window, chunks, local_batch, rng, tuple(cfg.warp),
                               min_length=seq if cfg.sampler == "full" else 0)
     augment = SequenceAugmenter(cfg.augment, local_batch, gen)
+    clip_of_frame = np.searchsorted(ds.starts, np.arange(len(x_all)), side="right") - 1
+    # Its own generator, so that composing leaves the sampler's sequences as they are without it.
+    arms = ArmComposer(cfg.arm_config, y_all, frame_o, frame_m, ds.offsets, clip_of_frame, train_r, seq,
+                       local_batch, np.random.default_rng([cfg.seed * 1000 + rank + step, 1]), cfg.frame)
     state = model.zero_state(local_batch, device)
     while step < cfg.iterations:
         net.train()
         fresh, i0, i1, u = sampler.next()
         if fresh.any():
             augment.renew(torch.from_numpy(fresh))
+            arms.renew(fresh)
             keep = torch.from_numpy(~fresh).to(device=device, dtype=torch.float32)[None, :, None]
             state = (state[0] * keep, state[1] * keep)
         i0, i1 = torch.from_numpy(i0), torch.from_numpy(i1)
         uu = torch.from_numpy(u).float()[..., None]
         xb = xt[i0] + (xt[i1] - xt[i0]) * uu
         yb = yt[i0] + (yt[i1] - yt[i0]) * uu
+        xb, yb = arms(xb, yb)
         xb, yb = augment(xb, yb)
         xb = (xb.to(device) - mean_x) / std_x
         yb = (yb.to(device) - mean_y) / std_y
