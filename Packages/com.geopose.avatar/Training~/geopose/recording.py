@@ -214,8 +214,8 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
                        "is the recording's time unless its clock stepped (recording.options); recording: how the "
                        "session was made (eye_height_m above the real floor, tracking_eye_height_m above the tracking "
                        "floor y = 0); expected: Python's metrics for this recording with the shipped model (windowed: "
-                       "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE root-aligned "
-                       "over 22 points, all frames).",
+                       "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE and the lower "
+                       "body's error root-aligned over 22 and 8 points, all frames; foot sliding as evaluate reports it).",
              "source": Path(file).name, "start_frame": f0, "frames": n,
              "arms_from": None if arms_from is None else {"source": Path(arms_from).name,
                                                           "start_frame": int(round(arms_start * clip.fps))}, "rate_hz": clip.fps, "points": list(sk.POINTS),
@@ -252,5 +252,8 @@ def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:
     for mode, yp in (("windowed", run_windowed(net, x)), ("streaming", run_streaming(net, [x])[0])):
         pp, pr = F.decode_y(yp, origin, m, offsets)
         s = MX.summarize(MX.per_frame(pp, pr, true_p, true_r))
-        res[mode] = {"mpjpe_cm": s["mpjpe"], "root_pe_cm": s["root_pe"], "mpjre_deg": s["mpjre"]}
+        res[mode] = {"mpjpe_cm": s["mpjpe"], "root_pe_cm": s["root_pe"], "mpjre_deg": s["mpjre"],
+                     "lower_pe_cm": s["lower_pe"],
+                     # undefined (null) when no foot is ever on the floor
+                     "foot_sliding_cm_per_frame": s["foot_sliding"] if np.isfinite(s["foot_sliding"]) else None}
     return res
