@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance arms-over-standing
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance arms-over-standing arms-composition
 
 setup: setup-python setup-dotnet
 
@@ -91,6 +91,16 @@ evaluate: setup-python prepare
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-protocol.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name recipes-heldout --command "make evaluate" --note "$(NOTE_RECIPES)" --models $(foreach n,geopose $(filter-out paper-protocol,$(RECIPES)),"$(SHIP_CKPT)/$(n).pt")
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_ABLATION)" --models $(foreach n,$(ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
+
+# The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
+# grip offsets + tracker noise, without and with arm composition, one seed each.
+ARMS_ABLATIONS = 1-grip-noise 1-grip-noise-arms
+NOTE_ARMS = Both rows: row 1 of the ablation ladder (600 iterations of batch 128 on the held-out split, checkpoint chosen on validation) with grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg. 1-grip-noise-arms adds the arm composition: a quarter of the training sequences keep their arms over the body of a standing stretch of a training clip (head and ankles slower than 0.2 m/s horizontally for the whole 140-frame sequence). One seed each.
+arms-composition: setup-python prepare
+	for n in $(ARMS_ABLATIONS); do \
+	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/ablation/$$n" --config configs/ablation/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/ablation/$$n/best.pt" --out "$(SHIP_CKPT)/ablation/$$n.pt" || exit 1; done
+	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name arms-composition-heldout --command "make arms-composition" --note "$(NOTE_ARMS)" --models $(foreach n,$(ARMS_ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
 
 # The runtime's bounds on the headset-like recordings for each candidate at the shipped budget
 # (Documentation~/evaluation/headset-acceptance.md): every candidate exported to build/acceptance and
