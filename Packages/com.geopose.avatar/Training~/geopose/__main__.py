@@ -127,7 +127,7 @@ def _recording(a):
 
 
 def main(argv=None) -> int:
-    from .train import split_names
+    from .splits import split_names
     p = argparse.ArgumentParser(prog="geopose", description="GeoPose Avatar training side")
     sub = p.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("prepare", help="mocap folder -> dataset (X, Y, splits)")

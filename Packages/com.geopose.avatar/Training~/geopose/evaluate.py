@@ -57,7 +57,7 @@ def add_arguments(s):
     s.add_argument("--dataset", help="prepared dataset folder (default: <report>/../dataset cache)")
     s.add_argument("--model", required=True, help="GeoPose checkpoint (.pt)")
     s.add_argument("--head-world", help="checkpoint of baseline (b), trained on head-relative world inputs")
-    from .train import split_names
+    from .splits import split_names
     s.add_argument("--split", default="paper", choices=split_names() + ["all"])
     s.add_argument("--report", required=True, help="folder for report.json, report.md and plots")
     s.add_argument("--plot-clip", help="clip (manifest name) for the error-over-time plot")

@@ -29,6 +29,11 @@ TEST_SHARE = 0.10
 HDM05_TRIAL = re.compile(r"^HDM_([a-z]{2})_(.+)_(\d{3})_(\d+)$")   # actor, motion, repetition, rate
 
 
+def split_names() -> list[str]:
+    """The splits a run or an evaluation may name: prepare's two draws and the committed lists."""
+    return ["paper", "heldout"] + [n for n in available() if n not in ("paper", "heldout")]
+
+
 def list_path(name: str, folder: Path = LISTS) -> Path:
     return Path(folder) / f"{name}.tsv"
 

@@ -25,12 +25,7 @@ from .loss import LossWeights, geopose_loss
 from .model import GeoPoseNet, ModelConfig
 from .progress import bar as progress_bar
 from .sampler import SequenceSampler
-from .splits import available as _listed
-
-
-def split_names() -> list[str]:
-    """The splits a run or an evaluation may name: prepare's two draws and the committed lists."""
-    return ["paper", "heldout"] + [n for n in _listed() if n not in ("paper", "heldout")]
+from .splits import split_names
 
 # Checkpoint selection: the validation score is the sum of the four headline metrics (streaming,
 # validation runs of the train side), each divided by its target on held-out trials, so that one
