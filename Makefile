@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior
+.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition
 
 setup: setup-python setup-dotnet
 
@@ -106,6 +106,16 @@ evaluate: setup-python prepare
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name recipes-heldout --command "make evaluate" --note "$(NOTE_RECIPES)" --models $(foreach n,geopose $(filter-out paper-protocol,$(RECIPES)),"$(SHIP_CKPT)/$(n).pt")
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_ABLATION)" --models $(foreach n,$(ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
 
+# The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
+# grip offsets + tracker noise, without and with arm composition, one seed each.
+ARMS_ABLATIONS = 1-grip-noise 1-grip-noise-arms
+NOTE_ARMS = Both rows: row 1 of the ablation ladder (600 iterations of batch 128 on the held-out split, checkpoint chosen on validation) with grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg. 1-grip-noise-arms adds the arm composition: a quarter of the training sequences keep their arms over the body of a standing stretch of a training clip (head and ankles slower than 0.2 m/s horizontally for the whole 140-frame sequence). One seed each.
+arms-composition: setup-python prepare
+	for n in $(ARMS_ABLATIONS); do \
+	  $(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/ablation/$$n" --config configs/ablation/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/ablation/$$n/best.pt" --out "$(SHIP_CKPT)/ablation/$$n.pt" || exit 1; done
+	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name arms-composition-heldout --command "make arms-composition" --note "$(NOTE_ARMS)" --models $(foreach n,$(ARMS_ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
+
 # The runtime's bounds on the headset-like recordings for each candidate at the shipped budget
 # (Documentation~/evaluation/headset-acceptance.md): every candidate exported to build/acceptance and
 # replayed through the avatar driver (C#) with the component's defaults.
@@ -140,6 +150,12 @@ bench-quick: setup-dotnet
 # three headset rates with frame-time jitter, and with a floor calibrated 10 cm low, a zero first
 # frame, the clock stepping back 50 ms, controllers held 3 cm / 10 deg off, both controllers lost for 1 s.
 HEADSET = $(abspath $(PKG))/Tests/Data~/headset
+# Tests/Data~/arms-over-standing: 4 s of CMU 29_07 (standing, basketball signals) moving the arms of
+# 17_10 (boxing) from its 15th second on, at 90 Hz, with the truth (the stance test replays it).
+ARMS_OVER_STANDING = --file "$(ABS_DATA)/cmu/asf-amc/29/29_07.amc.gz" --arms-from "$(ABS_DATA)/cmu/asf-amc/17/17_10.amc.gz" --arms-start 15 --seconds 4 --rate 90 --eye-height 1.75 --decimals 5 --model "$(SHIP_CKPT)/geopose.pt" --name arms-over-standing --out "$(abspath $(PKG))/Tests/Data~/arms-over-standing"
+arms-over-standing: setup-python
+	$(GEOPOSE) recording $(ARMS_OVER_STANDING)
+
 HEADSET_CLIP = --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 2.4 --decimals 5 --no-truth-positions --out "$(HEADSET)"
 headset-recordings: setup-python
 	$(GEOPOSE) recording $(HEADSET_CLIP) --name eye150-72hz --eye-height 1.50 --rate 72 --time-jitter 0.002

@@ -9,6 +9,9 @@ are exact model ticks; another rate (a headset's 72/90/120 Hz) interpolates the 
 another eye height (the clip scaled), a floor calibrated wrong, irregular frame times, a zero first
 frame, a clock stepping backwards, controllers held with a grip offset, tracking lost for a while.
 Every choice is written into the truth file's "recording" object so a test can read what to expect.
+
+`arms_from` gives the recording the arms of another clip over the clip's own body (augment.compose_arms,
+the training augmentation): fast arm motion over still legs, with its ground truth.
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ from . import features as F
 from . import geometry as g
 from . import metrics as MX
 from . import skeleton as sk
+from .augment import compose_arms
 from .readers import load_motion
 from .geometry import slerp
 from .outputs import AtomicFiles, check_file, check_folder, plain_name
@@ -182,9 +186,11 @@ def headset_session(tp, tq, fps: float, rate: float, o: HeadsetOptions):
 
 def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 0.0, rate: float = 60.0,
                     model: Path | None = None, name: str = "replay",
-                    headset: HeadsetOptions | None = None, warnings: list | None = None) -> list[Path]:
-    """The CSV and truth file of ``seconds`` of the clip from ``start``. A clip shorter than that
-    gives what it has, with a line appended to ``warnings``."""
+                    headset: HeadsetOptions | None = None, warnings: list | None = None,
+                    arms_from: Path | None = None, arms_start: float = 0.0) -> list[Path]:
+    """The CSV and truth file of ``seconds`` of the clip from ``start`` (with the arms of
+    ``arms_from`` from ``arms_start`` s when given). A clip shorter than that gives what it has,
+    with a line appended to ``warnings``."""
     o = headset or HeadsetOptions()
     if not (1.0 <= rate <= 1000.0):
         raise SystemExit(f"recording: --rate {rate} Hz must be within 1-1000")
@@ -213,6 +219,8 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
         warnings.append(f"recording: --seconds {seconds:g} asked, but {file} has only {n / clip.fps:.2f} s after "
                         f"--start {start:g} s: wrote {n} frames")
     clip = replace(clip, rotations=clip.rotations[f0:f0 + n], positions=clip.positions[f0:f0 + n])
+    if arms_from is not None:
+        clip = _with_arms_of(clip, Path(arms_from), arms_start)
     tp0, tr0 = F.trackers(clip)
     source_eye, _ = standing_eye_height(tp0, tr0, clip.fps)
     scale = scale_for_eye_height(clip, o.eye_height) if o.eye_height is not None else 1.0
@@ -228,26 +236,31 @@ def write_recording(file: Path, out: Path, seconds: float = 8.0, start: float = 
              "scale": round(scale, 6), "source_eye_height_m": round(source_eye, 5),
              "standing_seconds": round(float(standing.sum()) / clip.fps, 3),
              "options": {k: v for k, v in asdict(o).items() if k not in ("decimals", "truth_positions")}}
-    comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames), {rate:g} Hz, "
+    arms = "" if arms_from is None else (f" with the arms of {Path(arms_from).name} from frame "
+                                         f"{int(round(arms_start * clip.fps))}")
+    comment = (f"GeoPose tracker recording from {Path(file).name} frames {f0}-{f0 + n} ({n} frames){arms}, {rate:g} Hz, "
                f"Unity tracking space, metres, seconds\n"
                f"player eye height {eye:.3f} m (clip scaled by {scale:.4f}); tracking floor {o.floor_offset:+.3f} m "
                f"below the real one; {json.dumps(facts['options'], separators=(',', ':'))}")
     with AtomicFiles() as files:         # the CSV and its truth file are one pair: both or neither
         write_csv(files.tmp(csv_path), stamps, pos, quat, comment, tracked, o.decimals)
-        _write_truth(files.tmp(truth_path), file, f0, n, clip, facts, o, y, origin, m, x, model)
+        arms_record = None if arms_from is None else {"source": Path(arms_from).name,
+                                                       "start_frame": int(round(arms_start * clip.fps))}
+        _write_truth(files.tmp(truth_path), file, f0, n, clip, facts, o, y, origin, m, x, model, arms_record)
         files.commit()
     return [csv_path, truth_path]
 
 
-def _write_truth(path: Path, file, f0, n, clip, facts, o, y, origin, m, x, model) -> None:
+def _write_truth(path: Path, file, f0, n, clip, facts, o, y, origin, m, x, model, arms_from=None) -> None:
     truth = {"schema": "offsets [22][3] canonical skeleton of the clip (parent frame, m); positions [frames][22][3] "
                        "ground-truth world positions (tracking space) at the 60 Hz ticks t = i/60 of motion time, which "
                        "is the recording's time unless its clock stepped (recording.options); recording: how the "
                        "session was made (eye_height_m above the real floor, tracking_eye_height_m above the tracking "
                        "floor y = 0); expected: Python's metrics for this recording with the shipped model (windowed: "
-                       "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE root-aligned "
-                       "over 22 points, all frames).",
-             "source": Path(file).name, "start_frame": f0, "frames": n, "rate_hz": clip.fps, "points": list(sk.POINTS),
+                       "first frame repeated to fill the window; streaming: zero state at frame 0; MPJPE and the lower "
+                       "body's error root-aligned over 22 and 8 points, all frames; foot sliding as evaluate reports it).",
+             "source": Path(file).name, "start_frame": f0, "frames": n,
+             "arms_from": arms_from, "rate_hz": clip.fps, "points": list(sk.POINTS),
              "offsets": np.round(clip.offsets, 6).tolist(), "recording": facts}
     if o.truth_positions:
         true_p, _ = F.decode_y(y, origin, m, clip.offsets)
@@ -255,6 +268,19 @@ def _write_truth(path: Path, file, f0, n, clip, facts, o, y, origin, m, x, model
     if model is not None:
         truth["expected"] = expected_metrics(model, x, y, origin, m, clip.offsets)
     path.write_text(json.dumps(truth))
+
+
+def _with_arms_of(body: F.Clip, arms_file: Path, start: float) -> F.Clip:
+    """The body clip moving the arms of `arms_file` from `start` seconds on, frame for frame."""
+    arms = F.canonicalize(load_motion(str(arms_file)))
+    a0 = int(round(start * arms.fps))
+    if start < 0 or arms.frames - a0 < body.frames:
+        raise SystemExit(f"recording: --arms-from {arms_file} has {max(arms.frames - a0, 0)} frames after "
+                         f"--arms-start {start} s, the recording needs {body.frames}")
+    arms = replace(arms, rotations=arms.rotations[a0:a0 + body.frames], positions=arms.positions[a0:a0 + body.frames])
+    xa, ya, _, _ = F.features(arms)
+    _, yb, ob, mb = F.features(body)
+    return replace(compose_arms(xa, ya, yb, ob, mb, body.offsets), name=body.name, fps=body.fps)
 
 
 def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:
@@ -266,5 +292,8 @@ def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:
     for mode, yp in (("windowed", run_windowed(net, x)), ("streaming", run_streaming(net, [x])[0])):
         pp, pr = F.decode_y(yp, origin, m, offsets)
         s = MX.summarize(MX.per_frame(pp, pr, true_p, true_r))
-        res[mode] = {"mpjpe_cm": s["mpjpe"], "root_pe_cm": s["root_pe"], "mpjre_deg": s["mpjre"]}
+        res[mode] = {"mpjpe_cm": s["mpjpe"], "root_pe_cm": s["root_pe"], "mpjre_deg": s["mpjre"],
+                     "lower_pe_cm": s["lower_pe"],
+                     # undefined (null) when no foot is ever on the floor
+                     "foot_sliding_cm_per_frame": s["foot_sliding"] if np.isfinite(s["foot_sliding"]) else None}
     return res
