@@ -14,7 +14,7 @@ namespace GeoPose.Core.Tests
         // A one-unit weights file with the given tensors and the stand-in model's constants, in
         // the format of the given version (the header says it; the layout is version 3's, sealed
         // by a SHA-256 trailer). dataAt receives each tensor's first data byte.
-        static byte[] Build(int version, List<int> dataAt, params (string name, int[] shape, float[] data)[] tensors)
+        internal static byte[] Build(int version, List<int> dataAt, params (string name, int[] shape, float[] data)[] tensors)
         {
             var m = new MemoryStream();
             using (var b = new BinaryWriter(m, System.Text.Encoding.UTF8, leaveOpen: true))

@@ -314,23 +314,18 @@ namespace GeoPose.Core.Tests
         }
 
         // A one-unit network file holding the given tensors (zeros); only the header is real.
+        // A one-unit weights file of zero tensors (the hostile corpus's builder, sealed); a tensor too
+        // large to write gets no data, so that the reader meets the end of the file inside it.
         static byte[] Tiny(params (string name, int[] shape)[] tensors)
         {
-            using var m = new MemoryStream();
-            using (var b = new BinaryWriter(m))
+            var t = new (string, int[], float[])[tensors.Length];
+            for (int i = 0; i < tensors.Length; i++)
             {
-                b.Write(new[] { (byte)'G', (byte)'P', (byte)'W', (byte)'1' });
-                foreach (int v in new[] { 1, 1, 1, 1, 1, 1, 1, 1, 0, tensors.Length }) b.Write(v);  // version, dims, 1 unit: out 1, no cues
-                foreach (var (name, shape) in tensors)
-                {
-                    byte[] n = System.Text.Encoding.UTF8.GetBytes(name);
-                    b.Write(n.Length); b.Write(n); b.Write(shape.Length);
-                    long count = 1;
-                    foreach (int d in shape) { b.Write(d); count *= d; }
-                    if (count < 1000) for (long i = 0; i < count; i++) b.Write(0f);
-                }
+                long count = 1;
+                foreach (int d in tensors[i].shape) count *= d;
+                t[i] = (tensors[i].name, tensors[i].shape, new float[count < 1000 ? count : 0]);
             }
-            return m.ToArray();
+            return HostileWeightsTests.Build(PoseWeights.FormatVersion, null, t);
         }
 
         [Test]
