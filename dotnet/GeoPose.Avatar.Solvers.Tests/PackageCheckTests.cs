@@ -7,6 +7,21 @@ namespace GeoPose.Tests.Editor
     // needs the Editor: see unity-integration.md, "To verify in the Editor").
     public class PackageCheckTests
     {
+        // The fix names packages by id: com.unity.ai.inference 2.4's package.json displayName is
+        // "Sentis", so "Sentis > Remove" could point at the package to keep.
+        [TestCase(InferencePackages.BothInstalled)]
+        [TestCase(InferencePackages.NoneSupported)]
+        public void TheFixNamesPackagesByTheirId(string message)
+        {
+            int fix = message.IndexOf("Fix:", System.StringComparison.Ordinal);
+            Assert.That(fix, Is.GreaterThan(0), message);
+            string text = message.Substring(fix);
+            StringAssert.Contains("com.unity.ai.inference", text);
+            StringAssert.Contains("com.unity.sentis", text);
+            foreach (string displayed in new[] { "> Sentis", "> Inference Engine" })
+                StringAssert.DoesNotContain(displayed, text, "a menu path through a display name");
+        }
+
         [Test]
         public void BothPackagesInstalledIsReportedWithTheFix()
         {

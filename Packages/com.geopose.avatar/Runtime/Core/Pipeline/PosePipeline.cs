@@ -17,6 +17,8 @@ namespace GeoPose.Core
         public long ModelErrors;
         /// <summary>Input frames with at least one tracker treated as lost.</summary>
         public long FramesWithLostTrackers;
+        /// <summary>Queued ticks dropped, oldest first, because more than a window of them arrived between two Updates.</summary>
+        public long DroppedTicks;
     }
 
     /// <summary>
@@ -38,6 +40,7 @@ namespace GeoPose.Core
         readonly bool _windowed;
         readonly float[] _x, _y;
         readonly float[] _features = new float[ModelShape.FeatureSize];
+        readonly TrackerFrame[] _incoming = new TrackerFrame[ModelShape.Window];
         readonly Mat3[] _locals;
         readonly StreamingState _state;
         PipelineStats _stats;
@@ -73,8 +76,10 @@ namespace GeoPose.Core
         public AvatarPose Pose(int avatar) => _slots[avatar].Pose;
 
         /// <summary>
-        /// Queues one avatar's tracker frame (time in seconds, any rate). Never throws for bad data;
-        /// call Update before more than 35 ticks (0.58 s) of frames have queued.
+        /// Queues one avatar's tracker frame (time in seconds, any rate). Never throws for bad data.
+        /// At most a window of ticks (35, 0.58 s) waits for Update: beyond that the oldest are
+        /// dropped (<see cref="PipelineStats.DroppedTicks"/>), since the windowed model reads only the
+        /// newest window and a streaming model is better off late than replaying a stale backlog.
         /// </summary>
         public void Submit(int avatar, in TrackerFrame frame)
         {
@@ -91,15 +96,24 @@ namespace GeoPose.Core
                 slot.Restart = true;
             }
             bool gap;
-            int n = slot.Resampler.Push(clean, new Span<TrackerFrame>(slot.Ticks, slot.TickCount, slot.Ticks.Length - slot.TickCount), out gap);
+            int n = slot.Resampler.Push(clean, _incoming, out gap);
             if (gap)
             {
-                slot.Ticks[0] = slot.Ticks[slot.TickCount];
+                slot.Ticks[0] = _incoming[0];
                 slot.TickCount = 1;
                 slot.Restart = true;
                 _stats.Discontinuities++;
+                return;
             }
-            else slot.TickCount += n;
+            int overflow = slot.TickCount + n - slot.Ticks.Length;
+            if (overflow > 0)
+            {
+                Array.Copy(slot.Ticks, overflow, slot.Ticks, 0, slot.TickCount - overflow);
+                slot.TickCount -= overflow;
+                _stats.DroppedTicks += overflow;
+            }
+            Array.Copy(_incoming, 0, slot.Ticks, slot.TickCount, n);
+            slot.TickCount += n;
         }
 
         /// <summary>

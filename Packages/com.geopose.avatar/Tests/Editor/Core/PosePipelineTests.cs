@@ -26,6 +26,35 @@ namespace GeoPose.Core.Tests
             }
         }
 
+        // More than a window of ticks between two Updates (a hitch, a paused player loop): Submit
+        // never throws, keeps the newest 35 ticks and counts the dropped ones.
+        [TestCase(PoseModelKind.Streaming)]
+        [TestCase(PoseModelKind.Windowed)]
+        public void SubmitWithoutUpdate_DropsTheOldestTicks(PoseModelKind kind)
+        {
+            var model = new FakePoseModel(kind);
+            using (var p = new PosePipeline(model, Skeleton.Canonical(), 1, NoSmoothing()))
+            using (var reference = new PosePipeline(new FakePoseModel(kind), Skeleton.Canonical(), 1, NoSmoothing()))
+            {
+                const int frames = 40; // 60 Hz input: one tick per frame, the first starts the clock
+                for (int i = 0; i < frames; i++)
+                {
+                    TrackerFrame f = TestMotion.At(1.0 + i / 60.0);
+                    Assert.DoesNotThrow(() => p.Submit(0, f), "submit " + i);
+                    reference.Push(f); // updated every frame: its last pose is the newest tick's
+                }
+                double last = reference.Pose(0).Time;
+                Assert.That(p.Stats.DroppedTicks, Is.EqualTo(frames - ModelShape.Window));
+                p.Update();
+                AvatarPose pose = p.Pose(0);
+                Assert.That(model.Calls, Is.EqualTo(kind == PoseModelKind.Streaming ? ModelShape.Window : 1));
+                Assert.That(pose.Time, Is.EqualTo(last).Within(1e-6), "the newest tick was kept");
+                AssertFinite(pose);
+                p.Push(TestMotion.At(1.0 + frames / 60.0));
+                Assert.That(p.Pose(0).Steps, Is.EqualTo(2));
+            }
+        }
+
         [Test]
         public void Windowed_MatchesAHandAssembledWindow()
         {
