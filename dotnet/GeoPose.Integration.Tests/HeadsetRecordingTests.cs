@@ -35,6 +35,14 @@ namespace GeoPose.Integration.Tests
 
         static string Dir => Path.Combine(RepoPaths.TestData, "headset");
 
+        // Tests/Data~/avatar-bounds.json, the bounds every test and the acceptance report share.
+        static double Bound(string name, string kind = "max")
+        {
+            string path = Path.Combine(RepoPaths.TestData, "avatar-bounds.json");
+            using (var doc = JsonDocument.Parse(File.ReadAllText(path)))
+                return doc.RootElement.GetProperty("bounds").GetProperty(name).GetProperty(kind).GetDouble();
+        }
+
         public static IEnumerable<TestCaseData> Cases()
         {
             foreach (string r in Recordings)
@@ -91,7 +99,7 @@ namespace GeoPose.Integration.Tests
         }
 
         [TestCaseSource(nameof(Cases))]
-        public void CalibratedEyeHeight_Within3cmOfThePlayers(string recording, string mode)
+        public void CalibratedEyeHeight_IsThePlayers(string recording, string mode)
         {
             var m = Summary(recording, mode, out var o);
             double truth = o.Summary.RootElement.GetProperty("truth_eye_height_m").GetDouble();
@@ -99,7 +107,7 @@ namespace GeoPose.Integration.Tests
             TestContext.WriteLine(recording + " " + mode + ": calibrated " + got + " m, player " + truth + " m");
             Assert.That(m.GetProperty("eye_height_calibrated").GetBoolean(), Is.True, "the height was never calibrated");
             Assert.That(Num(m, "calibrated_at_s"), Is.LessThanOrEqualTo(1.0), "calibrated within the first second of standing");
-            Assert.That(got, Is.EqualTo(truth).Within(0.03));
+            Assert.That(got, Is.EqualTo(truth).Within(Bound("calibrated_eye_height_error_m")));
         }
 
         [TestCaseSource(nameof(Cases))]
@@ -108,25 +116,25 @@ namespace GeoPose.Integration.Tests
             var m = Summary(recording, mode, out _);
             Log(recording, mode, m, "standing_frames,foot_contact_fraction_standing,lowest_foot_point_mean_standing_m,calibrated_at_s,standing_frames_after_calibration,foot_contact_fraction_standing_after_calibration,lowest_foot_point_mean_standing_after_calibration_m,foot_contact_fraction,lowest_foot_point_mean_m,floor_penetration_max_m,foot_skate_m_per_s");
             Assert.That(Num(m, "standing_frames_after_calibration"), Is.GreaterThanOrEqualTo(30), "the recordings start standing: too few standing frames found");
-            Assert.That(Num(m, "foot_contact_fraction_standing_after_calibration"), Is.GreaterThanOrEqualTo(0.8), "foot contact while standing");
-            Assert.That(Math.Abs(Num(m, "lowest_foot_point_mean_standing_after_calibration_m")), Is.LessThanOrEqualTo(0.03), "mean lowest foot point while standing (m)");
-            Assert.That(Num(m, "floor_penetration_max_m"), Is.LessThanOrEqualTo(0.005), "no sinking, any frame");
+            Assert.That(Num(m, "foot_contact_fraction_standing_after_calibration"), Is.GreaterThanOrEqualTo(Bound("foot_contact_fraction_standing", "min")), "foot contact while standing");
+            Assert.That(Math.Abs(Num(m, "lowest_foot_point_mean_standing_after_calibration_m")), Is.LessThanOrEqualTo(Bound("lowest_sole_mean_standing_m")), "mean lowest foot point while standing (m)");
+            Assert.That(Num(m, "floor_penetration_max_m"), Is.LessThanOrEqualTo(Bound("floor_penetration_max_m")), "no sinking, any frame");
         }
 
         [TestCaseSource(nameof(Cases))]
-        public void Hands_Within1cmOfTheirControllers(string recording, string mode)
+        public void Hands_OnTheirControllers(string recording, string mode)
         {
             var m = Summary(recording, mode, out _);
             Log(recording, mode, m, "hand_to_controller_error_mean_after_calibration_m,hand_to_controller_error_mean_m,hand_to_controller_error_max_m");
-            Assert.That(Num(m, "hand_to_controller_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(0.01));
+            Assert.That(Num(m, "hand_to_controller_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(Bound("hands_to_controllers_mean_m")));
         }
 
         [TestCaseSource(nameof(Cases))]
-        public void Eyes_Within1cmOfTheHmd(string recording, string mode)
+        public void Eyes_OnTheHmd(string recording, string mode)
         {
             var m = Summary(recording, mode, out _);
             Log(recording, mode, m, "head_to_hmd_error_mean_after_calibration_m,head_to_hmd_error_mean_m,head_to_hmd_error_max_m,pelvis_below_head_fraction");
-            Assert.That(Num(m, "head_to_hmd_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(0.01));
+            Assert.That(Num(m, "head_to_hmd_error_mean_after_calibration_m"), Is.LessThanOrEqualTo(Bound("eyes_to_hmd_mean_m")));
             Assert.That(Num(m, "pelvis_below_head_fraction"), Is.EqualTo(1.0));
         }
 

@@ -62,7 +62,25 @@ namespace UnityEditor
     {
         public static string[] FindAssets(string filter) => throw F.X();
         public static string GUIDToAssetPath(string guid) => throw F.X();
-        public static T LoadAssetAtPath<T>(string assetPath) where T : Object => throw F.X();
+        // Paths are relative to the project folder, the Editor's working directory; one instance
+        // per asset and type, as Unity returns the same object each time; null when there is no file.
+        public static T LoadAssetAtPath<T>(string assetPath) where T : Object
+        {
+            string full = System.IO.Path.GetFullPath(assetPath);
+            if (!System.IO.File.Exists(full)) return null;
+            if (s_Loaded.TryGetValue((full, typeof(T)), out Object o) && o != null) return (T)o;
+            string name = System.IO.Path.GetFileNameWithoutExtension(full);
+            Object asset;
+            if (typeof(T).IsAssignableFrom(typeof(TextAsset))) asset = TextAsset.FromBytes(System.IO.File.ReadAllBytes(full), name);
+            else if (typeof(ScriptableObject).IsAssignableFrom(typeof(T)) && !typeof(T).IsAbstract) asset = (Object)Activator.CreateInstance(typeof(T), true);
+            else return null;
+            asset.name = name;
+            asset.m_AssetPath = full;
+            s_Loaded[(full, typeof(T))] = asset;
+            return (T)asset;
+        }
+
+        static readonly System.Collections.Generic.Dictionary<(string, Type), Object> s_Loaded = new System.Collections.Generic.Dictionary<(string, Type), Object>();
         public static void CreateAsset(Object asset, string path) => throw F.X();
         public static void SaveAssets() => throw F.X();
     }
@@ -72,6 +90,6 @@ namespace UnityEditor
 
     public sealed class EditorApplication
     {
-        public static bool isPlaying { get => throw F.X(); set => throw F.X(); }
+        public static bool isPlaying { get => Application.isPlaying; set => throw F.X(); }
     }
 }

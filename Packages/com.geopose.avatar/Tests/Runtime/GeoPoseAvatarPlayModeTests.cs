@@ -22,10 +22,13 @@ namespace GeoPose.Tests.Unity
     public class GeoPoseAvatarPlayModeTests
     {
         const string PackageRoot = "Packages/com.geopose.avatar";
+        // The training-side clip the engine-free driver tests and the headset recordings use
+        // (131_01: standing, then walking), so one set of bounds holds for all of them.
         static readonly string[] RecordingCandidates =
         {
-            PackageRoot + "/Tests/Data~/replay.csv",
+            PackageRoot + "/Tests/Data~/train-clip.csv",
         };
+        const string TruthFile = "train-clip-truth.json";
 
         Animator _rig;
         GameObject _space;
@@ -105,14 +108,13 @@ namespace GeoPose.Tests.Unity
         [UnityTest]
         public IEnumerator ReplayWithTheManagedBackendDoesTheSame() => Replay(PoseBackend.Managed);
 
-        // The component's defaults (automatic calibration included) on the bundled 60 Hz recording.
-        // The engine-free driver measures, on a rig of this layout (Tests/Editor/Core/Avatar): hands
-        // 0.05 cm, eyes 0.01 cm from their targets, the lower sole 0.4 cm above the floor on average
-        // and on it (2 cm) in 94 % of the frames; these bounds leave room for the Transform round trip.
+        // The component's defaults (automatic calibration included) on the bundled 60 Hz recording,
+        // measured on the Transforms, against the bounds of avatar-bounds.json (their reasons are in
+        // avatar-driver.md, "Bounds").
         IEnumerator Replay(PoseBackend backend)
         {
             string path = FindRecording();
-            if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
+            if (path == null) Assert.Fail("no bundled tracker CSV (" + RecordingCandidates[0] + ")");
             TrackerFrame[] frames = TrackerCsvFile.ReadFrames(path);
             Assert.That(frames.Length, Is.GreaterThan(120), path);
             var source = new PlaybackSource(frames, _space.transform);
@@ -148,23 +150,27 @@ namespace GeoPose.Tests.Unity
                 if (System.Math.Abs(lowest) <= 0.02f) contact++;
             }
             Assert.That(counted, Is.GreaterThan(0));
-            Assert.That(handError / hands, Is.LessThan(0.01), "mean |hand - wrist target implied by the controller|, m");
-            Assert.That(headError / heads, Is.LessThan(0.01), "mean |eye point - HMD|, m");
-            Assert.That(System.Math.Abs(sole / counted), Is.LessThan(0.03), "mean lowest sole height, m");
-            Assert.That(contact, Is.GreaterThanOrEqualTo(counted * 8 / 10), "frames with the lower foot within 2 cm of the floor");
+            TestContext.WriteLine(backend + ": hands " + handError / hands + " m, eyes " + headError / heads + " m, lowest sole " + sole / counted +
+                " m, contact " + (double)contact / counted + " over " + counted + " frames");
+            Assert.That(handError / hands, Is.LessThanOrEqualTo(AvatarBounds.Get("hands_to_controllers_mean_m")), "mean |hand - wrist target implied by the controller|, m");
+            Assert.That(headError / heads, Is.LessThanOrEqualTo(AvatarBounds.Get("eyes_to_hmd_mean_m")), "mean |eye point - HMD|, m");
+            Assert.That(System.Math.Abs(sole / counted), Is.LessThanOrEqualTo(AvatarBounds.Get("lowest_sole_mean_standing_m")), "mean lowest sole height, m");
+            Assert.That((double)contact / counted, Is.GreaterThanOrEqualTo(AvatarBounds.Get("foot_contact_fraction_standing", "min")), "frames with the lower foot within 2 cm of the floor");
         }
 
         // With the head shift and the foot logic off the hips are the model's pelvis on the user's
-        // scale: the engine-free driver puts them 3.2 cm from the recording's true pelvis on average.
+        // scale: within hips_over_root_error_m (avatar-bounds.json) of the Python evaluation's root
+        // error on the clip (the truth file's "expected"), as for the engine-free driver.
         [UnityTest]
         public IEnumerator WithoutHeadAndFootFittingTheHipsFollowTheTruePelvis()
         {
             string path = FindRecording();
-            if (path == null) Assert.Ignore("no bundled tracker CSV yet (Tests/Data~/replay.csv)");
+            if (path == null) Assert.Fail("no bundled tracker CSV (" + RecordingCandidates[0] + ")");
             TrackerFrame[] frames = TrackerCsvFile.ReadFrames(path);
-            string truthPath = Path.Combine(Path.GetDirectoryName(path), "replay-truth.json");
-            if (!File.Exists(truthPath)) Assert.Ignore("no replay-truth.json next to " + path);
-            Vector3[] truth = TruthPelvis(File.ReadAllText(truthPath), frames.Length);
+            string truthPath = Path.Combine(Path.GetDirectoryName(path), TruthFile);
+            if (!File.Exists(truthPath)) Assert.Fail("no " + TruthFile + " next to " + path);
+            string truthJson = File.ReadAllText(truthPath);
+            Vector3[] truth = TruthPelvis(truthJson, frames.Length);
             Assert.That(truth, Is.Not.Null, truthPath);
             var source = new PlaybackSource(frames, _space.transform);
             var avatar = AddAvatar(source, PoseBackend.Managed, a =>
@@ -183,7 +189,10 @@ namespace GeoPose.Tests.Unity
                 counted++;
             }
             Assert.That(counted, Is.GreaterThan(0));
-            Assert.That(error / counted, Is.LessThan(0.04), "mean |hips - true pelvis|, m");
+            double expected = ExpectedRootError(truthJson);
+            TestContext.WriteLine("hips to the true pelvis " + error / counted + " m, Python's root error " + expected + " m");
+            Assert.That(error / counted, Is.LessThanOrEqualTo(expected + AvatarBounds.Get("hips_over_root_error_m")),
+                "mean |hips - true pelvis|, m (Python's root error on the clip: " + expected + " m)");
         }
 
         [UnityTest]
@@ -200,7 +209,19 @@ namespace GeoPose.Tests.Unity
             Assert.That(GeoPoseAvatar.IsAlive(component), Is.False);
         }
 
-        /// <summary>Pelvis positions from replay-truth.json without a JSON library: the numbers after "positions", 66 per frame.</summary>
+        /// <summary>The streaming model's root position error by the Python evaluation (the truth file's expected.streaming.root_pe_cm), metres.</summary>
+        static double ExpectedRootError(string json)
+        {
+            int at = json.IndexOf("\"expected\"", System.StringComparison.Ordinal);
+            at = at < 0 ? -1 : json.IndexOf("\"streaming\"", at, System.StringComparison.Ordinal);
+            at = at < 0 ? -1 : json.IndexOf("\"root_pe_cm\"", at, System.StringComparison.Ordinal);
+            Assert.That(at, Is.GreaterThanOrEqualTo(0), "no expected.streaming.root_pe_cm in the truth file");
+            int i = json.IndexOf(':', at) + 1, j = i;
+            while (j < json.Length && " +-.eE0123456789".IndexOf(json[j]) >= 0) j++;
+            return double.Parse(json.Substring(i, j - i).Trim(), System.Globalization.CultureInfo.InvariantCulture) / 100.0;
+        }
+
+        /// <summary>Pelvis positions from the truth file without a JSON library: the numbers after "positions", 66 per frame.</summary>
         static Vector3[] TruthPelvis(string json, int frames)
         {
             int at = json.IndexOf("\"positions\"", System.StringComparison.Ordinal);

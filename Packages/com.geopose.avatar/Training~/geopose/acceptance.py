@@ -12,13 +12,33 @@ import json
 from pathlib import Path
 
 MODES = ("streaming", "windowed")
-# (summary key, bound, "max" = at most | "min" = at least, label, scale for display, unit)
-BOUNDS = (
-    ("head_to_hmd_error_mean_after_calibration_m", 0.01, "max", "eyes to HMD", 100.0, "cm"),
-    ("hand_to_controller_error_mean_after_calibration_m", 0.01, "max", "hands to controllers", 100.0, "cm"),
-    ("foot_contact_fraction_standing_after_calibration", 0.8, "min", "foot contact standing", 100.0, "%"),
-    ("floor_penetration_max_m", 0.005, "max", "sinking, max", 100.0, "cm"),
+BOUNDS_FILE = Path(__file__).resolve().parents[2] / "Tests" / "Data~" / "avatar-bounds.json"
+# (summary key, bound name in avatar-bounds.json, label, scale for display, unit)
+COLUMNS = (
+    ("head_to_hmd_error_mean_after_calibration_m", "eyes_to_hmd_mean_m", "eyes to HMD", 100.0, "cm"),
+    ("hand_to_controller_error_mean_after_calibration_m", "hands_to_controllers_mean_m", "hands to controllers", 100.0, "cm"),
+    ("foot_contact_fraction_standing_after_calibration", "foot_contact_fraction_standing", "foot contact standing", 100.0, "%"),
+    ("floor_penetration_max_m", "floor_penetration_max_m", "sinking, max", 100.0, "cm"),
 )
+
+
+def read_bounds(path: Path = BOUNDS_FILE) -> tuple:
+    """The bounds of `COLUMNS` from avatar-bounds.json: (summary key, bound, "max" | "min", label, scale, unit)."""
+    try:
+        bounds = json.loads(Path(path).read_text())["bounds"]
+    except (OSError, ValueError, KeyError) as e:
+        raise SystemExit(f"acceptance: cannot read the bounds in {path}: {e}")
+    out = []
+    for key, name, label, scale, unit in COLUMNS:
+        b = bounds.get(name)
+        kind = "max" if isinstance(b, dict) and "max" in b else "min" if isinstance(b, dict) and "min" in b else None
+        if kind is None:
+            raise SystemExit(f"acceptance: {path}: bounds.{name} has no max or min")
+        out.append((key, float(b[kind]), kind, label, scale, unit))
+    return tuple(out)
+
+
+BOUNDS = read_bounds()
 
 
 def _passes(value, bound, kind) -> bool:

@@ -24,3 +24,18 @@ def test_table_counts_and_names_the_failing_replays(tmp_path):
     assert "| 2 of 4 |" in rows["bad"]
     assert "rec-a streaming: eyes to HMD 1.23" in rows["bad"] and "rec-b windowed: foot contact standing 75.00" in rows["bad"]
     assert "| 1.23 |" in rows["bad"] and "| 75.00 |" in rows["bad"]       # the worst values
+
+
+def test_the_bounds_are_the_shared_files(tmp_path):
+    # one copy of the bounds: the table's are Tests/Data~/avatar-bounds.json's, and a bound the file lacks is an error
+    import pytest
+    from geopose import acceptance
+    shared = json.loads(acceptance.BOUNDS_FILE.read_text())["bounds"]
+    for (key, bound, kind, *_), (_, name, *_) in zip(acceptance.BOUNDS, acceptance.COLUMNS):
+        assert bound == shared[name][kind] and shared[name]["reason"]
+    broken = dict(shared)
+    broken.pop("eyes_to_hmd_mean_m")
+    f = tmp_path / "bounds.json"
+    f.write_text(json.dumps({"bounds": broken}))
+    with pytest.raises(SystemExit, match="eyes_to_hmd_mean_m"):
+        acceptance.read_bounds(f)

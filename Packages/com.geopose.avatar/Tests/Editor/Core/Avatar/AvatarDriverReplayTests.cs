@@ -39,13 +39,13 @@ namespace GeoPose.Core.Tests.Avatar
                 using (var d = DriverRun.Driver(null, rig)) st = DriverRun.Measure(d, frames, Settle, i => i < upright.Length && upright[i]);
                 TestContext.WriteLine(rigNames[r] + ", true eye height " + (trueEye * k).ToString("0.000") + " m: " + st);
                 Assert.That(st.NaNFrames, Is.EqualTo(0));
-                Assert.That(st.HandErrorMean, Is.LessThan(0.01), "hand to wrist target, mean m");
-                Assert.That(st.HeadErrorMean, Is.LessThan(0.01), "eye point to HMD, mean m");
+                Assert.That(st.HandErrorMean, Is.LessThanOrEqualTo(AvatarBounds.Max("hands_to_controllers_mean_m")), "hand to wrist target, mean m");
+                Assert.That(st.HeadErrorMean, Is.LessThanOrEqualTo(AvatarBounds.Max("eyes_to_hmd_mean_m")), "eye point to HMD, mean m");
                 Assert.That(st.StandingFrames, Is.GreaterThan(100));
-                Assert.That((double)st.ContactFrames / st.StandingFrames, Is.GreaterThanOrEqualTo(0.8), "upright frames with the lower sole within 2 cm of the floor");
-                Assert.That(Math.Abs(st.LowestSoleMeanStanding), Is.LessThanOrEqualTo(0.03), "lowest sole height while upright, mean m");
-                Assert.That(st.PenetrationMax, Is.LessThan(0.005), "no sinking");
-                Assert.That(st.EyeHeight, Is.EqualTo(trueEye * k).Within(0.03), "calibrated eye height, m");
+                Assert.That((double)st.ContactFrames / st.StandingFrames, Is.GreaterThanOrEqualTo(AvatarBounds.Min("foot_contact_fraction_standing")), "upright frames with the lower sole within 2 cm of the floor");
+                Assert.That(Math.Abs(st.LowestSoleMeanStanding), Is.LessThanOrEqualTo(AvatarBounds.Max("lowest_sole_mean_standing_m")), "lowest sole height while upright, mean m");
+                Assert.That(st.PenetrationMax, Is.LessThanOrEqualTo(AvatarBounds.Max("floor_penetration_max_m")), "no sinking");
+                Assert.That(st.EyeHeight, Is.EqualTo(trueEye * k).Within(AvatarBounds.Max("calibrated_eye_height_error_m")), "calibrated eye height, m");
             }
         }
 
@@ -57,17 +57,17 @@ namespace GeoPose.Core.Tests.Avatar
             using (var d = DriverRun.Driver(kind: PoseModelKind.Windowed)) st = DriverRun.Measure(d, frames, Settle);
             TestContext.WriteLine("windowed: " + st);
             Assert.That(st.NaNFrames, Is.EqualTo(0));
-            Assert.That(st.HandErrorMean, Is.LessThan(0.01));
-            Assert.That(st.HeadErrorMean, Is.LessThan(0.01));
+            Assert.That(st.HandErrorMean, Is.LessThanOrEqualTo(AvatarBounds.Max("hands_to_controllers_mean_m")));
+            Assert.That(st.HeadErrorMean, Is.LessThanOrEqualTo(AvatarBounds.Max("eyes_to_hmd_mean_m")));
         }
 
         [Test]
         public void OffTheHeadShiftTheHipsAreTheModelsPelvisOnTheUsersScale()
         {
             // The head shift moves the body to the HMD; without it (and without the foot logic) the
-            // hips are the model's pelvis scaled back to the user: within 1 cm of the shipped model's
-            // root error on this clip as the Python evaluation measured it (the truth file's
-            // "expected"), the calibration adds a little.
+            // hips are the model's pelvis scaled back to the user: within hips_over_root_error_m
+            // (avatar-bounds.json) of the shipped model's root error on this clip as the Python
+            // evaluation measured it (the truth file's "expected").
             var frames = DriverRun.Replay();
             Vec3[] truth = DriverRun.TruthPelvis();
             var s = DriverRun.RecordingSettings();
@@ -76,7 +76,7 @@ namespace GeoPose.Core.Tests.Avatar
             using (var d = DriverRun.Driver(s)) st = DriverRun.Measure(d, frames, Settle, null, truth);
             TestContext.WriteLine("no head shift, no foot logic: " + st);
             double expected = DriverRun.ExpectedRootError();
-            Assert.That(st.HipsErrorMean, Is.LessThan(expected + 0.01), "hips to the true pelvis, mean m (Python: " + expected + " m)");
+            Assert.That(st.HipsErrorMean, Is.LessThanOrEqualTo(expected + AvatarBounds.Max("hips_over_root_error_m")), "hips to the true pelvis, mean m (Python: " + expected + " m)");
         }
     }
 }
