@@ -9,6 +9,12 @@ namespace UnityEngine.XR
         GameController = 6, TrackingReference = 7, HardwareTracker = 8,
     }
 
+    [Flags]
+    public enum TrackingOriginModeFlags
+    {
+        Unknown = 0, Device = 1, Floor = 2, TrackingReference = 4, Unbounded = 8,
+    }
+
     public struct InputFeatureUsage<T> : IEquatable<InputFeatureUsage<T>>
     {
         string m_Name;
