@@ -38,12 +38,16 @@ namespace GeoPose.Avatar.Samples.Multiplayer.Netcode
         public void Tick(double time)
         {
             if (_manager == null) _manager = NetworkManager.Singleton;
-            if (_registered || !IsConnected) return;
-            _manager.CustomMessagingManager.RegisterNamedMessageHandler(Message, OnMessage);
-            _registered = true;
+            if (!IsConnected) return;
+            // Netcode makes a new CustomMessagingManager on every StartHost/StartServer/StartClient:
+            // a handler registered on the previous one would never hear this session.
+            CustomMessagingManager messaging = _manager.CustomMessagingManager;
+            if (messaging == _registeredWith) return;
+            messaging.RegisterNamedMessageHandler(Message, OnMessage);
+            _registeredWith = messaging;
         }
 
-        bool _registered;
+        CustomMessagingManager _registeredWith;
 
         void OnMessage(ulong sender, FastBufferReader reader)
         {
@@ -95,9 +99,8 @@ namespace GeoPose.Avatar.Samples.Multiplayer.Netcode
         /// <inheritdoc/>
         public void Dispose()
         {
-            if (_registered && _manager != null && _manager.CustomMessagingManager != null)
-                _manager.CustomMessagingManager.UnregisterNamedMessageHandler(Message);
-            _registered = false;
+            _registeredWith?.UnregisterNamedMessageHandler(Message);
+            _registeredWith = null;
         }
 
         void OnDisable() => Dispose();
