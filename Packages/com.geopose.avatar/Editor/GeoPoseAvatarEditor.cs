@@ -34,6 +34,11 @@ namespace GeoPose.Avatar.Editor
                 EditorGUILayout.HelpBox("The Animator has no valid Humanoid Avatar. Select the model asset, set Rig > Animation Type " +
                     "to Humanoid and assign the generated Avatar.", MessageType.Error);
             }
+            else if (HumanoidRig.BonesStripped(avatar.animator))
+            {
+                EditorGUILayout.HelpBox("The Animator's bones have no Transforms: the model was imported with Rig > Optimize Game Objects. " +
+                    "Select the model asset, untick Rig > Optimize Game Objects and press Apply.", MessageType.Error);
+            }
 
             // Models
             if (avatar.resources == null)

@@ -28,6 +28,22 @@ namespace GeoPose.Avatar
         };
 
         /// <summary>
+        /// The problem of a Humanoid whose bones have no Transforms: its model was imported with Rig >
+        /// Optimize Game Objects, which strips the bones' GameObjects (GetBoneTransform returns null).
+        /// </summary>
+        public const string StrippedBonesProblem =
+            "the Animator's bones have no Transforms: the model was imported with Rig > Optimize Game Objects, which removes them. " +
+            "Select the model asset, untick Rig > Optimize Game Objects and press Apply (GeoPose Avatar writes every Humanoid bone's Transform)";
+
+        /// <summary>True for a valid Humanoid whose hips have no Transform ("Optimize Game Objects" on its model).</summary>
+        public static bool BonesStripped(Animator animator)
+        {
+            if (animator == null) return false;
+            UnityEngine.Avatar avatar = animator.avatar;
+            return avatar != null && avatar.isHuman && avatar.isValid && animator.GetBoneTransform(HumanBodyBones.Hips) == null;
+        }
+
+        /// <summary>
         /// Describes the rig. Returns null and a problem (the missing bone, an invalid Avatar) when it
         /// cannot be driven. <paramref name="bones"/>[i] is the Transform of rig bone i. The rest
         /// positions are in the Animator transform's space times its local scale (world metres for
@@ -39,6 +55,7 @@ namespace GeoPose.Avatar
             if (animator == null) { problem = "no Animator"; return null; }
             UnityEngine.Avatar avatar = animator.avatar;
             if (avatar == null || !avatar.isHuman || !avatar.isValid) { problem = "the Animator has no valid Humanoid Avatar"; return null; }
+            if (BonesStripped(animator)) { problem = StrippedBonesProblem; return null; }
             Transform root = animator.transform;
 
             // The mapped transforms, parents first (by depth below the root).

@@ -58,6 +58,18 @@ namespace GeoPose.Tests.Unity
         }
 
         [Test]
+        public void ARigWhoseBonesWereStrippedIsRefusedWithTheFix()
+        {
+            // What "Optimize Game Objects" does to an imported model, done at run time.
+            AnimatorUtility.OptimizeTransformHierarchy(_rig.gameObject, null);
+            Assert.That(_rig.GetBoneTransform(HumanBodyBones.Hips), Is.Null);
+            Assert.That(HumanoidRig.BonesStripped(_rig), Is.True);
+            var r = new HumanoidRetargeter(_rig);
+            Assert.That(r.Rig, Is.Null);
+            StringAssert.Contains("Optimize Game Objects", r.Problem);
+        }
+
+        [Test]
         public void TheRestPoseIsTheHumanoidDefinitionsNotTheCurrentPose()
         {
             // An arm lowered before the rig is described (an A-pose) must not become the reference.
