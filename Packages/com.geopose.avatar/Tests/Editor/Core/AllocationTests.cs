@@ -5,7 +5,7 @@ namespace GeoPose.Core.Tests
 {
     /// <summary>
     /// The per-frame path allocates nothing on the managed heap in steady state. Measured with
-    /// GC.GetAllocatedBytesForCurrentThread over 10,000 frames of a 90 Hz jittered stream. The model
+    /// Allocations (a GC.Alloc Recorder in Unity, GC.GetAllocatedBytesForCurrentThread on .NET) over 10,000 frames of a 90 Hz jittered stream. The model
     /// backend inside the measurement is the allocation-free fake: real backends (ONNX Runtime,
     /// Sentis) are measured by their own tests, so this covers Runtime/Core only.
     /// </summary>
@@ -30,9 +30,9 @@ namespace GeoPose.Core.Tests
                 string all = "";
                 for (int attempt = 0; attempt < 3 && best != 0; attempt++)
                 {
-                    long before = GC.GetAllocatedBytesForCurrentThread();
+                    var before = Allocations.Start();
                     Run(p, input, warmup + attempt * frames, frames, avatars);
-                    long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
+                    long bytes = before.Stop();
                     best = Math.Min(best, bytes);
                     all += (all.Length > 0 ? ", " : "") + bytes;
                 }

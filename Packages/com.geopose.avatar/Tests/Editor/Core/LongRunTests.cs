@@ -38,7 +38,7 @@ namespace GeoPose.Core.Tests
                 for (int i = 0; i < warm; i++) p.Push(Periodic(t0 + i / rate));
                 // the reference pose: one period after warm-up, at a frame on the 60 Hz tick grid
                 int reference = warm + (int)(Period * rate);
-                long before = GC.GetAllocatedBytesForCurrentThread();
+                var before = Allocations.Start();
                 long callsBefore = p.Stats.ModelCalls;
                 float worstDrift = 0f;
                 int compared = 0;
@@ -53,7 +53,7 @@ namespace GeoPose.Core.Tests
                         compared++;
                     }
                 }
-                long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+                long allocated = before.Stop();
                 long calls = p.Stats.ModelCalls - callsBefore;
                 double seconds = (frames - warm) / rate;
                 TestContext.WriteLine(string.Format(CultureInfo.InvariantCulture,

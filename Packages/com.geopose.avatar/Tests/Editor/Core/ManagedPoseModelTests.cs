@@ -280,13 +280,13 @@ namespace GeoPose.Core.Tests
                 st.RunStreaming(4, x, state.H, state.C, y, state.HOut, state.COut);
                 w.RunWindowed(2, xw, y);
             }
-            long before = GC.GetAllocatedBytesForCurrentThread();
+            var before = Allocations.Start();
             for (int i = 0; i < 1000; i++)
             {
                 st.RunStreaming(4, x, state.H, state.C, y, state.HOut, state.COut);
                 w.RunWindowed(2, xw, y);
             }
-            long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
+            long bytes = before.Stop();
             TestContext.WriteLine($"1000 streaming (batch 4) + 1000 windowed (batch 2) calls: {bytes} bytes");
             Assert.That(bytes, Is.EqualTo(0));
         }

@@ -148,9 +148,9 @@ namespace GeoPose.Core.Tests
             long bytes = long.MaxValue;
             for (int attempt = 0; attempt < 3 && bytes != 0; attempt++)   // best of three, as in AllocationTests
             {
-                long before = GC.GetAllocatedBytesForCurrentThread();
+                var before = Allocations.Start();
                 for (int i = 0; i < 10000; i++) { f.Time += 0.011; w.WriteFrame(f); }
-                bytes = Math.Min(bytes, GC.GetAllocatedBytesForCurrentThread() - before);
+                bytes = Math.Min(bytes, before.Stop());
             }
             TestContext.WriteLine("tracker CSV writer: " + bytes + " bytes over 10000 rows (" + sink.Chars / 10010 + " chars a row)");
             Assert.That(bytes, Is.EqualTo(0));

@@ -126,9 +126,9 @@ namespace GeoPose.Core.Tests
             long bytes = long.MaxValue;
             for (int attempt = 0; attempt < 3 && bytes != 0; attempt++)
             {
-                long before = GC.GetAllocatedBytesForCurrentThread();
+                var before = Allocations.Start();
                 RoundTrips(buf, ref f, 10000);
-                bytes = Math.Min(bytes, GC.GetAllocatedBytesForCurrentThread() - before);
+                bytes = Math.Min(bytes, before.Stop());
             }
             TestContext.WriteLine("packet encode+decode: " + bytes + " bytes over 10000 round trips");
             Assert.That(bytes, Is.EqualTo(0));

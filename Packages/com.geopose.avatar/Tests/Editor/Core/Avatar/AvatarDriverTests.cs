@@ -199,9 +199,9 @@ namespace GeoPose.Core.Tests.Avatar
                 long best = long.MaxValue;
                 for (int attempt = 0; attempt < 3 && best != 0; attempt++)
                 {
-                    long before = GC.GetAllocatedBytesForCurrentThread();
+                    var before = Allocations.Start();
                     for (int i = 0; i < 600; i++) frame();
-                    best = Math.Min(best, GC.GetAllocatedBytesForCurrentThread() - before);
+                    best = Math.Min(best, before.Stop());
                 }
                 Assert.That(best, Is.EqualTo(0), "bytes over 600 frames (1 + 4 avatars)");
             }
