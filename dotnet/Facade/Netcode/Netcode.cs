@@ -98,7 +98,8 @@ namespace Unity.Netcode
 
     // Named messages between the NetworkManagers of this process (BEHAVIOUR.md, "Netcode"): a send
     // is queued at the receiver and handed to the handler registered on the receiver's current
-    // CustomMessagingManager when the receiver's NetworkManager updates.
+    // CustomMessagingManager when the receiver's NetworkManager updates; a host's message to
+    // itself reaches its own handler synchronously, before the others (CustomMessageManager.cs).
     public class CustomMessagingManager
     {
         public delegate void HandleNamedMessageDelegate(ulong senderClientId, FastBufferReader messagePayload);
@@ -115,6 +116,7 @@ namespace Unity.Netcode
         {
             if (!m_Manager.IsServer) throw new NotServerException("Can only send named messages to all clients from the server");
             byte[] payload = messageStream.ToArray();
+            if (m_Manager.IsClient) Dispatch(messageName, m_Manager.LocalClientId, payload); // a host hears itself at once
             foreach (NetworkManager client in NetworkManager.s_Listening)
                 if (client.IsClient && client.m_Server == m_Manager) client.Enqueue(messageName, m_Manager.LocalClientId, payload);
         }
@@ -123,6 +125,7 @@ namespace Unity.Netcode
         {
             byte[] payload = messageStream.ToArray();
             NetworkManager server = m_Manager.IsServer ? m_Manager : m_Manager.m_Server;
+            if (m_Manager.IsHost && clientId == m_Manager.LocalClientId) { Dispatch(messageName, clientId, payload); return; }
             foreach (NetworkManager peer in NetworkManager.s_Listening)
             {
                 bool isTarget = clientId == NetworkManager.ServerClientId ? peer == server : peer.m_Server == server && peer.IsClient && peer.LocalClientId == clientId;

@@ -111,7 +111,7 @@ namespace UnityEngine
         internal override void DestroyNow()
         {
             if (m_Destroyed) return;
-            if (this is Transform) { m_GameObject.DestroyNow(); return; } // a Transform goes with its GameObject
+            if (this is Transform) { Debug.LogError("Destroying the transform component is not permitted. Destroy the GameObject instead."); return; }
             if (this is Behaviour b) b.Deactivate();
             if (this is MonoBehaviour mb && mb.m_Awoken) Messages.Send(mb, Messages.OnDestroy);
             m_GameObject.m_Components.Remove(this);
