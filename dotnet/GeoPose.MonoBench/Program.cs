@@ -65,7 +65,7 @@ namespace GeoPose.MonoBench
                 // What the frames computed, so that a runtime which fails inside the model (the
                 // pipeline then holds the last pose, cheaply) cannot pass for a fast one: the model
                 // calls and errors, and the pose of the recording's last frame from a fresh driver.
-                PipelineStats stats = driver.Pipeline.Stats;
+                PipelineStats stats = driver.Stats;
                 string runtime = Type.GetType("Mono.Runtime") != null ? "mono" : "dotnet";
                 Console.WriteLine(string.Format(CultureInfo.InvariantCulture,
                     "{{\"runtime\": \"{0}\", \"version\": \"{1}\", \"mode\": \"{2}\", \"ms_per_frame_median\": {3:R}, \"ms_per_frame_min\": {4:R}, \"batches\": {5}, \"frames_per_batch\": {6}, \"model_calls\": {7}, \"model_errors\": {8}, \"last_eye_point\": {9}}}",

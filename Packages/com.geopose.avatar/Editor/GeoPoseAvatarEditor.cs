@@ -90,8 +90,8 @@ namespace GeoPose.Avatar.Editor
             if (EditorApplication.isPlaying)
             {
                 if (avatar.Problem != null) EditorGUILayout.HelpBox("Not running: " + avatar.Problem, MessageType.Warning);
-                if (avatar.Height != null)
-                    EditorGUILayout.LabelField("User eye height", avatar.Height.IsCalibrated ? avatar.Height.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
+                if (avatar.HeightCalibration != null)
+                    EditorGUILayout.LabelField("User eye height", avatar.HeightCalibration.IsCalibrated ? avatar.HeightCalibration.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
                 if (GUILayout.Button("Calibrate height (stand straight, look ahead)"))
                 {
                     if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);

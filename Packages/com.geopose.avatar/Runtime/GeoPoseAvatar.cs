@@ -105,8 +105,8 @@ namespace GeoPose.Avatar
         /// <summary>The driver (null while not running): calibration, model, solve.</summary>
         public AvatarDriver Driver => _driver;
 
-        /// <summary>The latest canonical pose in tracking space at the training scale (null while not running).</summary>
-        public AvatarPose Pose => _driver?.CanonicalPose(0);
+        /// <summary>The model's latest canonical pose at the training scale, before the retarget solve: not the pose on screen (that is <see cref="RigPose"/>); null while not running.</summary>
+        public AvatarPose TrainingScalePose => _driver?.CanonicalPose(0);
 
         /// <summary>The latest solved rig pose in tracking space (null while not running).</summary>
         public RigPose RigPose => _driver?.Output(0);
@@ -115,7 +115,7 @@ namespace GeoPose.Avatar
         public TrackerFrame LastTrackers => _driver != null ? _driver.Trackers(0) : _frame;
 
         /// <summary>The height calibration (null while not running).</summary>
-        public HeightCalibration Height => _driver?.Height(0);
+        public HeightCalibration HeightCalibration => _driver?.Height(0);
 
         /// <summary>True while the model and the rig are ready and frames are processed.</summary>
         public bool IsRunning => _driver != null && _retargeter != null;
@@ -139,7 +139,7 @@ namespace GeoPose.Avatar
         }
 
         /// <summary>True for a live source: a destroyed UnityEngine.Object compares equal to null only through its own operator.</summary>
-        public static bool IsAlive(object source)
+        internal static bool IsAlive(object source)
         {
             if (source is UnityEngine.Object o) return o != null;
             return source != null;

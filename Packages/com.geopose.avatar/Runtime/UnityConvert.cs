@@ -9,7 +9,7 @@ namespace GeoPose.Avatar
     /// handedness change happens anywhere in the Unity layer (conventions.md converts mocap once,
     /// in the Python loader).
     /// </summary>
-    public static class UnityConvert
+    internal static class UnityConvert
     {
         /// <summary>Unity vector to Core vector (same axes).</summary>
         public static Vec3 ToCore(Vector3 v) => new Vec3(v.x, v.y, v.z);

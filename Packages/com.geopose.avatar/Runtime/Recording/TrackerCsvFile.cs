@@ -5,7 +5,7 @@ using GeoPose.Core;
 namespace GeoPose.Avatar
 {
     /// <summary>Tracker CSV files and texts, through Runtime/Core's reader (the format is documented there).</summary>
-    public static class TrackerCsvFile
+    internal static class TrackerCsvFile
     {
         /// <summary>
         /// All frames of a tracker CSV file: bad rows become lost-tracking frames (replay keeps the

@@ -12,7 +12,7 @@ namespace GeoPose.Avatar
     /// rig lacks (UpperChest, Neck, Shoulders are optional in Unity's Humanoid) are left out: their
     /// children hang from the nearest mapped ancestor.
     /// </summary>
-    public static class HumanoidRig
+    internal static class HumanoidRig
     {
         /// <summary>The Humanoid bone of each driver slot: the canonical joints (conventions.md order), then the hands.</summary>
         public static readonly HumanBodyBones[] SlotBones =

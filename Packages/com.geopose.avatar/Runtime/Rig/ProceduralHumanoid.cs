@@ -9,7 +9,7 @@ namespace GeoPose.Avatar
     /// <c>height</c>. Bones only, no meshes: the Animation module (declared in package.json) is all
     /// it needs; the sample adds its own boxes (and with them the Physics module's colliders).
     /// </summary>
-    public static class ProceduralHumanoid
+    internal static class ProceduralHumanoid
     {
         struct BoneDef
         {

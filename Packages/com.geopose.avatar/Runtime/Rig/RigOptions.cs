@@ -6,62 +6,65 @@ namespace GeoPose.Avatar
 {
     /// <summary>
     /// The Inspector's face of <see cref="RigSettings"/> (the retarget solve). Lengths and speeds
-    /// are at the training eye height and scale with the user, except the floor height.
+    /// are at the training eye height and scale with the user, except the floor height. Defaults and
+    /// slider ranges are Core's (its fields and their Min/Max constants).
     /// </summary>
     [Serializable]
     public sealed class RigOptions
     {
+        static readonly RigSettings Defaults = new RigSettings();
+
         /// <summary>Scale the rig uniformly so its eye height is the user's (the Animator's transform is scaled).</summary>
         [Tooltip("Scale the rig so its eye height is the user's: head, hands and feet can all meet their targets. Off: the rig keeps its size and follows at its own heights.")]
-        public bool scaleToUser = true;
+        public bool scaleToUser = Defaults.ScaleToUser;
 
         /// <summary>Two-bone arm IK so the hands sit on the controllers.</summary>
         [Tooltip("Two-bone arm IK so the hands sit on the controllers.")]
-        public bool armIK = true;
+        public bool armIK = Defaults.ArmIK;
 
         /// <summary>Rotate the hands to the controllers.</summary>
         [Tooltip("Rotate the hands to the controllers.")]
-        public bool handRotation = true;
+        public bool handRotation = Defaults.HandRotation;
 
         /// <summary>Rotate the head to the HMD.</summary>
         [Tooltip("Rotate the head to the HMD.")]
-        public bool headRotation = true;
+        public bool headRotation = Defaults.HeadRotation;
 
         /// <summary>Max hips shift so the eyes land on the HMD, metres; 0 turns it off.</summary>
         [Tooltip("Max hips shift so the eyes land on the HMD, metres at the training height (0 = off).")]
-        [Range(0f, 1f)] public float headPositionMaxShift = 0.25f;
+        [Range(RigSettings.HeadPositionMaxShiftMin, RigSettings.HeadPositionMaxShiftMax)] public float headPositionMaxShift = Defaults.HeadPositionMaxShift;
 
         /// <summary>Put the lower foot on the floor while the user stands (leg IK).</summary>
         [Tooltip("Put the lower foot on the floor (leg IK) while it is near it: no floating, no sinking.")]
-        public bool groundContact = true;
+        public bool groundContact = Defaults.GroundContact;
 
         /// <summary>Height under which the lower foot counts as standing, metres.</summary>
         [Tooltip("Height above the floor under which the lower foot counts as standing, metres at the training height (higher: a jump).")]
-        [Range(0f, 1f)] public float groundContactRange = 0.15f;
+        [Range(RigSettings.GroundContactRangeMin, RigSettings.GroundContactRangeMax)] public float groundContactRange = Defaults.GroundContactRange;
 
         /// <summary>Lift the hips so no foot goes below the floor.</summary>
         [Tooltip("Lift the hips so no foot goes below the floor.")]
-        public bool floorClamp = true;
+        public bool floorClamp = Defaults.FloorClamp;
 
         /// <summary>Pin a foot that stands still on the floor, to stop foot sliding.</summary>
         [Tooltip("Pin a foot that stands still on the floor (leg IK), to stop foot sliding.")]
-        public bool footLock = true;
+        public bool footLock = Defaults.FootLock;
 
         /// <summary>Horizontal foot speed below which a foot on the floor locks, m/s.</summary>
         [Tooltip("Horizontal foot speed below which a foot on the floor locks, m/s at the training height.")]
-        [Range(0f, 10f)] public float footLockSpeed = 0.25f;
+        [Range(RigSettings.FootLockSpeedMin, RigSettings.FootLockSpeedMax)] public float footLockSpeed = Defaults.FootLockSpeed;
 
         /// <summary>How far the predicted foot may drift from its lock before it is released, metres.</summary>
         [Tooltip("How far the predicted foot may drift from its lock before it is released, metres at the training height.")]
-        [Range(0f, 1f)] public float footLockRelease = 0.12f;
+        [Range(RigSettings.FootLockReleaseMin, RigSettings.FootLockReleaseMax)] public float footLockRelease = Defaults.FootLockRelease;
 
         /// <summary>Wrist to the controller's tracked point along the hand, metres.</summary>
         [Tooltip("Wrist to the controller's tracked point along the hand, metres at the training height (training data: 0.08).")]
-        [Range(0f, 0.3f)] public float controllerToWrist = 0.08f;
+        [Range(RigSettings.ControllerToWristMin, RigSettings.ControllerToWristMax)] public float controllerToWrist = Defaults.ControllerToWrist;
 
         /// <summary>Height of the floor in tracking space, metres.</summary>
         [Tooltip("Height of the floor in tracking space, metres (0: the XR origin's floor).")]
-        [Range(-10f, 10f)] public float floorHeight = 0f;
+        [Range(RigSettings.FloorHeightMin, RigSettings.FloorHeightMax)] public float floorHeight = Defaults.FloorHeight;
 
         /// <summary>Copies the values into the driver's settings (validate them with <see cref="RigSettings.Validate"/>).</summary>
         public void CopyTo(RigSettings s)

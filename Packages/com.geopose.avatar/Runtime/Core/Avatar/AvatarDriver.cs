@@ -76,7 +76,9 @@ namespace GeoPose.Core
         /// <summary>The settings (read every frame: change them live, not their objects).</summary>
         public AvatarDriverSettings Settings => _settings;
         /// <summary>The pose pipeline (model, guard, smoothing) shared by all avatars.</summary>
-        public PosePipeline Pipeline => _pipeline;
+        internal PosePipeline Pipeline => _pipeline;
+        /// <summary>What the pipeline did so far (frames, model calls, guard verdicts), for all avatars together.</summary>
+        public PipelineStats Stats => _pipeline.Stats;
         /// <summary>The rig an avatar is solved on.</summary>
         public RigDescription Rig(int avatar) => _avatars[avatar].Solver.Rig;
         /// <summary>An avatar's height calibration (explicit <see cref="HeightCalibration.Calibrate"/> and <see cref="HeightCalibration.Reset"/> through it).</summary>

@@ -3,7 +3,7 @@ using System;
 namespace GeoPose.Core
 {
     /// <summary>What the retarget solve needs for one frame (values, no allocation).</summary>
-    public struct RigSolveInput
+    internal struct RigSolveInput
     {
         /// <summary>The model's pose in tracking space at the training scale (floor at y = 0).</summary>
         public AvatarPose Pose;
@@ -39,7 +39,7 @@ namespace GeoPose.Core
     /// </list>
     /// Keeps the foot-lock state between frames; allocation-free after construction; never NaN.
     /// </summary>
-    public sealed class RigSolver
+    internal sealed class RigSolver
     {
         struct FootState
         {

@@ -15,7 +15,7 @@ namespace GeoPose.Core
     /// a line that is not a plain file name, is refused by name. A folder without one holds the
     /// user's own models and is not checked (<see cref="Verify"/> says so).
     /// </summary>
-    public static class ModelChecksums
+    internal static class ModelChecksums
     {
         /// <summary>The checksum file's name, in the model folder.</summary>
         public const string FileName = "geopose-models.sha256";

@@ -1,35 +1,62 @@
 using System;
+using System.Globalization;
 
 namespace GeoPose.Core
 {
-    /// <summary>Tuning of the per-frame pipeline; the defaults are what the tests measure.</summary>
+    /// <summary>
+    /// Tuning of the per-frame pipeline; the defaults are what the tests measure. Each field's
+    /// accepted range is the pair of constants next to it: <see cref="Validate"/> checks them and the
+    /// Inspector's sliders are built from them, so there is one range per field.
+    /// </summary>
     [Serializable]
     public sealed class PipelineSettings
     {
         /// <summary>A head jump longer than this in one frame (metres) is a teleport: the model's history restarts. 0 turns teleport detection off.</summary>
         public float TeleportDistance = 1.0f;
+        /// <summary>Range of <see cref="TeleportDistance"/>, metres.</summary>
+        public const float TeleportDistanceMin = 0f, TeleportDistanceMax = 100f;
         /// <summary>A controller further than this from the HMD (metres) is a tracking glitch and counts as lost.</summary>
         public float MaxReach = 1.5f;
+        /// <summary>Range of <see cref="MaxReach"/>, metres.</summary>
+        public const float MaxReachMin = 0.3f, MaxReachMax = 10f;
         /// <summary>Coordinates beyond this (metres) count as lost tracking.</summary>
         public float MaxCoordinate = 1000f;
+        /// <summary>Range of <see cref="MaxCoordinate"/>, metres.</summary>
+        public const float MaxCoordinateMin = 1f, MaxCoordinateMax = 1e6f;
         /// <summary>A pose repeated bit for bit this many input frames in a row is a frozen tracker (lost).</summary>
         public int FrozenFrames = 30;
+        /// <summary>Range of <see cref="FrozenFrames"/>.</summary>
+        public const int FrozenFramesMin = 2, FrozenFramesMax = 100000;
         /// <summary>Input frames over which a tracker that comes back blends from its held pose to the live one.</summary>
         public int RecoveryBlendFrames = 8;
+        /// <summary>Range of <see cref="RecoveryBlendFrames"/>.</summary>
+        public const int RecoveryBlendFramesMin = 0, RecoveryBlendFramesMax = 1000;
         /// <summary>After this many frames in a row whose time does not advance, the clock advances by NominalFrameSeconds instead.</summary>
         public int StalledClockFrames = 3;
+        /// <summary>Range of <see cref="StalledClockFrames"/>.</summary>
+        public const int StalledClockFramesMin = 1, StalledClockFramesMax = 1000;
         /// <summary>Assumed frame interval when the time stamps are unusable (NaN, stalled).</summary>
         public double NominalFrameSeconds = 1.0 / 72.0;
+        /// <summary>Range of <see cref="NominalFrameSeconds"/>, seconds.</summary>
+        public const double NominalFrameSecondsMin = 1.0 / 1000.0, NominalFrameSecondsMax = 0.5;
         /// <summary>A gap in time longer than this (seconds) restarts the model's history instead of bridging it.</summary>
         public double MaxGapSeconds = 0.5;
+        /// <summary>Range of <see cref="MaxGapSeconds"/>, seconds (from one 60 Hz model tick).</summary>
+        public const double MaxGapSecondsMin = 1.0 / 60.0, MaxGapSecondsMax = 60.0;
         /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations). Mild by default.</summary>
         public bool Smoothing = true;
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
         public float SmoothingMinCutoffHz = 4f;
+        /// <summary>Range of <see cref="SmoothingMinCutoffHz"/>, Hz.</summary>
+        public const float SmoothingMinCutoffHzMin = 0.01f, SmoothingMinCutoffHzMax = 100f;
         /// <summary>One-euro speed coefficient: higher = less lag in fast motion.</summary>
         public float SmoothingBeta = 0.7f;
+        /// <summary>Range of <see cref="SmoothingBeta"/>.</summary>
+        public const float SmoothingBetaMin = 0f, SmoothingBetaMax = 100f;
         /// <summary>One-euro derivative cutoff, Hz.</summary>
         public float SmoothingDerivativeCutoffHz = 1f;
+        /// <summary>Range of <see cref="SmoothingDerivativeCutoffHz"/>, Hz.</summary>
+        public const float SmoothingDerivativeCutoffHzMin = 0.01f, SmoothingDerivativeCutoffHzMax = 100f;
 
         /// <summary>
         /// Null when every value is usable, else a message naming the first bad field. Out-of-range
@@ -38,18 +65,21 @@ namespace GeoPose.Core
         /// </summary>
         public string Validate()
         {
-            if (!(TeleportDistance >= 0f && TeleportDistance <= 100f)) return "TeleportDistance must be within [0, 100] m, 0 = off (is " + TeleportDistance + ")";
-            if (!(MaxReach >= 0.3f && MaxReach <= 10f)) return "MaxReach must be within [0.3, 10] m (is " + MaxReach + ")";
-            if (!(MaxCoordinate >= 1f && MaxCoordinate <= 1e6f)) return "MaxCoordinate must be within [1, 1e6] m (is " + MaxCoordinate + ")";
-            if (FrozenFrames < 2 || FrozenFrames > 100000) return "FrozenFrames must be within [2, 100000] (is " + FrozenFrames + ")";
-            if (RecoveryBlendFrames < 0 || RecoveryBlendFrames > 1000) return "RecoveryBlendFrames must be within [0, 1000] (is " + RecoveryBlendFrames + ")";
-            if (StalledClockFrames < 1 || StalledClockFrames > 1000) return "StalledClockFrames must be within [1, 1000] (is " + StalledClockFrames + ")";
-            if (!(NominalFrameSeconds >= 1.0 / 1000.0 && NominalFrameSeconds <= 0.5)) return "NominalFrameSeconds must be within [0.001, 0.5] s (is " + NominalFrameSeconds + ")";
-            if (!(MaxGapSeconds >= 1.0 / 60.0 && MaxGapSeconds <= 60.0)) return "MaxGapSeconds must be within [1/60, 60] s (is " + MaxGapSeconds + ")";
-            if (!(SmoothingMinCutoffHz >= 0.01f && SmoothingMinCutoffHz <= 100f)) return "SmoothingMinCutoffHz must be within [0.01, 100] Hz (is " + SmoothingMinCutoffHz + ")";
-            if (!(SmoothingBeta >= 0f && SmoothingBeta <= 100f)) return "SmoothingBeta must be within [0, 100] (is " + SmoothingBeta + ")";
-            if (!(SmoothingDerivativeCutoffHz >= 0.01f && SmoothingDerivativeCutoffHz <= 100f)) return "SmoothingDerivativeCutoffHz must be within [0.01, 100] Hz (is " + SmoothingDerivativeCutoffHz + ")";
+            if (!(TeleportDistance >= TeleportDistanceMin && TeleportDistance <= TeleportDistanceMax)) return OutOfRange(nameof(TeleportDistance), TeleportDistance, TeleportDistanceMin, TeleportDistanceMax, " m, 0 = off");
+            if (!(MaxReach >= MaxReachMin && MaxReach <= MaxReachMax)) return OutOfRange(nameof(MaxReach), MaxReach, MaxReachMin, MaxReachMax, " m");
+            if (!(MaxCoordinate >= MaxCoordinateMin && MaxCoordinate <= MaxCoordinateMax)) return OutOfRange(nameof(MaxCoordinate), MaxCoordinate, MaxCoordinateMin, MaxCoordinateMax, " m");
+            if (FrozenFrames < FrozenFramesMin || FrozenFrames > FrozenFramesMax) return OutOfRange(nameof(FrozenFrames), FrozenFrames, FrozenFramesMin, FrozenFramesMax, "");
+            if (RecoveryBlendFrames < RecoveryBlendFramesMin || RecoveryBlendFrames > RecoveryBlendFramesMax) return OutOfRange(nameof(RecoveryBlendFrames), RecoveryBlendFrames, RecoveryBlendFramesMin, RecoveryBlendFramesMax, "");
+            if (StalledClockFrames < StalledClockFramesMin || StalledClockFrames > StalledClockFramesMax) return OutOfRange(nameof(StalledClockFrames), StalledClockFrames, StalledClockFramesMin, StalledClockFramesMax, "");
+            if (!(NominalFrameSeconds >= NominalFrameSecondsMin && NominalFrameSeconds <= NominalFrameSecondsMax)) return OutOfRange(nameof(NominalFrameSeconds), NominalFrameSeconds, NominalFrameSecondsMin, NominalFrameSecondsMax, " s");
+            if (!(MaxGapSeconds >= MaxGapSecondsMin && MaxGapSeconds <= MaxGapSecondsMax)) return OutOfRange(nameof(MaxGapSeconds), MaxGapSeconds, MaxGapSecondsMin, MaxGapSecondsMax, " s");
+            if (!(SmoothingMinCutoffHz >= SmoothingMinCutoffHzMin && SmoothingMinCutoffHz <= SmoothingMinCutoffHzMax)) return OutOfRange(nameof(SmoothingMinCutoffHz), SmoothingMinCutoffHz, SmoothingMinCutoffHzMin, SmoothingMinCutoffHzMax, " Hz");
+            if (!(SmoothingBeta >= SmoothingBetaMin && SmoothingBeta <= SmoothingBetaMax)) return OutOfRange(nameof(SmoothingBeta), SmoothingBeta, SmoothingBetaMin, SmoothingBetaMax, "");
+            if (!(SmoothingDerivativeCutoffHz >= SmoothingDerivativeCutoffHzMin && SmoothingDerivativeCutoffHz <= SmoothingDerivativeCutoffHzMax)) return OutOfRange(nameof(SmoothingDerivativeCutoffHz), SmoothingDerivativeCutoffHz, SmoothingDerivativeCutoffHzMin, SmoothingDerivativeCutoffHzMax, " Hz");
             return null;
         }
+
+        internal static string OutOfRange(string field, double value, double min, double max, string unit) =>
+            field + " must be within [" + min.ToString("G7", CultureInfo.InvariantCulture) + ", " + max.ToString("G7", CultureInfo.InvariantCulture) + "]" + unit + " (is " + value.ToString("G7", CultureInfo.InvariantCulture) + ")";
     }
 }

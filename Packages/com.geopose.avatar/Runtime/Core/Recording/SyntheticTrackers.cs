@@ -9,7 +9,7 @@ namespace GeoPose.Core
     /// tests can compare a resampled stream with the exact motion. Not real motion: judge quality
     /// on recordings.
     /// </summary>
-    public static class SyntheticTrackers
+    internal static class SyntheticTrackers
     {
         /// <summary>
         /// The left controller's rotation hanging down: the tracker convention's identity is the T-pose

@@ -8,7 +8,7 @@ namespace GeoPose.Core
     /// <c>boneWorld = space * canonicalGlobal * restRelative</c>, where <c>space</c> carries the
     /// tracking space to world. No per-bone axis mapping is needed.
     /// </summary>
-    public static class RetargetMath
+    internal static class RetargetMath
     {
         /// <summary>The bone's rest rotation relative to the rig root (captured once, at T-pose).</summary>
         public static Quat RestRelative(Quat rootRestWorld, Quat boneRestWorld) =>

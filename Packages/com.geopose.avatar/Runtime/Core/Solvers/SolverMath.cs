@@ -6,7 +6,7 @@ namespace GeoPose.Core
     /// Small vector/rotation helpers on Runtime/Core's types that the solvers share. Pure C# (no
     /// UnityEngine type), so the rig math runs and is tested without an Editor.
     /// </summary>
-    public static class SolverMath
+    internal static class SolverMath
     {
         /// <summary>Unit vector of v, or <paramref name="fallback"/> when v is shorter than 1e-6 or not finite.</summary>
         public static Vec3 NormalizeOr(Vec3 v, Vec3 fallback)

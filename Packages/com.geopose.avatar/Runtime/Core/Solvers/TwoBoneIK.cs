@@ -7,7 +7,7 @@ namespace GeoPose.Core
     /// so the tip reaches the target (clamped to the chain's reach), and the bend plane turns about
     /// the root-target axis towards the hint (the elbow or knee direction). Pure and allocation-free.
     /// </summary>
-    public static class TwoBoneIK
+    internal static class TwoBoneIK
     {
         /// <summary>
         /// Computes world-space rotation deltas. Apply them as

@@ -27,7 +27,7 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         readonly AvatarDriver _driver;
 
         /// <summary>Model calls made so far (one per frame with due ticks, whatever the number of avatars).</summary>
-        public long ModelCalls => _driver.Pipeline.Stats.ModelCalls;
+        public long ModelCalls => _driver.Stats.ModelCalls;
 
         /// <summary>Remote players with a slot.</summary>
         public int Active { get; private set; }
