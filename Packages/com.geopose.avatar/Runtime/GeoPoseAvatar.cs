@@ -101,6 +101,11 @@ namespace GeoPose.Avatar
         ITrackerSource _source;
         TrackerFrame _frame;
         bool _subscribed, _loggedError, _enabled;
+        // The model the driver runs, and whether the Inspector asked for another one in Play mode.
+        PoseModelKind _runningMode;
+        PoseBackend _runningBackend;
+        InferenceDevice _runningDevice;
+        bool _modelChangePending;
 
         /// <summary>The driver (null while not running): calibration, model, solve.</summary>
         public AvatarDriver Driver => _driver;
@@ -184,6 +189,9 @@ namespace GeoPose.Avatar
         void OnValidate()
         {
             if (_driver == null) return;
+            // A new model is built in the next Step, not here: OnValidate also runs while Unity
+            // serializes, where creating an inference worker is not safe.
+            if (mode != _runningMode || backend != _runningBackend || (backend == PoseBackend.InferenceEngine && device != _runningDevice)) _modelChangePending = true;
             string problem = ApplySettings();
             if (problem != null) Debug.LogWarning("GeoPoseAvatar on '" + name + "': " + problem + " (kept the previous value)", this);
         }
@@ -240,8 +248,30 @@ namespace GeoPose.Avatar
                 model.Dispose();
                 return e.Message;
             }
+            _runningMode = mode; _runningBackend = backend; _runningDevice = device; _modelChangePending = false;
             return null;
         }
+
+        // Applies an Inspector change of mode, backend or device in Play mode: the new model
+        // replaces the running one, or the change is refused (the fields go back) and the running
+        // model is kept.
+        void ApplyModelChange()
+        {
+            _modelChangePending = false;
+            string was = Describe(_runningMode, _runningBackend, _runningDevice), wanted = Describe(mode, backend, device);
+            string problem = ModelSwitch.Rebuild(ref _driver, CreateModel, _settings);
+            if (problem == null)
+            {
+                _runningMode = mode; _runningBackend = backend; _runningDevice = device;
+                Debug.Log("GeoPoseAvatar on '" + name + "': now running " + wanted + " (was " + was + ")", this);
+                return;
+            }
+            mode = _runningMode; backend = _runningBackend; device = _runningDevice;
+            Debug.LogWarning("GeoPoseAvatar on '" + name + "': cannot switch to " + wanted + ": " + problem + "; kept the running " + was, this);
+        }
+
+        static string Describe(PoseModelKind mode, PoseBackend backend, InferenceDevice device) =>
+            mode + " on " + (backend == PoseBackend.Managed ? "the Managed backend" : "the Inference Engine (" + device + ")");
 
         IPoseModel CreateModel(out string problem)
         {
@@ -276,6 +306,7 @@ namespace GeoPose.Avatar
             if (source == null) return;
             try
             {
+                if (_modelChangePending) ApplyModelChange();
                 if (!source.TryGetFrame(ref _frame)) return; // a user's source may throw too
                 _settings.ApplyDeviceOffsets = source.ReportsDevicePoses;
                 _settings.AutoCalibrateHeight = autoCalibrateHeight;
