@@ -18,7 +18,7 @@ namespace GeoPose.Tests.Editor
             public bool Disposed;
             public Model(PoseModelKind kind, bool constants = true)
             {
-                _inner = new FakePoseModel(kind);
+                _inner = new FakePoseModel(kind) { NaNEvery = 0, ThrowEvery = 0 }; // no failure injection: the refusals come from the loader
                 if (!constants) _inner.Constants = null;
             }
             public long Calls => _inner.Calls;

@@ -189,8 +189,8 @@ namespace GeoPose.Avatar
         void OnValidate()
         {
             if (_driver == null) return;
-            // A new model is built in the next Step, not here: OnValidate also runs while Unity
-            // serializes, where creating an inference worker is not safe.
+            // A new model is built at the next Step, not here: OnValidate runs inside the
+            // Inspector's change and on load, where Unity advises against creating objects.
             if (mode != _runningMode || backend != _runningBackend || (backend == PoseBackend.InferenceEngine && device != _runningDevice)) _modelChangePending = true;
             string problem = ApplySettings();
             if (problem != null) Debug.LogWarning("GeoPoseAvatar on '" + name + "': " + problem + " (kept the previous value)", this);
