@@ -11,7 +11,7 @@ namespace GeoPose.Tests.Editor
     // The Inspector's option classes against Runtime/Core's settings: every Inspector field maps to
     // one Core field (found through CopyTo, not by name), starts at Core's default and has Core's
     // range (its [Range] read from metadata: the facade's attributes are never constructed), and
-    // Core's Validate accepts exactly that range.
+    // Core's Validate accepts exactly that range, the slider's ends included.
     public class OptionRangesTests
     {
         [Test]
@@ -54,7 +54,18 @@ namespace GeoPose.Tests.Editor
                 if (!(coreMin <= coreDefault && coreDefault <= coreMax))
                     problems.Add(name + ": default " + coreDefault + " outside Core's range [" + coreMin + ", " + coreMax + "]");
 
-                // Validate accepts the ends of the range and refuses just beyond them.
+                // The slider's ends, copied over (float to double where Core holds a double), are accepted.
+                foreach (double end in new[] { optionMin, optionMax })
+                {
+                    var o = new TOptions();
+                    option.SetValue(o, Convert.ChangeType(end, option.FieldType));
+                    var s = new TSettings();
+                    copy(o, s);
+                    string message = validate(s);
+                    if (message != null) problems.Add(name + ": the Inspector's " + end + " is refused by Core (" + message + ")");
+                }
+
+                // Validate accepts the ends of Core's range and refuses just beyond them.
                 double step = core.FieldType == typeof(int) ? 1.0 : 0.01 * (coreMax - coreMin);
                 foreach ((double value, bool valid) in new[] { (coreMin, true), (coreMax, true), (coreMin - step, false), (coreMax + step, false) })
                 {

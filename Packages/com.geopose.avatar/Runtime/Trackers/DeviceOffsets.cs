@@ -18,10 +18,10 @@ namespace GeoPose.Avatar
         public Vector3 headEuler = new Vector3(0f, 0f, 0f);
         /// <summary>Left controller offset, Euler degrees.</summary>
         [Tooltip("Left controller offset, Euler degrees (default yaw +90: its forward along the arm in the T-pose).")]
-        public Vector3 leftEuler = new Vector3(0f, 90f, 0f);
+        public Vector3 leftEuler = new Vector3(0f, DeviceOffsetRotations.DefaultLeftYaw, 0f);
         /// <summary>Right controller offset, Euler degrees.</summary>
         [Tooltip("Right controller offset, Euler degrees (default yaw -90).")]
-        public Vector3 rightEuler = new Vector3(0f, -90f, 0f);
+        public Vector3 rightEuler = new Vector3(0f, DeviceOffsetRotations.DefaultRightYaw, 0f);
 
         /// <summary>A rotation from Euler degrees in Unity's convention (<c>Quaternion.Euler</c>, i.e. <c>Ry * Rx * Rz</c>), computed in Core.</summary>
         public static Quat Euler(Vector3 deg) => DeviceOffsetRotations.Euler(deg.x, deg.y, deg.z);

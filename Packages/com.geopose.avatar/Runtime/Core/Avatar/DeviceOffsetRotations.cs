@@ -15,9 +15,11 @@ namespace GeoPose.Core
         /// <summary>HMD offset.</summary>
         public Quat Head = Quat.Identity;
         /// <summary>Left controller offset (default: yaw +90 degrees).</summary>
-        public Quat Left = Euler(0f, 90f, 0f);
+        public Quat Left = Euler(0f, DefaultLeftYaw, 0f);
         /// <summary>Right controller offset (default: yaw -90 degrees).</summary>
-        public Quat Right = Euler(0f, -90f, 0f);
+        public Quat Right = Euler(0f, DefaultRightYaw, 0f);
+        /// <summary>The default controller yaws, degrees (the Inspector's <c>DeviceOffsets</c> starts from them too).</summary>
+        public const float DefaultLeftYaw = 90f, DefaultRightYaw = -90f;
 
         /// <summary>
         /// A rotation from Euler degrees in Unity's convention (<c>Quaternion.Euler</c>: roll about Z,
