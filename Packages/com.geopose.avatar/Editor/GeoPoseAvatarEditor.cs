@@ -97,8 +97,8 @@ namespace GeoPose.Avatar.Editor
             if (EditorApplication.isPlaying)
             {
                 if (avatar.Problem != null) EditorGUILayout.HelpBox("Not running: " + avatar.Problem, MessageType.Warning);
-                if (avatar.Height != null)
-                    EditorGUILayout.LabelField("User eye height", avatar.Height.IsCalibrated ? avatar.Height.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
+                if (avatar.HeightCalibration != null)
+                    EditorGUILayout.LabelField("User eye height", avatar.HeightCalibration.IsCalibrated ? avatar.HeightCalibration.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
                 GeoPose.Core.ControllerOffsetEstimator estimate = avatar.ControllerOffsetEstimate;
                 if (estimate != null)
                     for (int hand = 0; hand < 2; hand++)

@@ -120,12 +120,17 @@ namespace GeoPose.Avatar
         ITrackerSource _source;
         TrackerFrame _frame;
         bool _subscribed, _loggedError, _enabled;
+        // The model the driver runs, and whether the Inspector asked for another one in Play mode.
+        PoseModelKind _runningMode;
+        PoseBackend _runningBackend;
+        InferenceDevice _runningDevice;
+        bool _modelChangePending;
 
         /// <summary>The driver (null while not running): calibration, model, solve.</summary>
         public AvatarDriver Driver => _driver;
 
-        /// <summary>The latest canonical pose in tracking space at the training scale (null while not running).</summary>
-        public AvatarPose Pose => _driver?.CanonicalPose(0);
+        /// <summary>The model's latest canonical pose at the training scale, before the retarget solve: not the pose on screen (that is <see cref="RigPose"/>); null while not running.</summary>
+        public AvatarPose TrainingScalePose => _driver?.CanonicalPose(0);
 
         /// <summary>The latest solved rig pose in tracking space (null while not running).</summary>
         public RigPose RigPose => _driver?.Output(0);
@@ -134,7 +139,7 @@ namespace GeoPose.Avatar
         public TrackerFrame LastTrackers => _driver != null ? _driver.Trackers(0) : _frame;
 
         /// <summary>The height calibration (null while not running).</summary>
-        public HeightCalibration Height => _driver?.Height(0);
+        public HeightCalibration HeightCalibration => _driver?.Height(0);
 
         /// <summary>True while the model and the rig are ready and frames are processed.</summary>
         public bool IsRunning => _driver != null && _retargeter != null;
@@ -158,7 +163,7 @@ namespace GeoPose.Avatar
         }
 
         /// <summary>True for a live source: a destroyed UnityEngine.Object compares equal to null only through its own operator.</summary>
-        public static bool IsAlive(object source)
+        internal static bool IsAlive(object source)
         {
             if (source is UnityEngine.Object o) return o != null;
             return source != null;
@@ -203,6 +208,9 @@ namespace GeoPose.Avatar
         void OnValidate()
         {
             if (_driver == null) return;
+            // A new model is built at the next Step, not here: OnValidate runs inside the
+            // Inspector's change and on load, where Unity advises against creating objects.
+            if (mode != _runningMode || backend != _runningBackend || (backend == PoseBackend.InferenceEngine && device != _runningDevice)) _modelChangePending = true;
             string problem = ApplySettings();
             if (problem != null) Debug.LogWarning("GeoPoseAvatar on '" + name + "': " + problem + " (kept the previous value)", this);
         }
@@ -263,8 +271,30 @@ namespace GeoPose.Avatar
                 model.Dispose();
                 return e.Message;
             }
+            _runningMode = mode; _runningBackend = backend; _runningDevice = device; _modelChangePending = false;
             return null;
         }
+
+        // Applies an Inspector change of mode, backend or device in Play mode: the new model
+        // replaces the running one, or the change is refused (the fields go back) and the running
+        // model is kept.
+        void ApplyModelChange()
+        {
+            _modelChangePending = false;
+            string was = Describe(_runningMode, _runningBackend, _runningDevice), wanted = Describe(mode, backend, device);
+            string problem = ModelSwitch.Rebuild(ref _driver, CreateModel, _settings);
+            if (problem == null)
+            {
+                _runningMode = mode; _runningBackend = backend; _runningDevice = device;
+                Debug.Log("GeoPoseAvatar on '" + name + "': now running " + wanted + " (was " + was + ")", this);
+                return;
+            }
+            mode = _runningMode; backend = _runningBackend; device = _runningDevice;
+            Debug.LogWarning("GeoPoseAvatar on '" + name + "': cannot switch to " + wanted + ": " + problem + "; kept the running " + was, this);
+        }
+
+        static string Describe(PoseModelKind mode, PoseBackend backend, InferenceDevice device) =>
+            mode + " on " + (backend == PoseBackend.Managed ? "the Managed backend" : "the Inference Engine (" + device + ")");
 
         IPoseModel CreateModel(out string problem)
         {
@@ -299,6 +329,7 @@ namespace GeoPose.Avatar
             if (source == null) return;
             try
             {
+                if (_modelChangePending) ApplyModelChange();
                 if (!source.TryGetFrame(ref _frame)) return; // a user's source may throw too
                 UseControllers(source.Controllers);
                 _settings.AutoCalibrateHeight = autoCalibrateHeight;
