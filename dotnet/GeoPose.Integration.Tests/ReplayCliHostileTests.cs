@@ -268,6 +268,190 @@ namespace GeoPose.Integration.Tests
             Assert.That(s.GetProperty("streaming").GetProperty("nan_frames").GetInt64(), Is.EqualTo(0));
         }
 
+
+        // the synthetic recording with its stamps rewritten row by row (null: the row unchanged)
+        string Restamped(string name, int rows, Func<int, string, string> stamp, double rateHz = 90)
+        {
+            var lines = File.ReadAllLines(Recording(name, rows, rateHz));
+            for (int i = 1; i < lines.Length; i++)
+            {
+                int comma = lines[i].IndexOf(',');
+                lines[i] = stamp(i - 1, lines[i].Substring(0, comma)) + lines[i].Substring(comma);
+            }
+            File.WriteAllLines(P(name), lines);
+            return P(name);
+        }
+
+        [TestCase("zero"), TestCase("reversed"), TestCase("empty"), TestCase("nan"), TestCase("iso"), TestCase("beyond-double"), Timeout(60000)]
+        public void StampsThatDoNotAdvance_RowClockStated_Exit3(string kind)
+        {
+            const int rows = 300;
+            string csv = Restamped(kind + ".csv", rows, (i, t) => kind switch
+            {
+                "zero" => "0",
+                "reversed" => ((rows - i) / 90.0).ToString("R", System.Globalization.CultureInfo.InvariantCulture),
+                "empty" => "",
+                "nan" => "NaN",
+                "iso" => "2026-12-24T19:00:" + (i / 90.0).ToString("00.000", System.Globalization.CultureInfo.InvariantCulture) + "Z",
+                _ => (1e17 + i / 90.0).ToString("R", System.Globalization.CultureInfo.InvariantCulture),
+            });
+            var r = Replay(csv);
+            Assert.That(r.Code, Is.EqualTo(ReplayCommand.UnusableInput), r.ToString());
+            Assert.That(r.Err, Does.Contain("WARNING: the time stamps cannot time the replay").And.Contain("row clock"));
+            Assert.That(r.Err, Does.Not.Contain("row replayed as lost tracking"), "no tracker was lost: only the stamps are bad");
+            var s = r.Summary.RootElement;
+            double hz = 1 / new PipelineSettings().NominalFrameSeconds;
+            Assert.That(s.GetProperty("row_clock_hz").GetDouble(), Is.EqualTo(hz).Within(1e-3));
+            Assert.That(s.GetProperty("duration_s").GetDouble(), Is.EqualTo((rows - 1) / hz).Within(1e-3));
+            Assert.That(s.GetProperty("streaming").GetProperty("bvh_frames").GetInt64(), Is.EqualTo(rows), "one BVH frame per row");
+            Assert.That(s.GetProperty("streaming").GetProperty("eye_height_calibrated").GetBoolean(), Is.True, "the calibration runs on the row clock");
+        }
+
+        [Test, Timeout(60000)]
+        public void StampsFromAMillion_ReplayedAsIs()
+        {
+            string csv = Restamped("late.csv", 300, (i, t) => (1e6 + i / 90.0).ToString("F6", System.Globalization.CultureInfo.InvariantCulture));
+            var r = Replay(csv);
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            Assert.That(r.Summary.RootElement.GetProperty("row_clock_hz").ValueKind, Is.EqualTo(JsonValueKind.Null));
+            Assert.That(r.Summary.RootElement.GetProperty("streaming").GetProperty("bvh_frames").GetInt64(), Is.EqualTo(300));
+        }
+
+        [TestCase("far"), TestCase("untracked"), Timeout(60000)]
+        public void MostlyRejectedTrackers_WarningExit3_FractionInSummary(string kind)
+        {
+            const int rows = 300;
+            var lines = File.ReadAllLines(Recording("rejected.csv", rows));
+            for (int i = 1 + rows / 10; i < lines.Length; i++)
+            {
+                var f = lines[i].Split(',');
+                if (kind == "far") for (int c = 1; c < 22; c += 7) { f[c] = "5000"; f[c + 2] = "-5000"; }   // 5 km away
+                else for (int c = 22; c < 25; c++) f[c] = "0";
+                lines[i] = string.Join(",", f);
+            }
+            File.WriteAllLines(P("rejected.csv"), lines);
+            var r = Replay(P("rejected.csv"));
+            Assert.That(r.Code, Is.EqualTo(ReplayCommand.UnusableInput), r.ToString());
+            Assert.That(r.Err, Does.Contain("WARNING: streaming: 90 % of the frames had a tracker rejected or lost"));
+            var s = r.Summary.RootElement;
+            Assert.That(s.GetProperty("rejected_input_fraction").GetDouble(), Is.EqualTo(0.9).Within(0.01));
+            Assert.That(s.GetProperty("streaming").GetProperty("rejected_input_fraction").GetDouble(), Is.EqualTo(0.9).Within(0.01));
+        }
+
+        [Test, Timeout(60000)]
+        public void CleanRecording_RejectedFractionZero()
+        {
+            var r = Replay(Recording("clean.csv", 200));
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            Assert.That(r.Summary.RootElement.GetProperty("rejected_input_fraction").GetDouble(), Is.EqualTo(0));
+        }
+
+        [Test, Timeout(60000)]
+        public void LongComments_AreComments_BeforeTheHeaderAndInTheBody()
+        {
+            var lines = new System.Collections.Generic.List<string>(File.ReadAllLines(Recording("comments.csv", 120)));
+            string comment = "# " + new string('c', 10000);
+            lines.Insert(60, comment);
+            lines.Insert(0, comment);
+            File.WriteAllLines(P("comments.csv"), lines);
+            var r = Replay(P("comments.csv"));
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            Assert.That(r.Summary.RootElement.GetProperty("frames").GetInt64(), Is.EqualTo(120));
+            Assert.That(r.Summary.RootElement.GetProperty("bad_rows").GetInt64(), Is.EqualTo(0));
+        }
+
+        [Test, Timeout(60000)]
+        public void Duration_IsTheReplayClock()
+        {
+            // 360 rows at 90 Hz whose stamps step back by 2 s at row 180, and one absurd stamp at row 300
+            string csv = Restamped("back.csv", 360, (i, t) => i == 300 ? "1e300"
+                : ((i < 180 ? i : i - 180) / 90.0).ToString("R", System.Globalization.CultureInfo.InvariantCulture));
+            var r = Replay(csv);
+            var s = r.Summary.RootElement;
+            // played: 179 steps, the step back adds nothing, 119 steps, the absurd stamp's gap one nominal
+            // frame, the step back from it nothing, 58 steps
+            double expected = (179 + 119 + 58) / 90.0 + new PipelineSettings().NominalFrameSeconds;
+            Assert.That(s.GetProperty("duration_s").GetDouble(), Is.EqualTo(expected).Within(1e-3), r.ToString());
+        }
+
+        [TestCase(90), TestCase(60), Timeout(60000)]
+        public void RoundedStamps_KeepTheLastRow(int rateHz)
+        {
+            const int rows = 492;
+            string csv = Restamped("rounded.csv", rows, (i, t) => (i / (double)rateHz).ToString("F6", System.Globalization.CultureInfo.InvariantCulture), rateHz);
+            var r = Replay(csv);
+            Assert.That(r.Summary.RootElement.GetProperty("streaming").GetProperty("bvh_frames").GetInt64(), Is.EqualTo(rows), r.ToString());
+        }
+
+        [TestCase("summary.json"), TestCase("geopose-streaming.bvh"), TestCase("geopose-streaming.bvh.motion.tmp"), Timeout(60000)]
+        public void OutputNameIsAFolder_RefusedBeforeComputing(string output)
+        {
+            Directory.CreateDirectory(Path.Combine(P("out"), output));
+            var r = Replay(Recording("ok.csv", 100));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("output " + Path.Combine(P("out"), output) + " is an existing folder"));
+            Assert.That(r.Out, Does.Not.Contain("| streaming"), "nothing was computed");
+            Assert.That(Directory.GetFiles(P("out"), "*", SearchOption.AllDirectories), Is.Empty, "nothing left behind");
+        }
+
+        [Test, Timeout(60000)]
+        public void OutIsADanglingLink_SaysSo()
+        {
+            File.CreateSymbolicLink(P("out"), P("gone"));
+            var r = Replay(Recording("ok.csv", 50));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("is a symbolic link to " + P("gone") + ", which does not exist"));
+            Assert.That(File.Exists(P("gone")) || Directory.Exists(P("gone")), Is.False);
+        }
+
+        [Test, Timeout(60000)]
+        public void OutputNameIsALink_Refused()
+        {
+            Directory.CreateDirectory(P("out"));
+            File.WriteAllText(P("precious.txt"), "precious");
+            File.CreateSymbolicLink(Path.Combine(P("out"), "summary.json"), P("precious.txt"));
+            var r = ReplayCli.Run(null, "replay", Recording("ok.csv", 50), "--out", P("out"), "--quiet", "--no-compare");
+            ReplayCli.AssertCleanMessage(r);
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("summary.json is a symbolic link"));
+            Assert.That(File.ReadAllText(P("precious.txt")), Is.EqualTo("precious"));
+        }
+
+        [Test, Timeout(60000)]
+        public void OutputNameIsTheInput_Refused()
+        {
+            Directory.CreateDirectory(P("out"));
+            string csv = Recording("ok.csv", 50);
+            string inside = Path.Combine(P("out"), "geopose-streaming.bvh");
+            File.Copy(csv, inside);
+            var r = Replay(inside);
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("is the recording: the replay would overwrite its own input"));
+            Assert.That(File.ReadAllText(inside), Is.EqualTo(File.ReadAllText(csv)));
+        }
+
+        [Test, Timeout(60000)]
+        public void TruncatedGzip_WarningExit3()
+        {
+            string csv = Recording("full.csv", 400);
+            byte[] raw = File.ReadAllBytes(csv);
+            using (var ms = new MemoryStream())
+            {
+                using (var gz = new System.IO.Compression.GZipStream(ms, System.IO.Compression.CompressionLevel.Optimal, true)) gz.Write(raw, 0, raw.Length);
+                File.WriteAllBytes(P("cut.csv.gz"), ms.ToArray().AsSpan(0, (int)ms.Length / 2).ToArray());
+            }
+            var r = Replay(P("cut.csv.gz"));
+            Assert.That(r.Code, Is.EqualTo(ReplayCommand.UnusableInput), "half a recording is not the recording\n" + r);
+            Assert.That(r.Err, Does.Contain("WARNING: " + P("cut.csv.gz") + ": looks truncated: "));
+            // the whole file, gzip'd: no warning
+            using (var ms = new MemoryStream())
+            {
+                using (var gz = new System.IO.Compression.GZipStream(ms, System.IO.Compression.CompressionLevel.Optimal, true)) gz.Write(raw, 0, raw.Length);
+                File.WriteAllBytes(P("whole.csv.gz"), ms.ToArray());
+            }
+            Assert.That(Replay(P("whole.csv.gz")).Code, Is.EqualTo(0));
+        }
+
         sealed class Peak
         {
             long _v;

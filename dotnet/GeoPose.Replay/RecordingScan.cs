@@ -34,18 +34,31 @@ namespace GeoPose.Replay
         public long LongGaps;
         /// <summary>Rows whose three trackers are all untracked or lost.</summary>
         public long RowsWithNothingTracked;
+        /// <summary>Steps from one row to the next whose stamps both parsed and advanced.</summary>
+        public long AdvancingSteps;
+        /// <summary>The replay's time covered (<see cref="ReplayClock"/>: steps back add nothing, a long gap one nominal frame), seconds.</summary>
+        public double ClockSeconds;
+        /// <summary>
+        /// Seconds per row of the row clock when the stamps cannot time the replay (0: they can): fewer
+        /// than half the row-to-row steps advance (stamps all equal, reversed, unreadable or past double
+        /// precision). Rows are then timed at the median rate of the steps that did advance, or the
+        /// pipeline's nominal rate when none did.
+        /// </summary>
+        public double RowClockSeconds;
 
         /// <summary>Rows that carry at least one usable tracker.</summary>
         public long UsableRows => Rows - RowsWithNothingTracked;
-        /// <summary>Frames per second implied by the median step (NaN when unknown).</summary>
-        public double Rate => MedianStep > 0 ? 1.0 / MedianStep : double.NaN;
-        /// <summary>Time covered, seconds.</summary>
-        public double Duration => double.IsNaN(FirstTime) ? 0 : Math.Max(0, LastTime - FirstTime);
+        /// <summary>Frames per second of the row clock, or implied by the median step (NaN when unknown).</summary>
+        public double Rate => RowClockSeconds > 0 ? 1.0 / RowClockSeconds : MedianStep > 0 ? 1.0 / MedianStep : double.NaN;
+        /// <summary>Time the replay covers, seconds: the replay clock's, or the row clock's when that times it.</summary>
+        public double Duration => RowClockSeconds > 0 ? Math.Max(0, Rows - 1) * RowClockSeconds : ClockSeconds;
 
         /// <summary>Reads the whole recording once.</summary>
-        public static RecordingScan Of(string path, double maxGapSeconds = 0.5, int maxLineChars = CappedLineReader.DefaultMaxLineChars)
+        public static RecordingScan Of(string path, double maxGapSeconds = 0.5, int maxLineChars = CappedLineReader.DefaultMaxLineChars,
+                                       double nominalFrameSeconds = 1.0 / 72.0)
         {
             var s = new RecordingScan();
+            var clock = new ReplayClock(maxGapSeconds, nominalFrameSeconds);
             var sample = new List<double>(Reservoir);
             var rng = new Random(12345);
             long positive = 0;
@@ -62,7 +75,9 @@ namespace GeoPose.Replay
                     }
                     if (!f.Head.Tracked && !f.Left.Tracked && !f.Right.Tracked) s.RowsWithNothingTracked++;
                     double t = f.Time;
-                    if (!MathUtil.IsFinite(t)) continue;
+                    bool stampParsed = error == null || input.LastErrorColumn != 1;
+                    if (clock.Advance(stampParsed ? t : double.NaN)) s.AdvancingSteps++;
+                    if (!MathUtil.IsFinite(t) || !stampParsed) continue;
                     if (double.IsNaN(s.FirstTime)) s.FirstTime = t;
                     s.LastTime = Math.Max(double.IsNaN(s.LastTime) ? t : s.LastTime, t);
                     if (!double.IsNaN(last))
@@ -83,13 +98,16 @@ namespace GeoPose.Replay
                     }
                     last = t;
                 }
-                s.StoppedEarly = input.StoppedEarly;
+                s.StoppedEarly = input.StoppedEarly ?? input.Truncated;
             }
+            s.ClockSeconds = clock.Now;
             if (sample.Count > 0)
             {
                 sample.Sort();
                 s.MedianStep = sample[sample.Count / 2];
             }
+            if (s.Rows >= 2 && s.AdvancingSteps * 2 < s.Rows - 1)
+                s.RowClockSeconds = s.MedianStep > 0 && s.MedianStep <= maxGapSeconds ? s.MedianStep : nominalFrameSeconds;
             return s;
         }
 
@@ -104,7 +122,7 @@ namespace GeoPose.Replay
             if (UsableRows == 0)
                 return name + ": none of its " + Rows + " rows has a usable tracker (" + BadRows + " bad rows" +
                     (Errors.Count > 0 ? "; first: " + Errors[0] : "") + ")";
-            if (MedianStep > maxGapSeconds)
+            if (RowClockSeconds == 0 && MedianStep > maxGapSeconds)
                 return name + ": the time stamps step by " + MedianStep.ToString("G4") + " on the median, longer than the " + maxGapSeconds +
                     " s gap limit: the t column must be in seconds" + (MedianStep >= 4 && MedianStep <= 60 ? " (these look like milliseconds: divide by 1000)" : "");
             return null;

@@ -155,7 +155,93 @@ namespace GeoPose.Replay
             o.ModelDir = o.ModelDir ?? RepoPaths.Models;
             foreach (string file in ModelFiles(o))
                 if (!File.Exists(file)) throw new ReplayException("model missing: " + SafeText.Of(file) + " (the shipped models live in Packages/com.geopose.avatar/Runtime/Models; --models DIR)");
+            bool outExisted = Directory.Exists(o.OutDir ?? "");
             o.OutDir = PrepareOutDir(o.OutDir);
+            List<string> outputs = OutputPaths(o);
+            CheckOutputs(o, outputs);
+            var before = new Dictionary<string, DateTime>();
+            foreach (string p in outputs) if (File.Exists(p)) before[p] = File.GetLastWriteTimeUtc(p);
+            try { return Compute(o, stdout, stderr); }
+            catch
+            {
+                RemoveOutputs(outputs, before, outExisted ? null : o.OutDir);
+                throw;
+            }
+        }
+
+        // everything a run writes into --out, the BVH side files included
+        static List<string> OutputPaths(ReplayOptions o)
+        {
+            var list = new List<string> { Path.Combine(o.OutDir, "summary.json") };
+            foreach (PoseModelKind kind in o.Modes)
+            {
+                string mode = ModeName(kind);
+                string bvh = Path.Combine(o.OutDir, "geopose-" + mode + ".bvh");
+                list.Add(bvh);
+                list.Add(RigBvhWriter.SideFile(bvh));
+                if (o.Pictures)
+                {
+                    list.Add(Path.Combine(o.OutDir, "timeline-" + mode + ".png"));
+                    list.Add(Path.Combine(o.OutDir, "skeletons-" + mode + ".png"));
+                }
+            }
+            return list;
+        }
+
+        internal static string ModeName(PoseModelKind kind) => kind == PoseModelKind.Windowed ? "windowed" : "streaming";
+
+        // Refuses, before any work, an output name that cannot be written as a plain new file: a
+        // folder, a symbolic link (dangling or not: writing through it changes a file elsewhere), or
+        // one of the run's own inputs.
+        static void CheckOutputs(ReplayOptions o, List<string> outputs)
+        {
+            var inputs = new List<(string role, string path)> { ("the recording", o.Recording) };
+            if (o.TruthPath != null) inputs.Add(("the ground truth (--truth)", o.TruthPath));
+            if (o.RigPath != null) inputs.Add(("the rig (--rig)", o.RigPath));
+            foreach (string p in outputs)
+            {
+                string name = SafeText.Of(p);
+                var info = new FileInfo(p);
+                if (info.LinkTarget != null)
+                    throw new ReplayException("output " + name + " is a symbolic link (to " + SafeText.Of(info.LinkTarget) + "): remove it or choose another --out");
+                if (Directory.Exists(p)) throw new ReplayException("output " + name + " is an existing folder: remove it or choose another --out");
+                foreach (var (role, input) in inputs)
+                    if (SameFile(p, input))
+                        throw new ReplayException("output " + name + " is " + role + ": the replay would overwrite its own input; choose another --out");
+            }
+        }
+
+        static bool SameFile(string a, string b)
+        {
+            string fa = Path.GetFullPath(a), fb = Path.GetFullPath(b);
+            if (string.Equals(fa, fb, StringComparison.Ordinal)) return true;
+            // a link or another spelling of the input: compare what both resolve to
+            try
+            {
+                var ia = new FileInfo(fa); var ib = new FileInfo(fb);
+                if (!ia.Exists || !ib.Exists) return false;
+                string ra = ia.ResolveLinkTarget(true)?.FullName ?? fa, rb = ib.ResolveLinkTarget(true)?.FullName ?? fb;
+                return string.Equals(ra, rb, StringComparison.Ordinal);
+            }
+            catch (IOException) { return false; }
+        }
+
+        // After a failed run: nothing it wrote stays (a half set of outputs reads as a result), files
+        // it did not touch stay, and a folder it created goes when empty.
+        static void RemoveOutputs(List<string> outputs, Dictionary<string, DateTime> before, string createdDir)
+        {
+            foreach (string p in outputs)
+                try
+                {
+                    if (File.Exists(p) && !(before.TryGetValue(p, out DateTime t) && File.GetLastWriteTimeUtc(p) == t)) File.Delete(p);
+                }
+                catch (IOException) { } catch (UnauthorizedAccessException) { }
+            try { if (createdDir != null && Directory.Exists(createdDir) && Directory.GetFileSystemEntries(createdDir).Length == 0) Directory.Delete(createdDir); }
+            catch (IOException) { } catch (UnauthorizedAccessException) { }
+        }
+
+        static int Compute(ReplayOptions o, TextWriter stdout, TextWriter stderr)
+        {
             ReplayTruth truth = null;
             if (o.TruthPath != null)
             {
@@ -174,20 +260,25 @@ namespace GeoPose.Replay
             // 2. One pass over the recording: refuse what cannot be replayed before any model runs.
             string name = SafeText.Of(o.Recording);
             var sw = Stopwatch.StartNew();
-            RecordingScan scan = RecordingScan.Of(o.Recording, new PipelineSettings().MaxGapSeconds, o.MaxLineChars);
+            var pipelineDefaults = new PipelineSettings();
+            RecordingScan scan = RecordingScan.Of(o.Recording, pipelineDefaults.MaxGapSeconds, o.MaxLineChars, pipelineDefaults.NominalFrameSeconds);
             string verdict = scan.Verdict(name);
             if (verdict != null) throw new ReplayException(verdict);
             var warnings = new List<string>();
-            foreach (string e in scan.Errors) stderr.WriteLine("warning: " + e + " (row replayed as lost tracking)");
+            foreach (string e in scan.Errors) stderr.WriteLine("warning: " + e);
             if (scan.BadRows > scan.Errors.Count) stderr.WriteLine("warning: ... and " + (scan.BadRows - scan.Errors.Count) + " more bad rows");
             if (scan.StoppedEarly != null) warnings.Add(scan.StoppedEarly);
             if (scan.BadRows * 2 > scan.Rows)
-                warnings.Add(scan.BadRows + " of " + scan.Rows + " rows are bad (replayed as lost tracking): the avatar mostly holds its pose");
+                warnings.Add(scan.BadRows + " of " + scan.Rows + " rows are bad (see the warnings above): the avatar mostly holds its pose or runs on a made-up clock");
+            if (scan.RowClockSeconds > 0)
+                warnings.Add("the time stamps cannot time the replay (" + scan.AdvancingSteps + " of " + (scan.Rows - 1) + " steps between rows move forward: equal, reversed, unreadable or beyond double precision):" +
+                    " replayed on a row clock, one row every " + (scan.RowClockSeconds * 1000).ToString("G4") + " ms (" + (1 / scan.RowClockSeconds).ToString("F1") + " Hz, " +
+                    (scan.MedianStep > 0 && scan.RowClockSeconds == scan.MedianStep ? "the median of the steps that advanced" : "the pipeline's nominal rate") + ")");
             if (scan.Rows < 4)
                 stderr.WriteLine("note: only " + scan.Rows + " rows: jitter needs four advancing frames and is null in summary.json");
 
             stdout.WriteLine("GeoPose replay: " + name + " (" + scan.Rows + " rows, " + scan.Duration.ToString("F2") + " s, " +
-                (double.IsNaN(scan.Rate) ? "rate unknown" : scan.Rate.ToString("F1") + " Hz median") + ")" +
+                (double.IsNaN(scan.Rate) ? "rate unknown" : scan.Rate.ToString("F1") + (scan.RowClockSeconds > 0 ? " Hz row clock" : " Hz median")) + ")" +
                 (truth != null ? ", ground truth " + SafeText.Of(truth.Source ?? o.TruthPath) : ", no ground truth"));
             stdout.WriteLine("avatar: " + rigName + "; smoothing " + OnOff(o.Smoothing) + ", height calibration " +
                 (!float.IsNaN(o.EyeHeight) ? "set to " + o.EyeHeight + " m" : OnOff(o.Calibration)) + ", arm IK " + OnOff(o.ArmIK) +
@@ -199,7 +290,7 @@ namespace GeoPose.Replay
             var results = new List<(string name, ModeResult r)>();
             foreach (PoseModelKind kind in o.Modes)
             {
-                string mode = kind == PoseModelKind.Windowed ? "windowed" : "streaming";
+                string mode = ModeName(kind);
                 var last = Stopwatch.StartNew();
                 Action<long> progress = o.ProgressSeconds > 0 ? rows =>
                 {
@@ -214,6 +305,9 @@ namespace GeoPose.Replay
                     N(m.FootContactFraction, "F3") + " | " + N(m.LowestFootPointMean, "F4") + " | " + N(m.HandErrorMean, "F4") + " | " +
                     N(m.HeadErrorMean, "F4") + " | " + r.EyeHeight.ToString("F3") + " | " + (double.IsNaN(r.MpjpeCm) ? "-" : r.MpjpeCm.ToString("F3")) + " |");
                 if (r.Metrics.NanFrames > 0) warnings.Add(mode + ": " + r.Metrics.NanFrames + " frames with NaN in the output");
+                if (RejectedInputFraction(r, scan) > MaxRejectedInputFraction)
+                    warnings.Add(mode + ": " + (100 * RejectedInputFraction(r, scan)).ToString("F0") + " % of the frames had a tracker rejected or lost (untracked, unreadable, absurd, frozen or out of reach):" +
+                        " the avatar there is a held or guessed pose, not the recording");
                 if (r.Stats.Discontinuities * 10 > Math.Max(10, scan.Rows))
                     warnings.Add(mode + ": " + r.Stats.Discontinuities + " discontinuities in " + scan.Rows + " rows (gaps, teleports, clock restarts): the model restarted again and again");
                 if (r.OtherMaxDifference > 1e-3)
@@ -230,6 +324,13 @@ namespace GeoPose.Replay
             foreach (string w in warnings) stderr.WriteLine("WARNING: " + w);
             return warnings.Count > 0 ? UnusableInput : 0;
         }
+
+        /// <summary>Above this fraction of frames with rejected input, a replay warns (exit 3).</summary>
+        public const double MaxRejectedInputFraction = 0.5;
+
+        /// <summary>Fraction of the rows whose output used a rejected or lost tracker (the guard held or guessed it).</summary>
+        static double RejectedInputFraction(ModeResult r, RecordingScan scan) =>
+            scan.Rows > 0 ? Math.Min(1.0, r.Stats.FramesWithLostTrackers / (double)scan.Rows) : 0;
 
         static IEnumerable<string> ModelFiles(ReplayOptions o)
         {
@@ -251,6 +352,14 @@ namespace GeoPose.Replay
             catch (Exception e) when (e is ArgumentException || e is NotSupportedException || e is PathTooLongException)
             {
                 throw new ReplayException("--out " + SafeText.Of(dir) + " is not a usable path: " + SafeText.Of(e.Message));
+            }
+            var info = new FileInfo(full);
+            if (info.LinkTarget != null && !Directory.Exists(full))
+            {
+                FileSystemInfo target = null;
+                try { target = info.ResolveLinkTarget(true); } catch (IOException) { }
+                throw new ReplayException("--out " + SafeText.Of(full) + " is a symbolic link to " + SafeText.Of(info.LinkTarget) + ", which " +
+                    (target != null && target.Exists ? "is a file, not a folder" : "does not exist") + ": remove the link or choose another --out");
             }
             if (File.Exists(full)) throw new ReplayException("--out " + SafeText.Of(full) + " is an existing file, not a folder");
             try
@@ -282,6 +391,7 @@ namespace GeoPose.Replay
                 Num(j, "input_rate_hz", scan.Rate, 3);
                 j.WriteNumber("non_advancing_steps", scan.NonAdvancingSteps);
                 j.WriteNumber("long_gaps", scan.LongGaps);
+                Num(j, "row_clock_hz", scan.RowClockSeconds > 0 ? 1 / scan.RowClockSeconds : double.NaN, 3);
                 j.WriteString("backend", o.Backend);
                 j.WriteString("rig", rigName);
                 j.WriteBoolean("smoothing", o.Smoothing);
@@ -292,6 +402,9 @@ namespace GeoPose.Replay
                 j.WriteBoolean("rig_scaled_to_user", o.ScaleRigToUser);
                 Num(j, "floor_height_m", o.FloorHeight, 4);
                 if (truth != null && !double.IsNaN(truth.TrackingEyeHeight)) Num(j, "truth_eye_height_m", truth.TrackingEyeHeight, 4);
+                double rejected = 0;
+                foreach (var (_, r) in results) rejected = Math.Max(rejected, RejectedInputFraction(r, scan));
+                Num(j, "rejected_input_fraction", rejected, 4);
                 j.WriteStartArray("warnings");
                 foreach (string w in warnings) j.WriteStringValue(w);
                 j.WriteEndArray();
@@ -333,6 +446,7 @@ namespace GeoPose.Replay
                     j.WriteNumber("model_calls", r.Stats.ModelCalls);
                     j.WriteNumber("discontinuities", r.Stats.Discontinuities);
                     j.WriteNumber("frames_with_lost_trackers", r.Stats.FramesWithLostTrackers);
+                    Num(j, "rejected_input_fraction", RejectedInputFraction(r, scan), 4);
                     j.WriteNumber("clock_gaps_cut", r.GapsCut);
                     if (o.Compare)
                     {

@@ -91,6 +91,7 @@ namespace GeoPose.Replay
             using (var bvh = new RigBvhWriter(r.BvhPath, rig, bvhRate))
             using (var input = TrackerInput.Open(o.Recording, o.MaxLineChars))
             {
+                input.RowClockSeconds = scan.RowClockSeconds;
                 while (input.Next(out TrackerFrame frame, out _))
                 {
                     long t0 = Stopwatch.GetTimestamp();

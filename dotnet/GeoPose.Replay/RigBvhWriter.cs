@@ -46,7 +46,7 @@ namespace GeoPose.Replay
         {
             if (!(rateHz > 0 && rateHz <= 1000)) throw new ArgumentOutOfRangeException(nameof(rateHz), rateHz, "BVH rate must be within (0, 1000] Hz");
             _path = path; _rig = rig; _rate = rateHz;
-            _motionPath = path + ".motion.tmp";
+            _motionPath = SideFile(path);
             _motion = new StreamWriter(_motionPath, false, new UTF8Encoding(false)) { NewLine = "\n" };
             _g = new Mat3[rig.BoneCount];
             // motion rows list the joints in the hierarchy's depth-first order, not the rig's index order
@@ -58,6 +58,9 @@ namespace GeoPose.Replay
 
         readonly int[] _order;
 
+        /// <summary>The side file the motion rows of a BVH at path stream to until <see cref="Finish"/>.</summary>
+        public static string SideFile(string path) => path + ".motion.tmp";
+
         /// <summary>Frames written so far.</summary>
         public long Frames => _frames;
         /// <summary>The sampling rate, Hz.</summary>
@@ -68,7 +71,9 @@ namespace GeoPose.Replay
         {
             if (_done) throw new InvalidOperationException("the BVH is finished");
             bool built = false;
-            while (_next / _rate <= time + 1e-9)
+            // a sample time counts as reached within 1 % of a sample period: stamps rounded to a few
+            // decimals (and the clock's sums of them) land a hair before the exact multiple
+            while (_next / _rate <= time + 0.01 / _rate)
             {
                 if (!built) { Build(pose); built = true; }
                 _motion.WriteLine(_line.ToString());

@@ -16,6 +16,8 @@ namespace GeoPose.Replay
     {
         readonly CappedLineReader _lines;
         readonly TrackerCsvReader _csv;
+        CountingStream _gzip;
+        long _trailerSize = -1;
 
         /// <summary>The path as given (for messages use <see cref="Name"/>).</summary>
         public string Path { get; }
@@ -23,6 +25,13 @@ namespace GeoPose.Replay
         public string Name => SafeText.Of(Path);
         /// <summary>Rows read so far (good and bad).</summary>
         public long Rows { get; private set; }
+        /// <summary>The 1-based column of the last bad row's first error (1: the time stamp; 0: the whole row).</summary>
+        public int LastErrorColumn { get; private set; }
+        /// <summary>
+        /// Seconds per row when a row clock times the replay instead of the stamps (0: the stamps do;
+        /// see <see cref="RecordingScan.RowClockSeconds"/>): row k is at k times this.
+        /// </summary>
+        public double RowClockSeconds { get; set; }
         /// <summary>Whether the file has the *_tracked columns.</summary>
         public bool HasTrackedColumns => _csv.HasTrackedColumns;
 
@@ -53,16 +62,31 @@ namespace GeoPose.Replay
         {
             CheckReadableFile(path, "recording");
             Stream s = null;
+            CountingStream counted = null;
             CappedLineReader lines = null;
             try
             {
                 s = File.OpenRead(path);
                 int b0 = s.ReadByte(), b1 = s.ReadByte();
                 s.Position = 0;
-                if (b0 == 0x1F && b1 == 0x8B) s = new GZipStream(s, CompressionMode.Decompress);
+                long trailerSize = -1;
+                if (b0 == 0x1F && b1 == 0x8B)
+                {
+                    // a gzip's last four bytes are its (last member's) decompressed size mod 2^32:
+                    // .NET ends a cut-off stream silently, so the count is compared at the end
+                    if (s.Length >= 18)
+                    {
+                        s.Position = s.Length - 4;
+                        var t = new byte[4];
+                        if (s.Read(t, 0, 4) == 4) trailerSize = BitConverter.ToUInt32(t, 0);
+                        s.Position = 0;
+                    }
+                    counted = new CountingStream(new GZipStream(s, CompressionMode.Decompress));
+                    s = counted;
+                }
                 lines = new CappedLineReader(new StreamReader(s, new UTF8Encoding(false), true, 1 << 16), maxLineChars);
                 var csv = new TrackerCsvReader(lines, path);
-                return new TrackerInput(path, lines, csv);
+                return new TrackerInput(path, lines, csv) { _gzip = counted, _trailerSize = trailerSize };
             }
             catch (TrackerCsvException e)
             {
@@ -93,17 +117,35 @@ namespace GeoPose.Replay
             }
             error = null;
             if (st == TrackerCsvRowStatus.End) return false;
+            if (RowClockSeconds > 0) frame.Time = Rows * RowClockSeconds;
             Rows++;
+            LastErrorColumn = 0;
             if (st == TrackerCsvRowStatus.BadRow)
-                error = _lines.WasOverlong(e.Line)
+            {
+                LastErrorColumn = e.Column;
+                string what = e.Column == 1 ? (RowClockSeconds > 0 ? "the row clock times the row" : "the row keeps the previous time stamp")
+                    : e.Column > 1 && e.Kind != TrackerCsvErrorKind.WrongFieldCount ? "that tracker replayed as lost tracking"
+                    : "row replayed as lost tracking";
+                error = (_lines.WasOverlong(e.Line)
                     ? Name + ":" + e.Line + ": line longer than " + _lines.MaxLineChars + " characters (skipped)"
-                    : Describe(e);
+                    : Describe(e)) + " (" + what + ")";
+            }
             return true;
         }
 
         /// <summary>Why the reading stopped early (a line past <see cref="CappedLineReader.MaxSkipChars"/>), or null.</summary>
         public string StoppedEarly => _lines.StoppedAtLine > 0
             ? Name + ":" + _lines.StoppedAtLine + ": a line longer than " + (CappedLineReader.MaxSkipChars >> 20) + " Mi characters (binary or damaged?): reading stopped there; the rows before it are replayed"
+            : null;
+
+        /// <summary>
+        /// After the last row: why a gzip recording looks cut off (its decompressed size differs from
+        /// the size its trailer records), or null. A file of several gzip members records only the
+        /// last one's size, so the message says that it may be one of those.
+        /// </summary>
+        public string Truncated => _gzip != null && _trailerSize >= 0 && _lines.StoppedAtLine == 0 && (_gzip.Count & 0xFFFFFFFFL) != _trailerSize
+            ? Name + ": looks truncated: " + _gzip.Count + " bytes decompressed, its gzip trailer records " + _trailerSize +
+              " (only the rows before the cut are replayed; a file of several gzip members records only the last one's size)"
             : null;
 
         /// <summary>A row error as "file:line:column: kind in 'column': 'text'", safe to print.</summary>
@@ -115,5 +157,25 @@ namespace GeoPose.Replay
             _csv.Dispose();
             _lines.Dispose();
         }
+    }
+
+    // counts the bytes read through it (a gzip stream's decompressed size)
+    sealed class CountingStream : Stream
+    {
+        readonly Stream _inner;
+        public CountingStream(Stream inner) { _inner = inner; }
+        public long Count { get; private set; }
+        public override int Read(byte[] buffer, int offset, int count) { int n = _inner.Read(buffer, offset, count); Count += n; return n; }
+        public override int Read(Span<byte> buffer) { int n = _inner.Read(buffer); Count += n; return n; }
+        public override bool CanRead => true;
+        public override bool CanSeek => false;
+        public override bool CanWrite => false;
+        public override long Length => throw new NotSupportedException();
+        public override long Position { get => Count; set => throw new NotSupportedException(); }
+        public override void Flush() { }
+        public override long Seek(long offset, SeekOrigin origin) => throw new NotSupportedException();
+        public override void SetLength(long value) => throw new NotSupportedException();
+        public override void Write(byte[] buffer, int offset, int count) => throw new NotSupportedException();
+        protected override void Dispose(bool disposing) { if (disposing) _inner.Dispose(); base.Dispose(disposing); }
     }
 }

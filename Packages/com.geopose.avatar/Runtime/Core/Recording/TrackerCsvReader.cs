@@ -58,6 +58,7 @@ namespace GeoPose.Core
             while (true)
             {
                 if (!NextLine(out tooLong)) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.MissingHeader, null));
+                if (IsComment(LineSpan())) continue;
                 if (tooLong) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.LineTooLong, LineText()));
                 if (!IsSkippable(LineSpan())) break;
             }
@@ -116,7 +117,7 @@ namespace GeoPose.Core
             do
             {
                 if (!NextLine(out tooLong)) return TrackerCsvRowStatus.End;
-            } while (!tooLong && IsSkippable(LineSpan()));
+            } while (tooLong ? IsComment(LineSpan()) : IsSkippable(LineSpan()));
             _rows++;
             if (tooLong)
             {
@@ -286,6 +287,13 @@ namespace GeoPose.Core
                 if (!char.IsWhiteSpace(c)) return false;
             }
             return true;
+        }
+
+        // a comment of any length: its kept start begins with '#' (only that start is ever held)
+        static bool IsComment(ReadOnlySpan<char> line)
+        {
+            ReadOnlySpan<char> t = line.TrimStart();
+            return t.Length > 0 && t[0] == '#';
         }
 
         static bool TryParseFlag(ReadOnlySpan<char> s, out bool flag)
