@@ -1,6 +1,7 @@
 using System;
 using System.Diagnostics;
 using System.IO;
+using System.Linq;
 using System.Text;
 using System.Text.Json;
 using GeoPose.Core;
@@ -450,6 +451,164 @@ namespace GeoPose.Integration.Tests
                 File.WriteAllBytes(P("whole.csv.gz"), ms.ToArray());
             }
             Assert.That(Replay(P("whole.csv.gz")).Code, Is.EqualTo(0));
+        }
+
+
+        // the canonical rig as the replay writes it (ROOT pelvis ... left_wrist, no frames)
+        string CanonicalRigText()
+        {
+            string path = P("canonical-rig.bvh");
+            using (var w = new RigBvhWriter(path, RigDescription.Canonical(), 60)) w.Finish();
+            return File.ReadAllText(path);
+        }
+
+        string Rig(string name, string text) { File.WriteAllText(P(name), text); return P(name); }
+
+        // a chain of n joints under the head (a tail of tiny bones), written as text
+        static string Chain(int n)
+        {
+            var b = new StringBuilder();
+            for (int k = 0; k < n; k++) b.Append("JOINT tail").Append(k).Append("\n{\nOFFSET 0 0.0001 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n");
+            b.Append("End Site\n{\nOFFSET 0 0.0001 0\n}\n");
+            for (int k = 0; k < n; k++) b.Append("}\n");
+            return b.ToString();
+        }
+
+        static string UnderHead(string rig, string inserted)
+        {
+            int head = rig.IndexOf("JOINT head", StringComparison.Ordinal);
+            int channels = rig.IndexOf("CHANNELS", head, StringComparison.Ordinal);
+            int eol = rig.IndexOf('\n', channels) + 1;
+            return rig.Substring(0, eol) + inserted + rig.Substring(eol);
+        }
+
+        [Test, Timeout(120000)]
+        public void RigHundredThousandDeep_NamedError()
+        {
+            string rig = Rig("deep.bvh", UnderHead(CanonicalRigText(), Chain(100000)));
+            var r = Replay(Recording("ok.csv", 20), "--rig", rig);
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("deep.bvh:").And.Contain("more than " + BvhRig.MaxNodes + " joints and End Sites"));
+            Assert.That(!Directory.Exists(P("out")) || Directory.GetFiles(P("out")).Length == 0, Is.True, "nothing left behind (no .motion.tmp)");
+        }
+
+        [Test, Timeout(300000)]
+        public void RigFourThousandDeep_WrittenWithoutRecursion()
+        {
+            // on a thread with a 256 KiB stack: a writer recursing per joint overflows it
+            string rig = Rig("deep.bvh", UnderHead(CanonicalRigText(), Chain(BvhRig.MaxNodes - 60)));
+            ReplayCli.Outcome r = null;
+            var t = new System.Threading.Thread(() => r = Replay(Recording("ok.csv", 10), "--rig", rig, "--no-feet"), 256 * 1024);
+            t.Start(); t.Join();
+            Assert.That(r.Code, Is.EqualTo(0).Or.EqualTo(ReplayCommand.UnusableInput), r.ToString());
+            var bvh = BvhFile.Parse(r.Mode("streaming").GetProperty("bvh").GetString());
+            Assert.That(bvh.IndexOf("tail" + (BvhRig.MaxNodes - 61)), Is.GreaterThan(0));
+        }
+
+        [TestCase("CHANNELS 1e10", "expected a channel count from 0 to 6, found '1e10'")]
+        [TestCase("CHANNELS -1", "expected a channel count from 0 to 6, found '-1'")]
+        [TestCase("End Site JOINT", "an End Site holds no joints, found 'JOINT'")]
+        [TestCase("OFFSET 1e400", "expected a finite number, found '1e400'")]
+        [TestCase("Xrotaton", "expected a channel name (Xposition ... Zrotation), found 'Xrotaton'")]
+        [TestCase("no brace", "expected '{', found 'OFFSET'")]
+        [TestCase("cut", "the hierarchy ends inside")]
+        [Timeout(60000)]
+        public void RigMalformedToken_NamedWithLine(string damage, string message)
+        {
+            string text = CanonicalRigText();
+            int spine = text.IndexOf("JOINT spine2", StringComparison.Ordinal);
+            int ch = text.IndexOf("CHANNELS 3", spine, StringComparison.Ordinal);
+            int line = text.Substring(0, ch).Split('\n').Length;
+            switch (damage)
+            {
+                case "CHANNELS 1e10": text = text.Substring(0, ch) + "CHANNELS 1e10" + text.Substring(ch + 10); break;
+                case "CHANNELS -1": text = text.Substring(0, ch) + "CHANNELS -1" + text.Substring(ch + 10); break;
+                case "Xrotaton": text = text.Substring(0, ch) + text.Substring(ch, 60).Replace("Xrotation", "Xrotaton") + text.Substring(ch + 60); break;
+                case "End Site JOINT":
+                    int end = text.IndexOf("End Site", StringComparison.Ordinal);
+                    int close = text.IndexOf('}', end);
+                    line = text.Substring(0, close).Split('\n').Length;
+                    text = text.Substring(0, close) + "JOINT inner\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n" + text.Substring(close);
+                    break;
+                case "OFFSET 1e400":
+                    int off = text.IndexOf("OFFSET", spine, StringComparison.Ordinal);
+                    line = text.Substring(0, off).Split('\n').Length;
+                    text = text.Substring(0, off) + "OFFSET 1e400 0 0\n" + text.Substring(text.IndexOf('\n', off) + 1);
+                    break;
+                case "no brace":
+                    int brace = text.IndexOf('{', spine);
+                    line = text.Substring(0, brace).Split('\n').Length + 1;
+                    text = text.Substring(0, brace) + text.Substring(brace + 1);
+                    break;
+                case "cut": text = text.Substring(0, text.IndexOf("MOTION", StringComparison.Ordinal) - 4); line = -1; break;
+            }
+            var r = Replay(Recording("ok.csv", 20), "--rig", Rig("bad.bvh", text));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("rig (--rig) " + P("bad.bvh") + ":" + (line > 0 ? line + ": " : "")).And.Contain(message));
+            Assert.That(r.Err, Does.Not.Contain("internal error"));
+        }
+
+        [TestCase("left_wrist"), TestCase("head"), Timeout(60000)]
+        public void RigMissingBone_NamesThatBone(string bone)
+        {
+            string text = CanonicalRigText().Replace("JOINT " + bone + "\n", "JOINT somethingelse\n");
+            var r = Replay(Recording("ok.csv", 20), "--rig", Rig("missing.bvh", text));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("has no bone named " + bone));
+        }
+
+        [Test, Timeout(60000)]
+        public void RigDuplicateName_NamesBothLines()
+        {
+            string text = CanonicalRigText();
+            int first = text.Split('\n').ToList().FindIndex(l => l.Trim() == "JOINT left_toe") + 1;
+            text = text.Replace("JOINT right_toe\n", "JOINT left_toe\n");
+            var r = Replay(Recording("ok.csv", 20), "--rig", Rig("dup.bvh", text));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("the joint name 'left_toe' is used twice (first on line " + first + ")"));
+        }
+
+        [Test, Timeout(60000)]
+        public void RigNameWithSlash_Loads()
+        {
+            string text = CanonicalRigText().Replace("JOINT left_toe\n", "JOINT left_toe/End\n").Replace("JOINT neck\n", "JOINT neck/1\n");
+            var r = Replay(Recording("ok.csv", 30), "--rig", Rig("slash.bvh", text));
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+        }
+
+        [TestCase("1e20"), TestCase("1e38"), TestCase("40"), Timeout(60000)]
+        public void RigImpossibleBone_Refused(string x)
+        {
+            string text = CanonicalRigText();
+            int wrist = text.IndexOf("JOINT left_wrist", StringComparison.Ordinal);
+            int off = text.IndexOf("OFFSET", wrist, StringComparison.Ordinal);
+            int line = text.Substring(0, off).Split('\n').Length - 2;   // the JOINT line
+            text = text.Substring(0, off) + "OFFSET " + x + " 0 0\n" + text.Substring(text.IndexOf('\n', off) + 1);
+            var r = Replay(Recording("ok.csv", 20), "--rig", Rig("long.bvh", text));
+            Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+            Assert.That(r.Err, Does.Contain("long.bvh:" + line + ": the bone to left_wrist is").And.Contain("no body has such a bone"));
+        }
+
+        [Test, Timeout(120000)]
+        public void RigWithLongMotion_HierarchyOnlyRead()
+        {
+            string text = CanonicalRigText();
+            int channels = 0;
+            foreach (string l in text.Split('\n')) if (l.Trim().StartsWith("CHANNELS")) channels += int.Parse(l.Trim().Split(' ')[1]);
+            string row = string.Join(" ", Enumerable.Repeat("0", channels)) + "\n";
+            const int frames = 200000;
+            using (var w = new StreamWriter(P("long-motion.bvh")))
+            {
+                w.Write(text.Substring(0, text.IndexOf("MOTION", StringComparison.Ordinal)));
+                w.Write("MOTION\nFrames: " + frames + "\nFrame Time: 0.01\n");
+                for (int f = 0; f < frames; f++) w.Write(row);
+            }
+            long size = new FileInfo(P("long-motion.bvh")).Length;
+            long before = GC.GetAllocatedBytesForCurrentThread();
+            BvhRig.Load(P("long-motion.bvh"), 0, out string note);
+            long allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+            TestContext.WriteLine("a " + size / (1 << 20) + " MiB rig read with " + allocated / 1024 + " KiB allocated");
+            Assert.That(allocated, Is.LessThan(4L << 20), "the MOTION section a rig does not need is not read");
         }
 
         sealed class Peak

@@ -51,27 +51,22 @@ namespace GeoPose.Replay
             string name = SafeText.Of(path);
             long size = new FileInfo(path).Length;
             if (size > MaxBytes) throw new ReplayException("rig (--rig) " + name + ": " + size + " bytes, more than a rig file may hold (" + MaxBytes + ")");
-            BvhFile bvh;
-            try { bvh = BvhFile.Parse(path); }
-            catch (Exception e) when (e is InvalidDataException || e is IOException || e is FormatException || e is OverflowException)
-            {
-                throw new ReplayException("rig (--rig): " + SafeText.Of(e.Message), ReplayException.InputError, e);
-            }
+            List<RigNode> nodes = ReadHierarchy(path, name);
             // the joints (End Sites carry no bone), rest world positions with all channels zero
             var joints = new List<int>();
             var index = new Dictionary<int, int>();
-            for (int n = 0; n < bvh.Nodes.Count; n++)
-                if (!bvh.Nodes[n].Name.EndsWith("/End", StringComparison.Ordinal)) { index[n] = joints.Count; joints.Add(n); }
+            for (int n = 0; n < nodes.Count; n++)
+                if (!nodes[n].End) { index[n] = joints.Count; joints.Add(n); }
             int count = joints.Count;
-            var world = new double[bvh.Nodes.Count][];
-            for (int n = 0; n < bvh.Nodes.Count; n++)
+            var world = new double[nodes.Count][];
+            for (int n = 0; n < nodes.Count; n++)
             {
-                var node = bvh.Nodes[n];
+                var node = nodes[n];
                 double[] o = node.Offset;
                 world[n] = node.Parent < 0 ? new[] { 0.0, 0.0, 0.0 } : new[] { world[node.Parent][0] + o[0], world[node.Parent][1] + o[1], world[node.Parent][2] + o[2] };
             }
             double lo = double.MaxValue, hi = double.MinValue;
-            for (int n = 0; n < bvh.Nodes.Count; n++) { lo = Math.Min(lo, world[n][1]); hi = Math.Max(hi, world[n][1]); }
+            for (int n = 0; n < nodes.Count; n++) { lo = Math.Min(lo, world[n][1]); hi = Math.Max(hi, world[n][1]); }
             double height = hi - lo;
             string unitNote;
             if (unitMetres > 0) unitNote = unitMetres + " m per unit (given)";
@@ -81,13 +76,23 @@ namespace GeoPose.Replay
             else if (height >= 14 && height < 45) { unitMetres = 0.0254 / 0.45; unitNote = "CMU units of 1/0.45 inch"; }
             else throw new ReplayException("rig (--rig) " + name + ": its rest pose is " + height.ToString("G4") + " units tall; give --rig-unit (metres per unit)");
 
+            // no body has a bone longer than it is tall (a wrist 1e20 units out, a typo in an OFFSET)
+            for (int n = 0; n < nodes.Count; n++)
+            {
+                if (nodes[n].Parent < 0) continue;
+                double[] o = nodes[n].Offset;
+                double len = Math.Sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+                if (!(len <= height) || !(len * unitMetres <= MaxBoneMetres))
+                    throw new ReplayException("rig (--rig) " + name + ":" + nodes[n].Line + ": the bone to " + SafeText.Of(nodes[n].Label) + " is " + (len * unitMetres).ToString("G4") +
+                        " m long, in a rig " + (height * unitMetres).ToString("G4") + " m tall: no body has such a bone (a wrong OFFSET?)");
+            }
             var names = new string[count];
             var parents = new int[count];
             var pos = new Vec3[count];
             var rot = new Quat[count];
             for (int k = 0; k < count; k++)
             {
-                var node = bvh.Nodes[joints[k]];
+                var node = nodes[joints[k]];
                 names[k] = node.Name;
                 parents[k] = node.Parent < 0 ? -1 : index[node.Parent];
                 double[] w = world[joints[k]];
@@ -145,12 +150,149 @@ namespace GeoPose.Replay
                 foreach (string c in Names[s])
                     if (byKey.TryGetValue(c, out int b) && !used.Contains(b)) { slots[s] = b; used.Add(b); break; }
             }
-            // upper arm named "shoulder" (3ds Max naming: LeftCollar, LeftShoulder, LeftElbow, LeftWrist)
+            // a rig in the canonical naming with bones missing: name those, not a slot of the fallback
+            int present = 0;
+            foreach (string c in canonical) if (byKey.ContainsKey(c)) present++;
+            if (present * 2 > canonical.Length)
+            {
+                var missing = new List<string>();
+                for (int s = 0; s < canonical.Length; s++)
+                    if (!byKey.ContainsKey(canonical[s]) && Array.IndexOf(RequiredSlots, s) >= 0) missing.Add(CanonicalName(s));
+                if (missing.Count > 0)
+                    throw new ReplayException("rig (--rig) " + file + ": it uses the canonical bone names but has no bone named " + string.Join(", ", missing));
+                for (int s = 0; s < slots.Length; s++) slots[s] = byKey.TryGetValue(canonical[s], out int b) ? b : -1;
+                return slots;
+            }
             foreach (int s in RequiredSlots)
                 if (slots[s] < 0)
                     throw new ReplayException("rig (--rig) " + file + ": no bone for " + RigDescription.SlotName(s) + " (tried: " + string.Join(", ", Names[s]) +
                         "; the bones are: " + SafeText.Of(string.Join(", ", names)) + ")");
             return slots;
+        }
+
+        static string CanonicalName(int slot) =>
+            slot == RigDescription.LeftHandSlot ? "left_wrist" : slot == RigDescription.RightHandSlot ? "right_wrist" : CanonicalSkeleton.Names[slot];
+
+        /// <summary>Most joints and End Sites a rig file may hold (a humanoid with fingers and face has a few hundred).</summary>
+        public const int MaxNodes = 4096;
+        /// <summary>Longest bone a rig may have, metres.</summary>
+        public const double MaxBoneMetres = 3.0;
+
+        static readonly HashSet<string> ChannelNames = new HashSet<string> { "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation" };
+
+        sealed class RigNode
+        {
+            public string Name;
+            public int Parent;
+            public bool End;
+            public int Line;
+            public readonly double[] Offset = new double[3];
+            public string Label => End ? "an End Site" : Name;
+        }
+
+        // The HIERARCHY of a BVH, one line at a time, with an explicit stack (a rig of any depth needs
+        // no call stack), stopping at MOTION (a rig needs no motion). Every malformed token is a
+        // ReplayException naming the file, the line and the token.
+        static List<RigNode> ReadHierarchy(string path, string name)
+        {
+            var nodes = new List<RigNode>();
+            var firstLine = new Dictionary<string, int>(StringComparer.Ordinal);
+            var stack = new Stack<int>();
+            using var lines = new CappedLineReader(new StreamReader(path, new System.Text.UTF8Encoding(false), true, 1 << 16), 4096);
+            string[] tok = Array.Empty<string>();
+            int ti = 0, lineNo = 0;
+            bool rootSeen = false;
+            ReplayException Bad(string what, string found) =>
+                new ReplayException("rig (--rig) " + name + ":" + lineNo + ": " + what + (found == null ? ", found the end of the file" : ", found '" + SafeText.Of(found.Length > 40 ? found.Substring(0, 40) + "..." : found) + "'"));
+            string Next()
+            {
+                while (ti >= tok.Length)
+                {
+                    string l = lines.ReadLine();
+                    if (l == null) return null;
+                    lineNo++;
+                    if (l == CappedLineReader.OverlongMarker) throw Bad("a line longer than 4096 characters in the hierarchy", l);
+                    tok = l.Split((char[])null, StringSplitOptions.RemoveEmptyEntries);
+                    ti = 0;
+                }
+                return tok[ti++];
+            }
+            string RestOfLine()
+            {
+                var parts = new List<string>();
+                while (ti < tok.Length && tok[ti] != "{") parts.Add(tok[ti++]);
+                return string.Join(" ", parts);
+            }
+            double Number()
+            {
+                string t = Next();
+                if (!double.TryParse(t, NumberStyles.Float, CultureInfo.InvariantCulture, out double v)) throw Bad("expected a number", t);
+                if (double.IsNaN(v) || double.IsInfinity(v)) throw Bad("expected a finite number", t);
+                return v;
+            }
+            void Expect(string want) { string t = Next(); if (t != want) throw Bad("expected '" + want + "'", t); }
+
+            Expect("HIERARCHY");
+            while (true)
+            {
+                string kw = Next();
+                if (kw == null)
+                {
+                    if (stack.Count > 0 || !rootSeen) throw Bad(rootSeen ? "the hierarchy ends inside " + nodes[stack.Peek()].Label : "expected ROOT", null);
+                    break;
+                }
+                if (kw == "}")
+                {
+                    if (stack.Count == 0) throw Bad("a '}' with no joint open", kw);
+                    stack.Pop();
+                    continue;
+                }
+                if (stack.Count == 0 && rootSeen)
+                {
+                    if (kw == "MOTION") break;
+                    throw Bad(kw == "ROOT" ? "a second ROOT (a rig has one)" : "expected MOTION after the hierarchy", kw);
+                }
+                if (!rootSeen && kw != "ROOT") throw Bad("expected ROOT", kw);
+                var n = new RigNode { Parent = stack.Count > 0 ? stack.Peek() : -1, Line = lineNo };
+                if (kw == "ROOT" || kw == "JOINT")
+                {
+                    if ((kw == "ROOT") != (stack.Count == 0)) throw Bad(kw == "ROOT" ? "a ROOT inside a joint" : "expected ROOT", kw);
+                    if (n.Parent >= 0 && nodes[n.Parent].End) throw Bad("an End Site holds no joints", kw);
+                    n.Name = RestOfLine();
+                    if (n.Name.Length == 0) throw Bad("a " + kw + " needs a name", Next());
+                    if (firstLine.TryGetValue(n.Name, out int first))
+                        throw Bad("the joint name '" + SafeText.Of(n.Name) + "' is used twice (first on line " + first + ")", n.Name);
+                    firstLine[n.Name] = lineNo;
+                    rootSeen = true;
+                }
+                else if (kw == "End")
+                {
+                    if (n.Parent < 0) throw Bad("expected ROOT", kw);
+                    if (nodes[n.Parent].End) throw Bad("an End Site holds nothing but its OFFSET", kw);
+                    Expect("Site");
+                    n.End = true;
+                }
+                else throw Bad("expected JOINT, End Site or '}'", kw);
+                Expect("{");
+                Expect("OFFSET");
+                for (int k = 0; k < 3; k++) n.Offset[k] = Number();
+                if (!n.End)
+                {
+                    Expect("CHANNELS");
+                    string c = Next();
+                    if (!int.TryParse(c, NumberStyles.None, CultureInfo.InvariantCulture, out int channels) || channels > 6)
+                        throw Bad("expected a channel count from 0 to 6", c);
+                    for (int k = 0; k < channels; k++)
+                    {
+                        string ch = Next();
+                        if (ch == null || !ChannelNames.Contains(ch)) throw Bad("expected a channel name (Xposition ... Zrotation)", ch);
+                    }
+                }
+                if (nodes.Count >= MaxNodes) throw Bad("more than " + MaxNodes + " joints and End Sites: not a humanoid rig", n.Name ?? "End Site");
+                nodes.Add(n);
+                stack.Push(nodes.Count - 1);
+            }
+            return nodes;
         }
 
         static readonly int[] RequiredSlots = { 0, 1, 5, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, RigDescription.LeftHandSlot, RigDescription.RightHandSlot };

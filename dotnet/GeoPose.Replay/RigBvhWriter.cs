@@ -50,13 +50,49 @@ namespace GeoPose.Replay
             _motion = new StreamWriter(_motionPath, false, new UTF8Encoding(false)) { NewLine = "\n" };
             _g = new Mat3[rig.BoneCount];
             // motion rows list the joints in the hierarchy's depth-first order, not the rig's index order
-            var order = new System.Collections.Generic.List<int>();
-            void Visit(int b) { order.Add(b); for (int c = b + 1; c < rig.BoneCount; c++) if (rig.Parent(c) == b) Visit(c); }
-            for (int b = 0; b < rig.BoneCount; b++) if (rig.Parent(b) < 0) Visit(b);
+            _children = Children(rig);
+            var order = new System.Collections.Generic.List<int>(rig.BoneCount);
+            Walk((b, depth, enter) => { if (enter) order.Add(b); });
             _order = order.ToArray();
         }
 
         readonly int[] _order;
+        readonly int[][] _children;
+
+        static int[][] Children(RigDescription rig)
+        {
+            var lists = new System.Collections.Generic.List<int>[rig.BoneCount];
+            for (int b = 0; b < rig.BoneCount; b++) lists[b] = new System.Collections.Generic.List<int>();
+            for (int c = 0; c < rig.BoneCount; c++) if (rig.Parent(c) >= 0) lists[rig.Parent(c)].Add(c);
+            var a = new int[rig.BoneCount][];
+            for (int b = 0; b < a.Length; b++) a[b] = lists[b].ToArray();
+            return a;
+        }
+
+        // Depth-first over the hierarchy with an explicit stack (a rig of any depth needs no call
+        // stack): visit(bone, depth, true) on the way in, visit(bone, depth, false) on the way out.
+        void Walk(Action<int, int, bool> visit)
+        {
+            var stack = new System.Collections.Generic.Stack<(int bone, int child)>();
+            for (int r = 0; r < _rig.BoneCount; r++)
+            {
+                if (_rig.Parent(r) >= 0) continue;
+                visit(r, 0, true);
+                stack.Push((r, 0));
+                while (stack.Count > 0)
+                {
+                    var (b, c) = stack.Pop();
+                    if (c < _children[b].Length)
+                    {
+                        stack.Push((b, c + 1));
+                        int child = _children[b][c];
+                        visit(child, stack.Count, true);
+                        stack.Push((child, 0));
+                    }
+                    else visit(b, stack.Count, false);
+                }
+            }
+        }
 
         /// <summary>The side file the motion rows of a BVH at path stream to until <see cref="Finish"/>.</summary>
         public static string SideFile(string path) => path + ".motion.tmp";
@@ -108,8 +144,7 @@ namespace GeoPose.Replay
             using (var w = new StreamWriter(_path, false, new UTF8Encoding(false)) { NewLine = "\n" })
             {
                 w.WriteLine("HIERARCHY");
-                for (int b = 0; b < _rig.BoneCount; b++)
-                    if (_rig.Parent(b) < 0) WriteJoint(w, b, 0);
+                Walk((b, depth, enter) => { if (enter) OpenJoint(w, b, depth); else CloseJoint(w, b, depth); });
                 w.WriteLine("MOTION");
                 w.WriteLine("Frames: " + _frames);
                 w.WriteLine("Frame Time: " + (1.0 / _rate).ToString("0.############", CultureInfo.InvariantCulture));
@@ -128,7 +163,7 @@ namespace GeoPose.Replay
             return BvhWriter.ToRightHanded(d * _scale);
         }
 
-        void WriteJoint(TextWriter w, int b, int depth)
+        void OpenJoint(TextWriter w, int b, int depth)
         {
             string ind = new string('\t', depth);
             bool root = _rig.Parent(b) < 0;
@@ -137,16 +172,14 @@ namespace GeoPose.Replay
             w.WriteLine(ind + "{");
             w.WriteLine(ind + "\tOFFSET " + F(off.X) + " " + F(off.Y) + " " + F(off.Z));
             w.WriteLine(ind + "\t" + (root ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation" : "CHANNELS 3 Zrotation Xrotation Yrotation"));
-            bool leaf = true;
-            for (int c = b + 1; c < _rig.BoneCount; c++)
+        }
+
+        void CloseJoint(TextWriter w, int b, int depth)
+        {
+            string ind = new string('\t', depth);
+            if (_children[b].Length == 0)
             {
-                if (_rig.Parent(c) != b) continue;
-                leaf = false;
-                WriteJoint(w, c, depth + 1);
-            }
-            if (leaf)
-            {
-                Vec3 e = root ? Vec3.Zero : Offset(b);
+                Vec3 e = _rig.Parent(b) < 0 ? Vec3.Zero : Offset(b);
                 e = e.Length > 1e-4f ? e * (0.05f / e.Length) : new Vec3(0f, 0.10f, 0f);
                 w.WriteLine(ind + "\tEnd Site");
                 w.WriteLine(ind + "\t{");
