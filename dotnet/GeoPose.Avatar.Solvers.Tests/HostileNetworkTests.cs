@@ -282,6 +282,44 @@ namespace GeoPose.Tests.Sample
             Assert.That(off, Is.LessThan(forged.Played.Length / 100));
         }
 
+        [TestCase(0.3), TestCase(0.08), TestCase(0.0)]
+        public void LateDuplicates_DoNotMoveTheClock(double copyLate)
+        {
+            // every packet arrives twice, the copy copyLate seconds after the original
+            var jb = new JitterBuffer();
+            var rng = new Random(3);
+            const int packets = 1200;
+            var events = new System.Collections.Generic.List<(double at, int i, bool copy)>();
+            for (int i = 0; i < packets; i++)
+            {
+                double arrival = i / SendHz + Latency + (rng.NextDouble() - 0.5) * 0.01;
+                events.Add((arrival, i, false));
+                events.Add((arrival + copyLate + 1e-6, i, true));
+            }
+            events.Sort((a, b) => a.at.CompareTo(b.at));
+            int next = 0, backwards = 0, played = 0, copies = 0, steps = (int)(packets / SendHz * ReceiveHz);
+            double last = double.NegativeInfinity, worstDelay = 0;
+            for (int k = 0; k < steps; k++)
+            {
+                double now = k / ReceiveHz;
+                while (next < events.Count && events[next].at <= now)
+                {
+                    jb.Add(Motion(1000 + events[next].i / SendHz), events[next].at);
+                    if (events[next].copy) copies++;
+                    next++;
+                }
+                if (!jb.TrySample(now, out TrackerFrame f)) continue;
+                if (f.Time < last) backwards++;
+                last = f.Time;
+                if (now > 1) worstDelay = Math.Max(worstDelay, now - (f.Time - 1000));
+                played++;
+            }
+            TestContext.WriteLine("copies " + copyLate * 1000 + " ms late: worst delay " + (worstDelay * 1000).ToString("F0") + " ms, time backwards " + backwards + " of " + played + ", late " + jb.Late);
+            Assert.That(backwards, Is.EqualTo(0), "playout time never goes backwards");
+            Assert.That(worstDelay, Is.LessThan(Latency + jb.Delay + 0.02), "the delay stays the latency plus the playout delay");
+            Assert.That(jb.Late, Is.EqualTo(copies), "exactly the copies are dropped");
+        }
+
         [Test]
         public void LeaveAndJoin_AResetBufferTakesANewPlayersClockAtOnce()
         {

@@ -30,7 +30,7 @@ namespace GeoPose.Core
     /// <item><term>0</term><description>version (2)</description></item>
     /// <item><term>1</term><description>flags: bit 0 head, 1 left, 2 right tracked; bits 3-7 reserved (0)</description></item>
     /// <item><term>2-5</term><description>time, uint32 in 0.1 ms: wraps every 429,496.7296 s (~5 days); a receiver uses differences</description></item>
-    /// <item><term>6-23</term><description>positions head, left, right (x, y, z): int16, +-16 m room (a step of 0.49 mm); clamped beyond</description></item>
+    /// <item><term>6-23</term><description>positions head, left, right (x, y, z): int16, +-16 m room (a step of 0.49 mm); a tracker beyond it goes untracked, a tracked one within half a step of the origin one step up</description></item>
     /// <item><term>24-35</term><description>rotations head, left, right: smallest-three, uint32 each: 2 bits index of the largest
     /// component (made positive), 3 x 10 bits for the others in [-1/sqrt2, 1/sqrt2]</description></item>
     /// <item><term>36-39</term><description>CRC-32 (IEEE 802.3, the zlib/PNG one: reflected polynomial 0xEDB88320,
@@ -77,13 +77,19 @@ namespace GeoPose.Core
             {
                 TrackerSample sample = frame[s];
                 Quat q = Quat.Identity;
-                bool ok = sample.Tracked && sample.Position.IsFinite && Quat.TryNormalize(sample.Rotation, out q);
+                // a pose outside the room the codec spans would arrive clamped, a wrong pose: it
+                // goes as untracked instead, which the receiver holds
+                bool ok = sample.Tracked && sample.Position.IsFinite && InRoom(sample.Position) && Quat.TryNormalize(sample.Rotation, out q);
                 if (!ok) q = Quat.Identity;
                 Vec3 p = ok ? sample.Position : Vec3.Zero;
                 if (ok) flags |= 1 << s;
-                WriteI16(dst, 6 + s * 6, Quantise(p.X));
-                WriteI16(dst, 8 + s * 6, Quantise(p.Y));
-                WriteI16(dst, 10 + s * 6, Quantise(p.Z));
+                short x = Quantise(p.X), y = Quantise(p.Y), z = Quantise(p.Z);
+                // a tracked pose within half a step of the origin would read as a zeroed field
+                // (TrackedAtOrigin): it goes one step (0.49 mm) up instead
+                if (ok && x == 0 && y == 0 && z == 0) y = 1;
+                WriteI16(dst, 6 + s * 6, x);
+                WriteI16(dst, 8 + s * 6, y);
+                WriteI16(dst, 10 + s * 6, z);
                 WriteU32(dst, 24 + s * 4, PackQuat(q));
             }
             dst[0] = Version;
@@ -120,6 +126,9 @@ namespace GeoPose.Core
             }
             return PacketStatus.Ok;
         }
+
+        static bool InRoom(Vec3 p) =>
+            Math.Abs(p.X) <= RoomHalfExtent && Math.Abs(p.Y) <= RoomHalfExtent && Math.Abs(p.Z) <= RoomHalfExtent;
 
         static short Quantise(float v)
         {

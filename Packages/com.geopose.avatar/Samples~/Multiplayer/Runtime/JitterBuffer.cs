@@ -129,6 +129,11 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             _candidates = 0;
             _unwrap = unwrap; // a packet that agrees with the clock confirms a wrap
 
+            // A copy of a frame already played or buffered (a network duplicate, often late) is
+            // dropped before it can move the clock: its late arrival says nothing about the
+            // sender's clock, and counted in the median it pushes playout back and forth.
+            if (frame.Time <= _lastPlayed || IsBuffered(frame.Time)) { Late++; return; }
+
             bool jumpFromPrevious = _hasPrevious && Jumps(in _previous, in frame);
             bool jumpFromAccepted = _hasAccepted && Jumps(in _accepted, in frame);
             _previous = frame; _hasPrevious = true;
@@ -138,11 +143,9 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             PushOffset(offset);
             _offset = Median();
 
-            if (frame.Time <= _lastPlayed) { Late++; return; }
             // insertion by time (frames mostly arrive in order: a short backwards walk)
             int i = _count;
             while (i > 0 && _frames[i - 1].Time > frame.Time) i--;
-            if (i > 0 && _frames[i - 1].Time == frame.Time) { Late++; return; } // duplicate
             if (_count == _frames.Length)
             {
                 System.Array.Copy(_frames, 1, _frames, 0, _count - 1); // full: forget the oldest
@@ -190,6 +193,16 @@ namespace GeoPose.Avatar.Samples.Multiplayer
             frame.Right = Lerp(a.Right, b.Right, w);
             _lastPlayed = a.Time;
             return true;
+        }
+
+        bool IsBuffered(double time)
+        {
+            for (int i = _count - 1; i >= 0; i--)
+            {
+                if (_frames[i].Time == time) return true;
+                if (_frames[i].Time < time) return false;
+            }
+            return false;
         }
 
         // The wrap correction for a sender time: the current one, or one period more when the time

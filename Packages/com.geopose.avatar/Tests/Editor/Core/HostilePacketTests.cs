@@ -122,14 +122,40 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
-        public void ATrackedTrackerAtExactlyTheOrigin_IsRefused_AnUntrackedOneIsNot()
+        public void AZeroedTrackedField_IsRefused_AnUntrackedOneIsNot()
         {
             var p = new byte[TrackerPacket.Size];
             TrackerFrame f = TestMotion.At(2.0);
-            var l = f.Left; l.Position = Vec3.Zero; f.Left = l;
             TrackerPacket.Encode(f, p);
+            for (int i = 12; i < 18; i++) p[i] = 0;   // the left position's bytes zeroed, the CRC made good again
+            uint crc = TrackerPacket.Crc32(new ReadOnlySpan<byte>(p, 0, TrackerPacket.Size - 4));
+            for (int k = 0; k < 4; k++) p[TrackerPacket.Size - 4 + k] = (byte)(crc >> (8 * k));
             Assert.That(TrackerPacket.Decode(p, out _), Is.EqualTo(PacketStatus.TrackedAtOrigin));
-            l.Tracked = false; f.Left = l;
+            var l = f.Left; l.Tracked = false; f.Left = l;
+            TrackerPacket.Encode(f, p);
+            Assert.That(TrackerPacket.Decode(p, out TrackerFrame g), Is.EqualTo(PacketStatus.Ok));
+            Assert.That(g.Left.Tracked, Is.False);
+            Assert.That(g.Head.Tracked && g.Right.Tracked, Is.True);
+        }
+
+        [TestCase(0f, 0f, 0f), TestCase(0.0002f, -0.0002f, 0.0001f), TestCase(-0.00024f, 0f, 0.00024f)]
+        public void ATrackedPoseNearTheOrigin_EncodesToAPacketItsDecodeTakes(float x, float y, float z)
+        {
+            var p = new byte[TrackerPacket.Size];
+            TrackerFrame f = TestMotion.At(2.0);
+            var h = f.Head; h.Position = new Vec3(x, y, z); f.Head = h;
+            TrackerPacket.Encode(f, p);
+            Assert.That(TrackerPacket.Decode(p, out TrackerFrame g), Is.EqualTo(PacketStatus.Ok), "the sender's own packet");
+            Assert.That(g.Head.Tracked, Is.True, "the HMD is not lost");
+            Assert.That(Vec3.Distance(g.Head.Position, h.Position), Is.LessThan(0.001f), "one quantisation step away at most");
+        }
+
+        [TestCase(16.5f), TestCase(-40f), TestCase(1e6f)]
+        public void APoseOutsideTheRoom_GoesUntracked_NotClamped(float x)
+        {
+            var p = new byte[TrackerPacket.Size];
+            TrackerFrame f = TestMotion.At(2.0);
+            var l = f.Left; l.Position = new Vec3(x, 1f, 0f); f.Left = l;
             TrackerPacket.Encode(f, p);
             Assert.That(TrackerPacket.Decode(p, out TrackerFrame g), Is.EqualTo(PacketStatus.Ok));
             Assert.That(g.Left.Tracked, Is.False);

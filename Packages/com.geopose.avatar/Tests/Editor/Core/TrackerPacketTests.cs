@@ -67,8 +67,7 @@ namespace GeoPose.Core.Tests
             Assert.That(TrackerPacket.Decode(buf, out g), Is.EqualTo(PacketStatus.Ok));
             Assert.That(g.Head.Tracked, Is.False);
             Assert.That(g.Left.Tracked, Is.False);
-            Assert.That(g.Right.Tracked, Is.True);
-            Assert.That(g.Right.Position.X, Is.EqualTo(16f).Within(1e-3f));
+            Assert.That(g.Right.Tracked, Is.False, "a pose outside the codec's room goes untracked, not clamped to a wrong place");
             Assert.That(g.Time, Is.EqualTo(0.0));
         }
 
