@@ -321,6 +321,26 @@ namespace GeoPose.Tests.Sample
         }
 
         [Test]
+        public void APlayerIdReusedByANewSender_ResetsTheAvatar()
+        {
+            var resets = new System.Collections.Generic.List<int>();
+            var slots = new PlayerSlots(2, resets.Add);
+            for (int i = 0; i < 120; i++) slots.Receive(7, Motion(1000 + i / SendHz), i / SendHz + Latency);
+            Assert.That(resets, Is.EqualTo(new[] { 0 }), "the first player's join resets slot 0 once");
+            slots.Receive(8, Motion(20), 1.0);
+            Assert.That(resets, Is.EqualTo(new[] { 0, 1 }));
+            // 3 s later (within LeaveSeconds), a new sender with player id 7 and its own clock
+            for (int i = 0; i < 60; i++) slots.Receive(7, Motion(50 + i / SendHz), 5 + i / SendHz + Latency);
+            Assert.That(slots.Buffer(0).Resyncs, Is.EqualTo(1));
+            Assert.That(resets, Is.EqualTo(new[] { 0, 1, 0 }), "the resync to a new sender clock resets the avatar: a child does not keep an adult's calibration");
+            // silence frees the slot; the next join resets again
+            slots.Expire(20);
+            Assert.That(slots.Active, Is.EqualTo(0));
+            slots.Receive(7, Motion(3), 21);
+            Assert.That(resets, Is.EqualTo(new[] { 0, 1, 0, 0 }));
+        }
+
+        [Test]
         public void LeaveAndJoin_AResetBufferTakesANewPlayersClockAtOnce()
         {
             var jb = new JitterBuffer();

@@ -13,27 +13,20 @@ namespace GeoPose.Avatar.Samples.Multiplayer
     /// </summary>
     public sealed class RemoteAvatars : IDisposable
     {
-        sealed class Slot
-        {
-            public ulong Player;
-            public bool Used;
-            public JitterBuffer Buffer = new JitterBuffer();
-            public IPoseRetargeter Rig;
-            public Transform Space;
-            public TrackerFrame Frame;
-        }
-
-        readonly Slot[] _slots;
+        readonly PlayerSlots _players;
+        readonly IPoseRetargeter[] _rigs;
+        readonly Transform[] _spaces;
+        readonly TrackerFrame[] _frames;
         readonly AvatarDriver _driver;
 
         /// <summary>Model calls made so far (one per frame with due ticks, whatever the number of avatars).</summary>
         public long ModelCalls => _driver.Pipeline.Stats.ModelCalls;
 
         /// <summary>Remote players with a slot.</summary>
-        public int Active { get; private set; }
+        public int Active => _players.Active;
 
         /// <summary>A player whose packets stop for this long has left: its slot is freed for the next new player. Seconds.</summary>
-        public double LeaveSeconds = 5.0;
+        public double LeaveSeconds { get => _players.LeaveSeconds; set => _players.LeaveSeconds = value; }
 
         /// <summary>The driver of all remote avatars (avatar i is rig i).</summary>
         public AvatarDriver Driver => _driver;
@@ -47,79 +40,42 @@ namespace GeoPose.Avatar.Samples.Multiplayer
         {
             if (rigs == null || spaces == null || rigs.Length != spaces.Length || rigs.Length == 0)
                 throw new ArgumentException("one tracking space per rig, at least one rig");
-            _slots = new Slot[rigs.Length];
+            _rigs = new IPoseRetargeter[rigs.Length];
+            _spaces = spaces;
+            _frames = new TrackerFrame[rigs.Length];
             var descriptions = new RigDescription[rigs.Length];
             for (int i = 0; i < rigs.Length; i++)
             {
                 var rig = new HumanoidRetargeter(rigs[i]);
                 if (rig.Rig == null) throw new ArgumentException("rig " + i + " ('" + (rigs[i] != null ? rigs[i].name : "null") + "'): " + rig.Problem);
                 descriptions[i] = rig.Rig;
-                _slots[i] = new Slot { Rig = rig, Space = spaces[i] };
+                _rigs[i] = rig;
             }
             settings = settings ?? new AvatarDriverSettings();
             settings.ApplyDeviceOffsets = false;
             settings.TrainingEyeHeight = trainingEyeHeight;
             _driver = new AvatarDriver(model, descriptions, settings, ownsModel: true);
+            _players = new PlayerSlots(rigs.Length, _driver.ResetAvatar);
         }
 
         /// <summary>Queues a decoded frame of a remote player (a new player takes a free slot; none free: ignored).</summary>
-        public void Receive(ulong player, in TrackerFrame frame, double now)
-        {
-            Slot s = Find(player);
-            if (s == null) return;
-            s.Buffer.Add(frame, now);
-        }
-
-        Slot Find(ulong player)
-        {
-            Slot free = null;
-            int freeIndex = -1;
-            for (int i = 0; i < _slots.Length; i++)
-            {
-                Slot s = _slots[i];
-                if (s.Used && s.Player == player) return s;
-                if (!s.Used && free == null) { free = s; freeIndex = i; }
-            }
-            if (free != null)
-            {
-                free.Used = true; free.Player = player; free.Buffer.Reset(); Active++;
-                _driver.ResetAvatar(freeIndex); // a new player: its own calibration and history
-            }
-            return free;
-        }
+        public void Receive(ulong player, in TrackerFrame frame, double now) => _players.Receive(player, frame, now);
 
         /// <summary>Frees the slot of a player who left (a transport's disconnect event); false when the player has none.</summary>
-        public bool Leave(ulong player)
-        {
-            foreach (var s in _slots)
-                if (s.Used && s.Player == player) { Free(s); return true; }
-            return false;
-        }
-
-        void Free(Slot s)
-        {
-            s.Used = false;
-            s.Buffer.Reset();
-            Active--;
-        }
+        public bool Leave(ulong player) => _players.Leave(player);
 
         /// <summary>Plays every remote avatar out at local time <paramref name="now"/>: one batched model call, the solves, then the rigs.</summary>
         public void Step(double now, float deltaTime)
         {
-            for (int i = 0; i < _slots.Length; i++)
+            _players.Expire(now);
+            for (int i = 0; i < _players.Count; i++)
             {
-                Slot s = _slots[i];
-                if (s.Used && s.Buffer.SilentFor(now, LeaveSeconds)) Free(s); // left without a goodbye
-                if (!s.Used || !s.Buffer.TrySample(now, out s.Frame)) continue;
-                _driver.Submit(i, in s.Frame);
+                if (!_players.Used(i) || !_players.Buffer(i).TrySample(now, out _frames[i])) continue;
+                _driver.Submit(i, in _frames[i]);
             }
             _driver.Update();
-            for (int i = 0; i < _slots.Length; i++)
-            {
-                Slot s = _slots[i];
-                if (!s.Used) continue;
-                s.Rig.Apply(_driver.Output(i), s.Space);
-            }
+            for (int i = 0; i < _players.Count; i++)
+                if (_players.Used(i)) _rigs[i].Apply(_driver.Output(i), _spaces[i]);
         }
 
         /// <summary>Disposes the driver and the model it owns.</summary>
