@@ -611,6 +611,53 @@ namespace GeoPose.Integration.Tests
             Assert.That(allocated, Is.LessThan(4L << 20), "the MOTION section a rig does not need is not read");
         }
 
+        // the synthetic player scaled to another eye height (every position about the floor)
+        string Scaled(string name, int rows, float eyeHeight)
+        {
+            float k = eyeHeight / SyntheticMotion.At(0).Head.Position.Y;
+            string path = P(name);
+            using (var w = TrackerCsvWriter.Create(path))
+            {
+                w.WriteHeader();
+                for (int i = 0; i < rows; i++)
+                {
+                    TrackerFrame f = SyntheticMotion.At(i / 90.0);
+                    for (int s = 0; s < 3; s++) { var t = f[s]; t.Position = t.Position * k; f[s] = t; }
+                    w.WriteFrame(in f);
+                }
+            }
+            return path;
+        }
+
+        [TestCase(1.0f), TestCase(1.3f), TestCase(2.2f), Timeout(120000)]
+        public void SupportedEyeHeights_CalibratedAndScaled(float eye)
+        {
+            var adult = Replay(Scaled("adult.csv", 360, 1.62f)).Mode("streaming");
+            double adultPelvis = adult.GetProperty("pelvis_height_mean_m").GetDouble();
+            Directory.Delete(P("out"), true);
+            var r = Replay(Scaled("user.csv", 360, eye));
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            var s = r.Mode("streaming");
+            Assert.That(s.GetProperty("eye_height_clamped").GetBoolean(), Is.False);
+            Assert.That(s.GetProperty("calibrated_eye_height_m").GetDouble(), Is.EqualTo(eye).Within(0.03 * eye));
+            // the same motion at another size: the pelvis scales with the eye height (not a squatting adult)
+            Assert.That(s.GetProperty("pelvis_height_mean_m").GetDouble() / adultPelvis, Is.EqualTo(eye / 1.62).Within(0.06));
+        }
+
+        [TestCase(0.79f), TestCase(2.38f), Timeout(60000)]
+        public void EyeHeightOutsideTheRange_ClampedAndWarned(float eye)
+        {
+            var r = Replay(Scaled("user.csv", 360, eye));
+            Assert.That(r.Code, Is.EqualTo(ReplayCommand.UnusableInput), r.ToString());
+            Assert.That(r.Err, Does.Contain("WARNING: streaming: the user's eye height measured ").And.Contain(" m, outside the supported 0.9-2.3 m"));
+            var s = r.Mode("streaming");
+            Assert.That(s.GetProperty("eye_height_clamped").GetBoolean(), Is.True);
+            Assert.That(s.GetProperty("measured_eye_height_m").GetDouble(), Is.EqualTo(eye).Within(0.02 * eye), "the HMD's highest level height (the head bobs 2 %)");
+            Assert.That(s.GetProperty("calibrated_eye_height_m").GetDouble(), Is.EqualTo(eye < 1 ? HeightCalibration.MinEyeHeight : HeightCalibration.MaxEyeHeight).Within(1e-3),
+                "drawn at the nearest supported height, not the training one");
+            Assert.That(r.Summary.RootElement.GetProperty("rejected_input_fraction").GetDouble(), Is.GreaterThan(0.5));
+        }
+
         sealed class Peak
         {
             long _v;

@@ -305,9 +305,13 @@ namespace GeoPose.Replay
                     N(m.FootContactFraction, "F3") + " | " + N(m.LowestFootPointMean, "F4") + " | " + N(m.HandErrorMean, "F4") + " | " +
                     N(m.HeadErrorMean, "F4") + " | " + r.EyeHeight.ToString("F3") + " | " + (double.IsNaN(r.MpjpeCm) ? "-" : r.MpjpeCm.ToString("F3")) + " |");
                 if (r.Metrics.NanFrames > 0) warnings.Add(mode + ": " + r.Metrics.NanFrames + " frames with NaN in the output");
-                if (RejectedInputFraction(r, scan) > MaxRejectedInputFraction)
-                    warnings.Add(mode + ": " + (100 * RejectedInputFraction(r, scan)).ToString("F0") + " % of the frames had a tracker rejected or lost (untracked, unreadable, absurd, frozen or out of reach):" +
+                double lost = scan.Rows > 0 ? r.Stats.FramesWithLostTrackers / (double)scan.Rows : 0;
+                if (lost > MaxRejectedInputFraction)
+                    warnings.Add(mode + ": " + (100 * lost).ToString("F0") + " % of the frames had a tracker rejected or lost (untracked, unreadable, absurd, frozen or out of reach):" +
                         " the avatar there is a held or guessed pose, not the recording");
+                if (r.EyeHeightClamped)
+                    warnings.Add(mode + ": the user's eye height measured " + r.MeasuredEyeHeight.ToString("F2") + " m, outside the supported " + HeightCalibration.MinEyeHeight + "-" +
+                        HeightCalibration.MaxEyeHeight + " m: the avatar is drawn at " + r.EyeHeight.ToString("F2") + " m (a child or a very tall player, or --floor wrong?)");
                 if (r.Stats.Discontinuities * 10 > Math.Max(10, scan.Rows))
                     warnings.Add(mode + ": " + r.Stats.Discontinuities + " discontinuities in " + scan.Rows + " rows (gaps, teleports, clock restarts): the model restarted again and again");
                 if (r.OtherMaxDifference > 1e-3)
@@ -328,9 +332,9 @@ namespace GeoPose.Replay
         /// <summary>Above this fraction of frames with rejected input, a replay warns (exit 3).</summary>
         public const double MaxRejectedInputFraction = 0.5;
 
-        /// <summary>Fraction of the rows whose output used a rejected or lost tracker (the guard held or guessed it).</summary>
+        /// <summary>Fraction of the rows whose output used a rejected or lost tracker (the guard held or guessed it) or a clamped eye height.</summary>
         static double RejectedInputFraction(ModeResult r, RecordingScan scan) =>
-            scan.Rows > 0 ? Math.Min(1.0, r.Stats.FramesWithLostTrackers / (double)scan.Rows) : 0;
+            scan.Rows > 0 ? Math.Min(1.0, r.RejectedFrames / (double)scan.Rows) : 0;
 
         static IEnumerable<string> ModelFiles(ReplayOptions o)
         {
@@ -424,6 +428,8 @@ namespace GeoPose.Replay
                     Num(j, "pelvis_below_head_fraction", m.PelvisBelowHeadFraction, 4);
                     Num(j, "calibrated_eye_height_m", r.EyeHeight, 4);
                     j.WriteBoolean("eye_height_calibrated", r.EyeHeightCalibrated);
+                    j.WriteBoolean("eye_height_clamped", r.EyeHeightClamped);
+                    Num(j, "measured_eye_height_m", r.MeasuredEyeHeight, 4);
                     if (truth != null && !double.IsNaN(truth.TrackingEyeHeight)) Num(j, "eye_height_error_m", r.EyeHeight - truth.TrackingEyeHeight, 4);
                     Num(j, "jitter_m_per_s3", m.Jitter, 2);
                     Num(j, "ms_per_frame_mean", m.MsMean, 5);

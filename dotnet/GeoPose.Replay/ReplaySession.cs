@@ -28,6 +28,10 @@ namespace GeoPose.Replay
         public string BvhPath, TimelinePath, StripPath;
         /// <summary>Input gaps cut out of the replay clock.</summary>
         public long GapsCut;
+        /// <summary>Frames whose output came from rejected or clamped input: a tracker the guard rejected or held, or an eye height clamped into the supported range.</summary>
+        public long RejectedFrames;
+        /// <summary>Whether the final eye height is a measured one clamped into the supported range, and the measured one, metres.</summary>
+        public bool EyeHeightClamped; /** <summary>See <see cref="EyeHeightClamped"/>.</summary> */ public float MeasuredEyeHeight;
     }
 
     /// <summary>
@@ -94,6 +98,7 @@ namespace GeoPose.Replay
                 input.RowClockSeconds = scan.RowClockSeconds;
                 while (input.Next(out TrackerFrame frame, out _))
                 {
+                    long lost0 = driver.Pipeline.Stats.FramesWithLostTrackers;
                     long t0 = Stopwatch.GetTimestamp();
                     RigPose pose = driver.Step(in frame);
                     long t1 = Stopwatch.GetTimestamp();
@@ -110,6 +115,7 @@ namespace GeoPose.Replay
                     }
                     TrackerFrame trackers = driver.Trackers();
                     HeightCalibration h = driver.Height();
+                    if (driver.Pipeline.Stats.FramesWithLostTrackers != lost0 || h.IsClamped) r.RejectedFrames++;
                     r.Metrics.Add(pose, canonical, in trackers, h.UserEyeHeight, h.InputScale, clock.Now, advanced,
                                   (t1 - t0) / (double)Stopwatch.Frequency, h.IsCalibrated);
                     bvh.Sample(clock.Now, pose);
@@ -144,6 +150,8 @@ namespace GeoPose.Replay
             r.Stats = driver.Pipeline.Stats;
             r.EyeHeight = driver.Height().UserEyeHeight;
             r.EyeHeightCalibrated = driver.Height().IsCalibrated;
+            r.EyeHeightClamped = driver.Height().IsClamped;
+            r.MeasuredEyeHeight = driver.Height().MeasuredEyeHeight;
             r.GapsCut = clock.GapsCut;
             if (otherFrames > 0) { r.OtherMs = otherSeconds / otherFrames * 1000; r.OtherMaxDifference = maxDiff; }
             if (r.TruthFrames > 0)

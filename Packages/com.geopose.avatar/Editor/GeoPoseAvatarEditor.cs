@@ -92,6 +92,7 @@ namespace GeoPose.Avatar.Editor
                 if (avatar.Problem != null) EditorGUILayout.HelpBox("Not running: " + avatar.Problem, MessageType.Warning);
                 if (avatar.Height != null)
                     EditorGUILayout.LabelField("User eye height", avatar.Height.IsCalibrated ? avatar.Height.UserEyeHeight.ToString("0.00") + " m" : "not calibrated");
+                if (avatar.HeightWarning != null) EditorGUILayout.HelpBox("Height: " + avatar.HeightWarning + ".", MessageType.Warning);
                 if (GUILayout.Button("Calibrate height (stand straight, look ahead)"))
                 {
                     if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);

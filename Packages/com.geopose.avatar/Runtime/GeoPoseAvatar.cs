@@ -117,6 +117,23 @@ namespace GeoPose.Avatar
         /// <summary>The height calibration (null while not running).</summary>
         public HeightCalibration Height => _driver?.Height(0);
 
+        /// <summary>
+        /// Why the avatar is not at the user's size (null when it is): the measured eye height lies
+        /// outside the supported range and the avatar is drawn at the nearest supported height.
+        /// </summary>
+        public string HeightWarning
+        {
+            get
+            {
+                HeightCalibration h = Height;
+                if (h == null || !h.IsClamped) return null;
+                return "the user's eye height measured " + h.MeasuredEyeHeight.ToString("0.00") + " m, outside the supported " + HeightCalibration.MinEyeHeight + "-" +
+                       HeightCalibration.MaxEyeHeight + " m: the avatar is drawn at " + h.UserEyeHeight.ToString("0.00") + " m (a child or a very tall player, or the floor set wrong?)";
+            }
+        }
+
+        bool _heightClamped;
+
         /// <summary>True while the model and the rig are ready and frames are processed.</summary>
         public bool IsRunning => _driver != null && _retargeter != null;
 
@@ -286,6 +303,9 @@ namespace GeoPose.Avatar
                 _settings.AutoCalibrateHeight = autoCalibrateHeight;
                 RigPose pose = _driver.Step(in _frame);
                 _retargeter.Apply(pose, source.TrackingSpace);
+                bool clamped = _driver.Height(0).IsClamped;
+                if (clamped && !_heightClamped) Debug.LogWarning("GeoPoseAvatar on '" + name + "': " + HeightWarning, this);
+                _heightClamped = clamped;
             }
             catch (Exception e)
             {

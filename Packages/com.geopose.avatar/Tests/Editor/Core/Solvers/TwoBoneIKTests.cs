@@ -154,5 +154,36 @@ namespace GeoPose.Core.Tests.Solvers
             Assert.That(c.Calibrate(5f), Is.False);
             Assert.That(() => new HeightCalibration(0f), Throws.InstanceOf<ArgumentOutOfRangeException>());
         }
+
+        static void Hold(HeightCalibration c, float height, float seconds)
+        {
+            for (int i = 0; i < seconds * 60; i++) c.AddSample(height, Vec3.UnitZ, 1f / 60f);
+        }
+
+        [TestCase(0.79f, HeightCalibration.MinEyeHeight), TestCase(2.38f, HeightCalibration.MaxEyeHeight)]
+        public void AnEyeHeightOutsideTheRange_IsClampedToItAndReported(float measured, float drawn)
+        {
+            var c = new HeightCalibration(1.573f);
+            Hold(c, measured, 1f);
+            Assert.That(c.IsCalibrated, Is.True, "not left at the training height");
+            Assert.That(c.UserEyeHeight, Is.EqualTo(drawn));
+            Assert.That(c.IsClamped, Is.True);
+            Assert.That(c.MeasuredEyeHeight, Is.EqualTo(measured));
+        }
+
+        [Test]
+        public void AClampedCrouchingStart_GivesWayToStandingUp()
+        {
+            var c = new HeightCalibration(1.573f);
+            Hold(c, 0.7f, 1f);
+            Assert.That(c.IsClamped, Is.True);
+            Hold(c, 1.62f, 1f);
+            Assert.That(c.UserEyeHeight, Is.EqualTo(1.62f));
+            Assert.That(c.IsClamped, Is.False);
+            Hold(c, 0.3f, 1f);   // lying down: not an eye height at all
+            Assert.That(c.UserEyeHeight, Is.EqualTo(1.62f));
+            c.Reset();
+            Assert.That(c.IsClamped || c.IsCalibrated, Is.False);
+        }
     }
 }
