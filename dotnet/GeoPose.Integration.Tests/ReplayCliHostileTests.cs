@@ -658,6 +658,35 @@ namespace GeoPose.Integration.Tests
             Assert.That(r.Summary.RootElement.GetProperty("rejected_input_fraction").GetDouble(), Is.GreaterThan(0.5));
         }
 
+        [Test, Timeout(60000)]
+        public void LyingOnTheFloor_TheBodyStaysAbove_AndTheWholeBodyIsMeasured()
+        {
+            // 4 s standing, then lying on the back: the HMD 0.2 m up looking at the ceiling, the hands beside the hips
+            string path = P("lying.csv");
+            using (var w = TrackerCsvWriter.Create(path))
+            {
+                w.WriteHeader();
+                for (int i = 0; i < 900; i++)
+                {
+                    double t = i / 90.0;
+                    TrackerFrame f = SyntheticMotion.At(t);
+                    if (t > 4)
+                    {
+                        float z = 0.02f * MathF.Sin((float)t);
+                        f.Head = new TrackerSample(new Vec3(0f, 0.2f, 0.8f + z), Quat.AngleAxis(-90f, Vec3.UnitX));
+                        f.Left = new TrackerSample(new Vec3(-0.3f, 0.1f, 0.1f), Quat.AngleAxis(90f, Vec3.UnitZ));
+                        f.Right = new TrackerSample(new Vec3(0.3f, 0.1f, 0.1f), Quat.AngleAxis(-90f, Vec3.UnitZ));
+                    }
+                    w.WriteFrame(in f);
+                }
+            }
+            var r = Replay(path);
+            var s = r.Mode("streaming");
+            TestContext.WriteLine("pelvis min " + s.GetProperty("pelvis_height_min_m") + " m, soles " + s.GetProperty("floor_penetration_max_m") + " m, body " + s.GetProperty("body_floor_penetration_max_m") + " m below the floor");
+            Assert.That(s.GetProperty("body_floor_penetration_max_m").GetDouble(), Is.LessThanOrEqualTo(0.001), "no joint above the feet under the floor");
+            Assert.That(s.GetProperty("pelvis_height_min_m").GetDouble(), Is.GreaterThanOrEqualTo(0.0));
+        }
+
         sealed class Peak
         {
             long _v;

@@ -26,7 +26,7 @@ namespace GeoPose.Replay
         readonly RigDescription _rig;
         readonly RigSettings _settings;
         readonly int _head, _lHand, _rHand, _lAnkle, _rAnkle, _hips;
-        readonly int[] _body;
+        readonly int[] _body, _aboveFeet;
         // the last four body samples (positions per bone, real time) for jitter; a ring, no growth
         readonly Vec3[][] _hist = new Vec3[4][];
         readonly double[] _histT = new double[4];
@@ -45,7 +45,7 @@ namespace GeoPose.Replay
         public long HeldFrames;
         double _handSum, _handMax; long _handN;
         double _headSum, _headMax; long _headN;
-        long _contact; double _lowestSum, _lowestMin = double.PositiveInfinity;
+        long _contact; double _lowestSum, _lowestMin = double.PositiveInfinity, _bodyLowestMin = double.PositiveInfinity;
         double _skateSum; long _skateN;
         long _pelvisBelowHead;
         double _pelvisSum, _pelvisMin = double.PositiveInfinity, _pelvisMax = double.NegativeInfinity;
@@ -83,6 +83,15 @@ namespace GeoPose.Replay
                 if (under) body.Add(b);
             }
             _body = body.ToArray();
+            // the body above the feet: every bone under the hips with no ankle at or above it
+            var above = new List<int>();
+            foreach (int b in _body)
+            {
+                bool foot = false;
+                for (int x = b; x >= 0 && !foot; x = rig.Parent(x)) foot = x == _lAnkle || x == _rAnkle;
+                if (!foot) above.Add(b);
+            }
+            _aboveFeet = above.ToArray();
             for (int i = 0; i < 4; i++) _hist[i] = new Vec3[_body.Length];
         }
 
@@ -133,6 +142,7 @@ namespace GeoPose.Replay
             bool contact = Math.Abs(lowest) <= ContactDistance;
             if (contact) _contact++;
             _lowestSum += lowest; _lowestMin = Math.Min(_lowestMin, lowest);
+            foreach (int b in _aboveFeet) _bodyLowestMin = Math.Min(_bodyLowestMin, p[b].Y - floor);
             bool lC = Math.Abs(lSole) <= ContactDistance, rC = Math.Abs(rSole) <= ContactDistance;
             if (_hasPrev && time > _prevTime)
             {
@@ -246,6 +256,8 @@ namespace GeoPose.Replay
         public double? LowestFootPointMean => Mean(_lowestSum, Finite());
         /// <summary>Deepest the lower sole went below the floor, metres (0 if never).</summary>
         public double? FloorPenetrationMax => Finite() > 0 ? Math.Max(0, -_lowestMin) : (double?)null;
+        /// <summary>Deepest any joint above the feet (hips, spine, head, arms, knees) went below the floor, metres (0 if never).</summary>
+        public double? BodyFloorPenetrationMax => Finite() > 0 ? Math.Max(0, -_bodyLowestMin) : (double?)null;
         /// <summary>Mean horizontal speed of a sole while it stays in contact, m/s.</summary>
         public double? FootSkate => Mean(_skateSum, _skateN);
         /// <summary>Fraction of frames with the hips below the head bone.</summary>

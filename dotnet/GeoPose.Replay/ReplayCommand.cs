@@ -424,6 +424,7 @@ namespace GeoPose.Replay
                     Num(j, "foot_contact_fraction", m.FootContactFraction, 4);
                     Num(j, "lowest_foot_point_mean_m", m.LowestFootPointMean, 5);
                     Num(j, "floor_penetration_max_m", m.FloorPenetrationMax, 5);
+                    Num(j, "body_floor_penetration_max_m", m.BodyFloorPenetrationMax, 5);
                     Num(j, "foot_skate_m_per_s", m.FootSkate, 4);
                     Num(j, "pelvis_below_head_fraction", m.PelvisBelowHeadFraction, 4);
                     Num(j, "calibrated_eye_height_m", r.EyeHeight, 4);

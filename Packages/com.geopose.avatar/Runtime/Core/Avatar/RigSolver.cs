@@ -32,7 +32,7 @@ namespace GeoPose.Core
     /// <item>ground contact: the lower foot is brought onto the floor when it is within
     /// <see cref="RigSettings.GroundContactRange"/> (the other moves with it, never below the
     /// floor), a still foot is pinned (foot lock), both by two-bone leg IK; the floor clamp lifts
-    /// the hips if a foot still sinks;</item>
+    /// the hips if a foot still sinks, and the body if any joint above the feet does (lying down);</item>
     /// <item>two-bone arm IK so each hand lands on its controller's wrist target; a target beyond the
     /// arm's reach first turns the collar bone towards it (at most <see cref="MaxCollarTurnDegrees"/>),
     /// as a shoulder does when a real arm stretches.</item>
@@ -58,6 +58,7 @@ namespace GeoPose.Core
         readonly int _hips, _head, _lCollar, _lUpper, _lLower, _lHand, _rCollar, _rUpper, _rLower, _rHand;
         readonly int _lHip, _lKnee, _lAnkle, _rHip, _rKnee, _rAnkle;
         FootState _leftFoot, _rightFoot;
+        readonly bool[] _bodyBones;
 
         /// <summary>Creates a solver for a rig; <paramref name="settings"/> is read every frame (live tuning).</summary>
         public RigSolver(RigDescription rig, RigSettings settings)
@@ -70,6 +71,38 @@ namespace GeoPose.Core
             _rUpper = rig.BoneOf(10); _rLower = rig.BoneOf(11); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
             _lHip = rig.BoneOf(12); _lKnee = rig.BoneOf(13); _rHip = rig.BoneOf(14); _rKnee = rig.BoneOf(15);
             _lAnkle = rig.BoneOf(16); _rAnkle = rig.BoneOf(17);
+            _bodyBones = BodyBones(rig);
+        }
+
+        /// <summary>
+        /// The bones the floor clamp keeps above the floor besides the soles: every bone under the
+        /// hips but the feet (the ankles and below, whose soles are clamped at the ankle height).
+        /// </summary>
+        public static bool[] BodyBones(RigDescription rig)
+        {
+            int lAnkle = rig.BoneOf(16), rAnkle = rig.BoneOf(17);
+            var body = new bool[rig.BoneCount];
+            for (int b = 0; b < body.Length; b++)
+            {
+                if (!rig.UnderHips[b]) continue;
+                bool foot = false;
+                for (int x = b; x >= 0 && !foot; x = rig.Parent(x)) foot = x == lAnkle || x == rAnkle;
+                body[b] = !foot;
+            }
+            return body;
+        }
+
+        /// <summary>
+        /// How far the lowest body joint (<paramref name="body"/>[b]) is below the floor, metres; 0
+        /// when none is. A player lying down: the network's torso may sink through the floor while
+        /// the soles stay on it, so the soles alone cannot keep the body up.
+        /// </summary>
+        public static float BodyBelowFloor(Vec3[] positions, bool[] body, float floor)
+        {
+            float below = 0f;
+            for (int b = 0; b < positions.Length; b++)
+                if (body[b] && floor - positions[b].Y > below) below = floor - positions[b].Y;
+            return below;
         }
 
         /// <summary>The rig solved for.</summary>
@@ -186,6 +219,8 @@ namespace GeoPose.Core
             {
                 float lowest = Math.Min(p[_lAnkle].Y, p[_rAnkle].Y) - ankle - floor;
                 if (lowest < 0f) Translate(p, new Vec3(0f, -lowest, 0f));
+                float below = BodyBelowFloor(p, _bodyBones, floor);
+                if (below > 0f) Translate(p, new Vec3(0f, below, 0f));
             }
 
             // 5. Arms: the hands onto the controllers' wrist targets.

@@ -153,6 +153,32 @@ namespace GeoPose.Core.Tests.Avatar
         }
 
         [Test]
+        public void TheFloorClampKeepsALyingBodyAboveTheFloor()
+        {
+            // lying on the back with the legs up: the torso horizontal (90 degrees about X), the legs
+            // pointing up (180 degrees), the pelvis 0.32 m under the floor, the soles well above it
+            RigDescription rig = TestRigs.Procedural();
+            var s = Plain();
+            s.FloorClamp = true;
+            var pose = new AvatarPose(Skeleton.Canonical());
+            Quat back = Quat.AngleAxis(-90f, Vec3.UnitX), up = Quat.AngleAxis(180f, Vec3.UnitX);
+            for (int j = 0; j < pose.GlobalRotations.Length; j++) pose.GlobalRotations[j] = j >= 12 && j <= 17 ? up : back;
+            pose.PelvisRotation = back;
+            pose.PelvisPosition = new Vec3(0f, -0.32f, 0f);
+            RigPose p = Solve(rig, s, pose, default);
+            Assert.That(p.LowestSoleHeight, Is.GreaterThan(0.3f), "the soles alone would not lift it");
+            float lowest = float.MaxValue;
+            bool[] body = RigSolver.BodyBones(rig);
+            for (int b = 0; b < rig.BoneCount; b++) if (body[b]) lowest = Math.Min(lowest, p.Positions[b].Y);
+            Assert.That(lowest, Is.EqualTo(0f).Within(1e-4f), "the lowest body joint rests on the floor");
+            Assert.That(p.HipsPosition.Y, Is.GreaterThanOrEqualTo(0f));
+            Assert.That(RigSolver.BodyBelowFloor(p.Positions, body, 0f), Is.EqualTo(0f));
+            // the feet are not body bones: the soles are clamped at the ankle height instead
+            Assert.That(body[rig.BoneOf(16)] || body[rig.BoneOf(17)], Is.False);
+            Assert.That(body[rig.Hips] && body[rig.BoneOf(5)], Is.True);
+        }
+
+        [Test]
         public void TheFloorClampAloneLiftsTheHips()
         {
             RigDescription rig = TestRigs.Procedural();
