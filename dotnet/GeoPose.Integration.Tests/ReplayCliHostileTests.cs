@@ -687,6 +687,40 @@ namespace GeoPose.Integration.Tests
             Assert.That(s.GetProperty("pelvis_height_min_m").GetDouble(), Is.GreaterThanOrEqualTo(0.0));
         }
 
+        [TestCase("utf-16"), TestCase("utf-16-bom"), TestCase("utf-8-bom"), TestCase("cr"), TestCase("crlf"), TestCase("latin-1-comment"), Timeout(60000)]
+        public void EncodingsAndLineEnds_ReplayTheSameRows(string kind)
+        {
+            string text = File.ReadAllText(Recording("plain.csv", 120));
+            byte[] bytes = kind switch
+            {
+                "utf-16" => Encoding.Unicode.GetBytes(text),
+                "utf-16-bom" => Encoding.Unicode.GetPreamble().Concat(Encoding.Unicode.GetBytes(text)).ToArray(),
+                "utf-8-bom" => Encoding.UTF8.GetPreamble().Concat(Encoding.UTF8.GetBytes(text)).ToArray(),
+                "cr" => Encoding.ASCII.GetBytes(text.Replace("\n", "\r")),
+                "crlf" => Encoding.ASCII.GetBytes(text.Replace("\n", "\r\n")),
+                _ => new byte[] { (byte)'#', (byte)' ', 0xE9, 0xFC, (byte)'\n' }.Concat(Encoding.ASCII.GetBytes(text)).ToArray(),
+            };
+            File.WriteAllBytes(P("enc.csv"), bytes);
+            var r = Replay(P("enc.csv"));
+            if (kind == "utf-16")
+            {
+                Assert.That(r.Code, Is.EqualTo(2), r.ToString());
+                Assert.That(r.Err, Does.Contain("UTF-16 without a byte-order mark? Save it as UTF-8"));
+                return;
+            }
+            Assert.That(r.Code, Is.EqualTo(0), r.ToString());
+            Assert.That(r.Summary.RootElement.GetProperty("frames").GetInt64(), Is.EqualTo(120));
+            Assert.That(r.Summary.RootElement.GetProperty("bad_rows").GetInt64(), Is.EqualTo(0));
+        }
+
+        [Test, Timeout(60000)]
+        public void BundledRecording_EveryRowInTheBvh()
+        {
+            var r = Replay(RepoPaths.ReplayCsv);
+            var s = r.Summary.RootElement;
+            Assert.That(s.GetProperty("streaming").GetProperty("bvh_frames").GetInt64(), Is.EqualTo(s.GetProperty("frames").GetInt64()), r.ToString());
+        }
+
         sealed class Peak
         {
             long _v;

@@ -13,12 +13,13 @@ namespace GeoPose.Replay
     /// component's defaults, per mode a BVH, a timeline and a skeleton strip, and one summary.json.
     /// Every problem is a named message on the error stream and an exit code, never a stack trace:
     /// 0 done; 2 bad arguments or input, checked before anything is computed; 3 outputs written but
-    /// the input was mostly unusable (see the WARNING lines); 70 an internal error (GEOPOSE_DEBUG=1
-    /// prints its stack).
+    /// of doubtful quality (see the WARNING lines and summary.json's warnings and
+    /// rejected_input_fraction); 70 an internal error (GEOPOSE_DEBUG=1 prints its stack). A run that
+    /// fails removes what it wrote.
     /// </summary>
     public static class ReplayCommand
     {
-        /// <summary>Outputs written, but the recording was mostly unusable.</summary>
+        /// <summary>Outputs written, but of doubtful quality (the recording mostly unusable, its clock replaced, an eye height clamped).</summary>
         public const int UnusableInput = 3;
         /// <summary>A bug: the message says what; GEOPOSE_DEBUG=1 adds the stack trace.</summary>
         public const int InternalError = 70;

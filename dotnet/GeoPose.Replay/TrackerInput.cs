@@ -95,7 +95,9 @@ namespace GeoPose.Replay
                 lines?.Dispose(); s?.Dispose();
                 throw new ReplayException(SafeText.Of(path) + ":" + line + ": " +
                     (over ? "the header line is longer than " + lines.MaxLineChars + " characters: not a tracker CSV (binary or damaged?)"
-                          : "not a tracker CSV: " + Describe(e.Error) + " (the header must be: " + TrackerCsv.Header(true) + ")"), ReplayException.InputError, e);
+                          : "not a tracker CSV: " + Describe(e.Error) + (e.Error.Text != null && e.Error.Text.IndexOf('\0') >= 0
+                              ? " (every other character is NUL: UTF-16 without a byte-order mark? Save it as UTF-8)" : "") +
+                            " (the header must be: " + TrackerCsv.Header(true) + ")"), ReplayException.InputError, e);
             }
             catch (Exception e) when (e is IOException || e is UnauthorizedAccessException || e is InvalidDataException)
             {

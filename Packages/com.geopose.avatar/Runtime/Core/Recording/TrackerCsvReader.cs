@@ -23,7 +23,7 @@ namespace GeoPose.Core
     /// (the pipeline then holds them), keeping the row's time when that parsed. Lines are read
     /// through a fixed buffer of <see cref="MaxLineLength"/> characters: a longer line (a binary
     /// file, a file without line breaks) is skipped without being held in memory and reported as
-    /// <see cref="TrackerCsvErrorKind.LineTooLong"/>. Whole-file findings (times in milliseconds,
+    /// <see cref="TrackerCsvErrorKind.LineTooLong"/>, unless it is a comment (comments may have any length). Whole-file findings (times in milliseconds,
     /// times going backwards, no good row) accumulate in <see cref="Warnings"/>.
     /// </summary>
     public sealed class TrackerCsvReader : IDisposable

@@ -68,6 +68,17 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void CommentsOverTheCap_AreComments_BeforeTheHeaderAndInTheBody()
+        {
+            string comment = "  # " + new string('c', 3 * TrackerCsvReader.MaxLineLength);
+            var errors = new List<TrackerCsvError>();
+            List<TrackerFrame> frames = TrackerCsvReader.ReadAll(new StringReader(comment + "\n" + File(Row(0.0), comment, Row(0.02))), "long-comments.csv", errors);
+            Assert.That(errors, Is.Empty);
+            Assert.That(frames.Count, Is.EqualTo(2));
+            Assert.That(frames[1].Time, Is.EqualTo(0.02));
+        }
+
+        [Test]
         public void AHeaderLineOverTheCap_Throws_NamingTheLine()
         {
             var ex = Assert.Throws<TrackerCsvException>(() => new TrackerCsvReader(new LongLineReader("# ok\n", 5000, ',', "\n"), "wide.csv"));
