@@ -175,6 +175,8 @@ namespace GeoPose.Replay
 
         /// <summary>Most joints and End Sites a rig file may hold (a humanoid with fingers and face has a few hundred).</summary>
         public const int MaxNodes = 4096;
+        /// <summary>Longest line of a rig's hierarchy, characters.</summary>
+        public const int MaxLineChars = 4096;
         /// <summary>Longest bone a rig may have, metres.</summary>
         public const double MaxBoneMetres = 3.0;
 
@@ -198,7 +200,7 @@ namespace GeoPose.Replay
             var nodes = new List<RigNode>();
             var firstLine = new Dictionary<string, int>(StringComparer.Ordinal);
             var stack = new Stack<int>();
-            using var lines = new CappedLineReader(new StreamReader(path, new System.Text.UTF8Encoding(false), true, 1 << 16), 4096);
+            using var lines = new CappedLineReader(new StreamReader(path, new System.Text.UTF8Encoding(false), true, 1 << 16), MaxLineChars);
             string[] tok = Array.Empty<string>();
             int ti = 0, lineNo = 0;
             bool rootSeen = false;
@@ -211,7 +213,7 @@ namespace GeoPose.Replay
                     string l = lines.ReadLine();
                     if (l == null) return null;
                     lineNo++;
-                    if (l == CappedLineReader.OverlongMarker) throw Bad("a line longer than 4096 characters in the hierarchy", l);
+                    if (l == CappedLineReader.OverlongMarker) throw Bad("a line longer than " + MaxLineChars + " characters in the hierarchy", l);
                     tok = l.Split((char[])null, StringSplitOptions.RemoveEmptyEntries);
                     ti = 0;
                 }

@@ -173,17 +173,17 @@ namespace GeoPose.Replay
         // everything a run writes into --out, the BVH side files included
         static List<string> OutputPaths(ReplayOptions o)
         {
-            var list = new List<string> { Path.Combine(o.OutDir, "summary.json") };
+            var list = new List<string> { Path.Combine(o.OutDir, SummaryFileName) };
             foreach (PoseModelKind kind in o.Modes)
             {
                 string mode = ModeName(kind);
-                string bvh = Path.Combine(o.OutDir, "geopose-" + mode + ".bvh");
+                string bvh = ReplaySession.BvhPath(o.OutDir, mode);
                 list.Add(bvh);
                 list.Add(RigBvhWriter.SideFile(bvh));
                 if (o.Pictures)
                 {
-                    list.Add(Path.Combine(o.OutDir, "timeline-" + mode + ".png"));
-                    list.Add(Path.Combine(o.OutDir, "skeletons-" + mode + ".png"));
+                    list.Add(ReplaySession.TimelinePath(o.OutDir, mode));
+                    list.Add(ReplaySession.StripPath(o.OutDir, mode));
                 }
             }
             return list;
@@ -319,7 +319,7 @@ namespace GeoPose.Replay
                     warnings.Add(mode + ": the two backends disagree by " + (r.OtherMaxDifference * 1000).ToString("F1") + " mm (more than 1 mm): a damaged or mismatched model file?");
             }
 
-            string summaryPath = Path.Combine(o.OutDir, "summary.json");
+            string summaryPath = Path.Combine(o.OutDir, SummaryFileName);
             WriteSummary(summaryPath, o, scan, truth, rigName, results, warnings);
             stdout.WriteLine();
             stdout.WriteLine("wrote " + SafeText.Of(o.OutDir) + ": summary.json" + (results.Count > 0 ? ", geopose-<mode>.bvh (Blender: File > Import > Motion Capture (.bvh), Y up)" : "") +
@@ -329,6 +329,9 @@ namespace GeoPose.Replay
             foreach (string w in warnings) stderr.WriteLine("WARNING: " + w);
             return warnings.Count > 0 ? UnusableInput : 0;
         }
+
+        /// <summary>The summary's file name in the output folder.</summary>
+        public const string SummaryFileName = "summary.json";
 
         /// <summary>Above this fraction of frames with rejected input, a replay warns (exit 3).</summary>
         public const double MaxRejectedInputFraction = 0.5;

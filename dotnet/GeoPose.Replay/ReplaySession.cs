@@ -42,6 +42,13 @@ namespace GeoPose.Replay
     /// </summary>
     public static class ReplaySession
     {
+        /// <summary>The files a mode writes into the output folder: its BVH, timeline and skeleton strip.</summary>
+        public static string BvhPath(string dir, string mode) => Path.Combine(dir, "geopose-" + mode + ".bvh");
+        /// <summary>See <see cref="BvhPath"/>.</summary>
+        public static string TimelinePath(string dir, string mode) => Path.Combine(dir, "timeline-" + mode + ".png");
+        /// <summary>See <see cref="BvhPath"/>.</summary>
+        public static string StripPath(string dir, string mode) => Path.Combine(dir, "skeletons-" + mode + ".png");
+
         /// <summary>Driver settings for a replay: the component's defaults, then the options' switches.</summary>
         public static AvatarDriverSettings Settings(ReplayOptions o)
         {
@@ -83,7 +90,7 @@ namespace GeoPose.Replay
             var clock = new ReplayClock(settings.Pipeline.MaxGapSeconds, settings.Pipeline.NominalFrameSeconds);
             double bvhRate = o.BvhRate > 0 ? o.BvhRate : DefaultBvhRate(scan);
             r.BvhRate = bvhRate;
-            r.BvhPath = Path.Combine(o.OutDir, "geopose-" + modeName + ".bvh");
+            r.BvhPath = BvhPath(o.OutDir, modeName);
             var plots = o.Pictures ? new ReplayPlots(scan.Rows) : null;
             var truthNow = new Vec3[CanonicalSkeleton.PointCount];
             var modelNow = new Vec3[CanonicalSkeleton.PointCount];
@@ -162,9 +169,9 @@ namespace GeoPose.Replay
             if (plots != null)
             {
                 string title = Path.GetFileName(o.Recording) + ": " + modeName + ", " + o.Backend;
-                r.TimelinePath = Path.Combine(o.OutDir, "timeline-" + modeName + ".png");
+                r.TimelinePath = TimelinePath(o.OutDir, modeName);
                 plots.SaveTimeline(r.TimelinePath, SafeText.Of(title));
-                r.StripPath = Path.Combine(o.OutDir, "skeletons-" + modeName + ".png");
+                r.StripPath = StripPath(o.OutDir, modeName);
                 plots.SaveStrip(r.StripPath, SafeText.Of(title), rig, truth != null && truth.Frames > 0 ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null);
             }
             return r;
