@@ -32,6 +32,10 @@ namespace GeoPose.Replay
         public Quat[] OffsetEstimate, OffsetEstimateAtHalf;
         /// <summary>Whether each hand's estimate had enough evidence to be used (else it is the starting offset).</summary>
         public bool[] OffsetEstimated;
+        /// <summary>Frames whose output came from rejected or clamped input: a tracker the guard rejected or held, or an eye height clamped into the supported range.</summary>
+        public long RejectedFrames;
+        /// <summary>Whether the final eye height is a measured one clamped into the supported range, and the measured one, metres.</summary>
+        public bool EyeHeightClamped; /** <summary>See <see cref="EyeHeightClamped"/>.</summary> */ public float MeasuredEyeHeight;
     }
 
     /// <summary>
@@ -42,6 +46,13 @@ namespace GeoPose.Replay
     /// </summary>
     public static class ReplaySession
     {
+        /// <summary>The files a mode writes into the output folder: its BVH, timeline and skeleton strip.</summary>
+        public static string BvhPath(string dir, string mode) => Path.Combine(dir, "geopose-" + mode + ".bvh");
+        /// <summary>See <see cref="BvhPath"/>.</summary>
+        public static string TimelinePath(string dir, string mode) => Path.Combine(dir, "timeline-" + mode + ".png");
+        /// <summary>See <see cref="BvhPath"/>.</summary>
+        public static string StripPath(string dir, string mode) => Path.Combine(dir, "skeletons-" + mode + ".png");
+
         /// <summary>Driver settings for a replay: the component's defaults, then the options' switches.</summary>
         public static AvatarDriverSettings Settings(ReplayOptions o)
         {
@@ -87,7 +98,7 @@ namespace GeoPose.Replay
             var clock = new ReplayClock(settings.Pipeline.MaxGapSeconds, settings.Pipeline.NominalFrameSeconds);
             double bvhRate = o.BvhRate > 0 ? o.BvhRate : DefaultBvhRate(scan);
             r.BvhRate = bvhRate;
-            r.BvhPath = Path.Combine(o.OutDir, "geopose-" + modeName + ".bvh");
+            r.BvhPath = BvhPath(o.OutDir, modeName);
             var plots = o.Pictures ? new ReplayPlots(scan.Rows) : null;
             var truthNow = new Vec3[CanonicalSkeleton.PointCount];
             var modelNow = new Vec3[CanonicalSkeleton.PointCount];
@@ -99,8 +110,10 @@ namespace GeoPose.Replay
             using (var bvh = new RigBvhWriter(r.BvhPath, rig, bvhRate))
             using (var input = TrackerInput.Open(o.Recording, o.MaxLineChars))
             {
+                input.RowClockSeconds = scan.RowClockSeconds;
                 while (input.Next(out TrackerFrame frame, out _))
                 {
+                    long lost0 = driver.Pipeline.Stats.FramesWithLostTrackers;
                     long t0 = Stopwatch.GetTimestamp();
                     RigPose pose = driver.Step(in frame);
                     long t1 = Stopwatch.GetTimestamp();
@@ -117,6 +130,7 @@ namespace GeoPose.Replay
                     }
                     TrackerFrame trackers = driver.Trackers();
                     HeightCalibration h = driver.Height();
+                    if (driver.Pipeline.Stats.FramesWithLostTrackers != lost0 || h.IsClamped) r.RejectedFrames++;
                     r.Metrics.Add(pose, canonical, in trackers, h.UserEyeHeight, h.InputScale, clock.Now, advanced,
                                   (t1 - t0) / (double)Stopwatch.Frequency, h.IsCalibrated);
                     bvh.Sample(clock.Now, pose);
@@ -153,6 +167,8 @@ namespace GeoPose.Replay
             r.Stats = driver.Pipeline.Stats;
             r.EyeHeight = driver.Height().UserEyeHeight;
             r.EyeHeightCalibrated = driver.Height().IsCalibrated;
+            r.EyeHeightClamped = driver.Height().IsClamped;
+            r.MeasuredEyeHeight = driver.Height().MeasuredEyeHeight;
             r.GapsCut = clock.GapsCut;
             ControllerOffsetEstimator est = driver.ControllerOffsets();
             if (est != null)
@@ -169,9 +185,9 @@ namespace GeoPose.Replay
             if (plots != null)
             {
                 string title = Path.GetFileName(o.Recording) + ": " + modeName + ", " + o.Backend;
-                r.TimelinePath = Path.Combine(o.OutDir, "timeline-" + modeName + ".png");
+                r.TimelinePath = TimelinePath(o.OutDir, modeName);
                 plots.SaveTimeline(r.TimelinePath, SafeText.Of(title));
-                r.StripPath = Path.Combine(o.OutDir, "skeletons-" + modeName + ".png");
+                r.StripPath = StripPath(o.OutDir, modeName);
                 plots.SaveStrip(r.StripPath, SafeText.Of(title), rig, truth != null && truth.Frames > 0 ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null);
             }
             return r;

@@ -104,6 +104,7 @@ namespace GeoPose.Avatar.Editor
                     for (int hand = 0; hand < 2; hand++)
                         EditorGUILayout.LabelField(hand == 0 ? "Left controller offset" : "Right controller offset",
                             estimate.IsReady(hand) ? "estimated, Euler " + Degrees(GeoPose.Core.DeviceOffsetRotations.ToEuler(estimate.Offset(hand))) : "gathering (" + estimate.Evidence(hand).ToString("0.0") + " s)");
+                if (avatar.HeightWarning != null) EditorGUILayout.HelpBox("Height: " + avatar.HeightWarning + ".", MessageType.Warning);
                 if (GUILayout.Button("Calibrate height (stand straight, look ahead)"))
                 {
                     if (!avatar.CalibrateHeight()) Debug.LogWarning("GeoPose: the HMD height is not a plausible standing eye height.", avatar);

@@ -23,7 +23,7 @@ namespace GeoPose.Core
     /// (the pipeline then holds them), keeping the row's time when that parsed. Lines are read
     /// through a fixed buffer of <see cref="MaxLineLength"/> characters: a longer line (a binary
     /// file, a file without line breaks) is skipped without being held in memory and reported as
-    /// <see cref="TrackerCsvErrorKind.LineTooLong"/>. Whole-file findings (times in milliseconds,
+    /// <see cref="TrackerCsvErrorKind.LineTooLong"/>, unless it is a comment (comments may have any length). Whole-file findings (times in milliseconds,
     /// times going backwards, no good row) accumulate in <see cref="Warnings"/>.
     /// </summary>
     public sealed class TrackerCsvReader : IDisposable
@@ -58,9 +58,13 @@ namespace GeoPose.Core
             while (true)
             {
                 if (!NextLine(out tooLong)) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.MissingHeader, null));
+                if (IsComment(LineSpan()))
+                {
+                    if (!tooLong) ReadControllersComment();     // comments of any length; a declaration is short
+                    continue;
+                }
                 if (tooLong) throw new TrackerCsvException(Error(0, TrackerCsvErrorKind.LineTooLong, LineText()));
                 if (!IsSkippable(LineSpan())) break;
-                ReadControllersComment();
             }
             ReadOnlySpan<char> header = LineSpan();
             if (header.Length > 0 && header[0] == '\uFEFF') header = header.Slice(1); // a byte-order mark read as text
@@ -139,7 +143,7 @@ namespace GeoPose.Core
             do
             {
                 if (!NextLine(out tooLong)) return TrackerCsvRowStatus.End;
-            } while (!tooLong && IsSkippable(LineSpan()));
+            } while (tooLong ? IsComment(LineSpan()) : IsSkippable(LineSpan()));
             _rows++;
             if (tooLong)
             {
@@ -309,6 +313,13 @@ namespace GeoPose.Core
                 if (!char.IsWhiteSpace(c)) return false;
             }
             return true;
+        }
+
+        // a comment of any length: its kept start begins with '#' (only that start is ever held)
+        static bool IsComment(ReadOnlySpan<char> line)
+        {
+            ReadOnlySpan<char> t = line.TrimStart();
+            return t.Length > 0 && t[0] == '#';
         }
 
         static bool TryParseFlag(ReadOnlySpan<char> s, out bool flag)
