@@ -149,7 +149,7 @@ namespace GeoPose.Avatar
         {
             get
             {
-                HeightCalibration h = Height;
+                HeightCalibration h = HeightCalibration;
                 if (h == null || !h.IsClamped) return null;
                 return "the user's eye height measured " + h.MeasuredEyeHeight.ToString("0.00") + " m, outside the supported " + HeightCalibration.MinEyeHeight + "-" +
                        HeightCalibration.MaxEyeHeight + " m: the avatar is drawn at " + h.UserEyeHeight.ToString("0.00") + " m (a child or a very tall player, or the floor set wrong?)";
