@@ -24,6 +24,8 @@ namespace GeoPose.Tests.Harness
             var resources = ScriptableObject.CreateInstance<GeoPoseResourceSet>();
             resources.streamingModel = UnityEditor.AssetDatabase.LoadAssetAtPath<ModelAsset>(Models + "geopose-streaming.onnx");
             Assert.That(resources.streamingModel, Is.Not.Null);
+            resources.managedWeights = UnityEditor.AssetDatabase.LoadAssetAtPath<TextAsset>(Models + "geopose-weights.bytes");   // the model's constants
+            Assert.That(resources.managedWeights, Is.Not.Null);
             var scene = new GameObject("Multiplayer Sample");
             scene.SetActive(false);
             var sample = scene.AddComponent<MultiplayerSample>();
