@@ -10,9 +10,9 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet setup-npm setup-viewer test test-python test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
-setup: setup-python setup-dotnet
+setup: setup-python setup-dotnet setup-viewer
 
 setup-python:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -29,6 +29,7 @@ setup-dotnet:
 test: setup
 	$(MAKE) test-python
 	$(MAKE) test-dotnet
+	$(MAKE) test-viewer
 
 test-python:
 	cd "$(TRAIN_DIR)" && GEOPOSE_DATA="$(ABS_DATA)" $(PY) -m pytest -q -p no:cacheprovider tests
@@ -39,11 +40,42 @@ test-dotnet:
 	# netstandard2.1 (no .NET 9 FMA branches), no AVX2, 4-lane vectors
 	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests.Portable -c Release -v q --filter "FullyQualifiedName~ManagedPoseModel|FullyQualifiedName~PackedLinear|FullyQualifiedName~MathTests" --logger "console;verbosity=normal"
 
+# viewer.html's three.js: npm ci into dotnet/GeoPose.Viewer/node_modules (git-ignored), again
+# whenever package-lock.json is newer than the install
+VIEWER := dotnet/GeoPose.Viewer
+setup-npm:
+	@command -v npm >/dev/null || { echo "installing Debian packages: nodejs npm"; SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q nodejs npm; }
+	@if [ ! -f $(VIEWER)/node_modules/.package-lock.json ] || [ $(VIEWER)/package-lock.json -nt $(VIEWER)/node_modules/.package-lock.json ]; then \
+	  cd $(VIEWER) && npm ci --no-audit --no-fund; fi
+
+# the browser the viewer's test drives
+setup-viewer: setup-npm
+	@dpkg -s chromium >/dev/null 2>&1 || { echo "installing Debian packages: chromium"; SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q chromium; }
+
+# viewer.html in headless Chromium: the demo and the real recording (required under CI=true)
+# replayed, then dotnet/GeoPose.Viewer/test/viewer-test.mjs on both pages. VIEWER_TEST_ARGS=--update-reference
+# rewrites the reference screenshot (the picture in the README and the manual).
+REAL_RECORDING ?= ../shared/recordings/beatsaber-quest2.csv.gz
+VIEWER_OUT = $(ABS_BUILD)/test-viewer
+VIEWER_REFERENCE = $(abspath $(PKG))/Documentation~/images/replay-viewer.png
+REPLAY_DLL = dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll
+REPLAY_QUICK = --no-compare --no-pictures --no-warmup --quiet
+test-viewer: setup-viewer
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	mkdir -p "$(VIEWER_OUT)"
+	set -o pipefail; dotnet $(REPLAY_DLL) --out "$(VIEWER_OUT)/demo" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/demo.log"
+	set -o pipefail; if [ -f "$(REAL_RECORDING)" ]; then \
+	  dotnet $(REPLAY_DLL) replay "$(REAL_RECORDING)" --out "$(VIEWER_OUT)/real" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/real.log"; \
+	else rm -rf "$(VIEWER_OUT)/real"; fi
+	cd $(VIEWER) && node test/viewer-test.mjs --demo "$(VIEWER_OUT)/demo" --real "$(VIEWER_OUT)/real" --reference "$(VIEWER_REFERENCE)" $(VIEWER_TEST_ARGS)
+
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
 
 # .NET only: the replay runs the shipped models in C#, no Python or torch needed.
-demo: setup-dotnet
+demo: setup-dotnet setup-npm
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
 # The shipped network: configs/geopose.json on the held-out-trial split (no trial of its test side is

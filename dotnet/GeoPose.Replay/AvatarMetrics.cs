@@ -37,6 +37,31 @@ namespace GeoPose.Replay
         readonly List<double> _ms = new List<double>();
         readonly Random _rng = new Random(7);
 
+        /// <summary>One frame's measures as <see cref="Add"/> computed them; NaN where not measured.</summary>
+        public struct FrameValues
+        {
+            /// <summary>Each sole's height above the floor, metres.</summary>
+            public double LeftSole, RightSole;
+            /// <summary>Eye point to the HMD, each hand to its wrist target, metres.</summary>
+            public double EyeError, LeftHandError, RightHandError;
+            /// <summary>Whether the frame counts as standing.</summary>
+            public bool Standing;
+            /// <summary>What the errors are measured against: the HMD and each wrist target at the rig's height.</summary>
+            public Vec3 EyeTarget, LeftWristTarget, RightWristTarget;
+
+            /// <summary>Nothing measured.</summary>
+            public static FrameValues None => new FrameValues
+            {
+                LeftSole = double.NaN, RightSole = double.NaN, EyeError = double.NaN, LeftHandError = double.NaN, RightHandError = double.NaN,
+                EyeTarget = NaN3, LeftWristTarget = NaN3, RightWristTarget = NaN3,
+            };
+        }
+
+        static readonly Vec3 NaN3 = new Vec3(float.NaN, float.NaN, float.NaN);
+
+        /// <summary>The last frame's measures (the summary's sums are of these).</summary>
+        public FrameValues Last = FrameValues.None;
+
         /// <summary>Frames measured.</summary>
         public long Frames;
         /// <summary>Frames with a non-finite value anywhere in the output (rig or canonical pose).</summary>
@@ -95,6 +120,7 @@ namespace GeoPose.Replay
                         double time, bool advanced, double frameSeconds, bool calibrated = false)
         {
             Frames++;
+            Last = FrameValues.None;
             if (calibrated && double.IsNaN(CalibratedAt)) CalibratedAt = time;
             _calibrated = calibrated;
             AddTime(frameSeconds);
@@ -117,19 +143,21 @@ namespace GeoPose.Replay
                 Vec3 eye = p[_head] + headFrame * (_rig.EyeOffset * f);
                 Vec3 hmd = MapHeight(trackers.Head.Position, floor, heightMap);
                 double e = Vec3.Distance(eye, hmd);
+                Last.EyeError = e; Last.EyeTarget = hmd;
                 _headSum += e; _headN++; _headMax = Math.Max(_headMax, e);
                 if (_calibrated) { _headSumC += e; _headNC++; }
             }
             // hands: the wrist each controller implies (its tracked point minus the controller-to-wrist
             // distance along the T-pose hand, at the user's scale) vs the rig's hand bone
             float toWrist = _settings.ControllerToWrist / inputScale;
-            Hand(o.LeftTracked, trackers.Left, -toWrist, p[_lHand], floor, heightMap);
-            Hand(o.RightTracked, trackers.Right, toWrist, p[_rHand], floor, heightMap);
+            Hand(o.LeftTracked, trackers.Left, -toWrist, p[_lHand], floor, heightMap, ref Last.LeftHandError, ref Last.LeftWristTarget);
+            Hand(o.RightTracked, trackers.Right, toWrist, p[_rHand], floor, heightMap, ref Last.RightHandError, ref Last.RightWristTarget);
 
             // feet: each sole is its ankle bone minus the rig's rest ankle height (at the rig's scale)
             double ankle = _rig.AnkleHeight * f;
             double lSole = p[_lAnkle].Y - ankle - floor, rSole = p[_rAnkle].Y - ankle - floor;
             double lowest = Math.Min(lSole, rSole);
+            Last.LeftSole = lSole; Last.RightSole = rSole;
             bool contact = Math.Abs(lowest) <= ContactDistance;
             if (contact) _contact++;
             _lowestSum += lowest; _lowestMin = Math.Min(_lowestMin, lowest);
@@ -160,6 +188,7 @@ namespace GeoPose.Replay
                 bool tall = trackers.Head.Position.Y - floor >= StandingHeightFraction * userEyeHeight;
                 if (slow && tall)
                 {
+                    Last.Standing = true;
                     _standing++;
                     _standingLowestSum += lowest;
                     if (contact) _standingContact++;
@@ -203,11 +232,12 @@ namespace GeoPose.Replay
             _jitterSum += sum / _body.Length; _jitterN++;
         }
 
-        void Hand(bool tracked, TrackerSample c, float signedToWrist, Vec3 hand, float floor, float heightMap)
+        void Hand(bool tracked, TrackerSample c, float signedToWrist, Vec3 hand, float floor, float heightMap, ref double error, ref Vec3 target)
         {
             if (!tracked || !Quat.TryNormalize(c.Rotation, out Quat r)) return;
             Vec3 wrist = MapHeight(c.Position - r * new Vec3(signedToWrist, 0f, 0f), floor, heightMap);
             double e = Vec3.Distance(hand, wrist);
+            error = e; target = wrist;
             _handSum += e; _handN++; _handMax = Math.Max(_handMax, e);
             if (_calibrated) { _handSumC += e; _handNC++; }
         }

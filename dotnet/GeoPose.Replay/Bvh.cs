@@ -134,7 +134,7 @@ namespace GeoPose.Replay
 
     /// <summary>
     /// A small independent BVH reader with its own forward kinematics (any channel order, degrees):
-    /// used to check the writer's files by re-parsing them, and for nothing at run time.
+    /// used to check the writer's files by re-parsing them, and to give viewer.html the bones as the file has them.
     /// </summary>
     public sealed class BvhFile
     {

@@ -45,6 +45,7 @@ namespace GeoPose.Replay
             "  --no-compare           do not run the other backend alongside\n" +
             "  --bvh-rate HZ          BVH sample rate (default the recording's rate)\n" +
             "  --no-pictures          no PNGs      --no-warmup   time from the first frame\n" +
+            "  --no-viewer            no viewer.html (the replay in a browser, three.js from dotnet/GeoPose.Viewer)\n" +
             "  --models DIR           model folder (default Packages/com.geopose.avatar/Runtime/Models)\n" +
             "  --quiet                no progress lines";
 
@@ -124,6 +125,7 @@ namespace GeoPose.Replay
                     case "--bvh-rate": o.BvhRate = Number(1, 1000); break;
                     case "--no-pictures": o.Pictures = false; break;
                     case "--no-warmup": o.Warmup = false; break;
+                    case "--no-viewer": o.Viewer = false; break;
                     case "--quiet": quiet = true; break;
                     case "-h": case "--help": stdout.WriteLine(Usage); return 0;
                     default: throw new ReplayException("unknown argument '" + SafeText.Of(a) + "'\n" + Usage);
@@ -228,6 +230,12 @@ namespace GeoPose.Replay
             if (truth != null && o.Calibration && float.IsNaN(o.EyeHeight))
                 stdout.WriteLine("note: Python's metrics in the truth file are for the uncalibrated model; --no-calibration --no-smoothing reproduces them");
             foreach (string w in warnings) stderr.WriteLine("WARNING: " + w);
+            if (o.Viewer && results.Count > 0)
+            {
+                string viewer = ReplayViewer.Write(o.ViewerDir ?? ReplayViewer.SourceDir, o.OutDir, o.Recording, o.Backend, o.FloorHeight, results, out string missing);
+                if (viewer != null) stdout.WriteLine("viewer: " + SafeText.Of(viewer) + " (open it in a browser, no server needed)");
+                else stderr.WriteLine("note: no " + ReplayViewer.FileName + ": " + SafeText.Of(missing));
+            }
             return warnings.Count > 0 ? UnusableInput : 0;
         }
 

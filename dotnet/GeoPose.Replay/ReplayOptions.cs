@@ -44,6 +44,10 @@ namespace GeoPose.Replay
         public bool Warmup = true;
         /// <summary>Write the PNGs.</summary>
         public bool Pictures = true;
+        /// <summary>Write viewer.html.</summary>
+        public bool Viewer = true;
+        /// <summary>Folder of the viewer's template, script and npm install (null: dotnet/GeoPose.Viewer).</summary>
+        public string ViewerDir;
         /// <summary>Seconds between progress lines on the error stream (0: none).</summary>
         public double ProgressSeconds = 2.0;
         /// <summary>Longest line read from the recording, characters.</summary>

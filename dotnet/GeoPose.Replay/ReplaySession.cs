@@ -28,6 +28,8 @@ namespace GeoPose.Replay
         public string BvhPath, TimelinePath, StripPath;
         /// <summary>Input gaps cut out of the replay clock.</summary>
         public long GapsCut;
+        /// <summary>What viewer.html shows beyond the BVH (null: no viewer).</summary>
+        public ViewerTrack Viewer;
     }
 
     /// <summary>
@@ -85,6 +87,7 @@ namespace GeoPose.Replay
             var modelNow = new Vec3[CanonicalSkeleton.PointCount];
             bool rigIsCanonical = rig.BoneCount == CanonicalSkeleton.PointCount;
             Skeleton truthSkeleton = truth != null && truth.Offsets != null ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null;
+            r.Viewer = o.Viewer ? new ViewerTrack(truthSkeleton != null) : null;
             double mp = 0, rp = 0, rmp = 0, rrp = 0, otherSeconds = 0, maxDiff = 0;
             long otherFrames = 0;
             float floor = settings.Rig.FloorHeight;
@@ -130,6 +133,7 @@ namespace GeoPose.Replay
                         if (rigIsCanonical) { rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow); }
                         r.TruthFrames++;
                     }
+                    r.Viewer?.Add(bvh.Frames, clock.Now, in trackers, r.Metrics.Last, haveTruth ? truthNow : null);
                     if (plots != null)
                     {
                         Hand(pose, rig, trackers, settings.Rig, h, out double le, out double re, out double he);
