@@ -99,9 +99,23 @@ const sun = new THREE.DirectionalLight(0xffffff, 1.6);
 sun.position.set(2, 5, 3);
 scene.add(sun);
 const floor = data.floor;
-const grid = new THREE.GridHelper(40, 80, 0x777777, 0xb0b6bd);
-grid.position.y = floor;
-scene.add(grid);
+// the floor grid in 0.5 m segments: long lines that cross the near plane go missing in some
+// software renderers when the camera looks down (first person)
+function floorGrid(half, spacing) {
+  const p = [], c = [], minor = new THREE.Color(0xb0b6bd), major = new THREE.Color(0x777777);
+  for (let k = -half; k <= half + 1e-9; k += spacing) {
+    const col = Math.abs(k) < 1e-9 ? major : minor;
+    for (let a = -half; a < half - 1e-9; a += spacing) {
+      p.push(k, floor, a, k, floor, a + spacing, a, floor, k, a + spacing, floor, k);
+      for (let n = 0; n < 4; n++) c.push(col.r, col.g, col.b);
+    }
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(p, 3));
+  g.setAttribute('color', new THREE.Float32BufferAttribute(c, 3));
+  return new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true }));
+}
+scene.add(floorGrid(20, 0.5));
 const camera = new THREE.PerspectiveCamera(45, 1, 0.03, 200);
 
 const sphere = new THREE.SphereGeometry(1, 14, 10);
