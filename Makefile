@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-npm setup-viewer test test-python test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet setup-npm setup-viewer test test-python test-dotnet test-viewer viewer-size demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -70,6 +70,16 @@ test-viewer: setup-viewer
 	  dotnet $(REPLAY_DLL) replay "$(REAL_RECORDING)" --out "$(VIEWER_OUT)/real" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/real.log"; \
 	else rm -rf "$(VIEWER_OUT)/real"; fi
 	cd $(VIEWER) && node test/viewer-test.mjs --demo "$(VIEWER_OUT)/demo" --real "$(VIEWER_OUT)/real" --reference "$(VIEWER_REFERENCE)" $(VIEWER_TEST_ARGS)
+
+# The page of a 10-minute 90 Hz replay (the real recording played twice over, cut at 600 s) and its size
+viewer-size: setup-npm
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	mkdir -p "$(VIEWER_OUT)"
+	zcat "$(REAL_RECORDING)" | awk -F, '/^#|^t,/ { print; next } { n++; t[n] = $$1; r[n] = substr($$0, index($$0, ",") + 1) } \
+	  END { for (k = 0; ; k++) for (i = 1; i <= n; i++) { s = t[i] + k * (t[n] + 1 / 90); if (s > 600) exit; printf "%.6f,%s\n", s, r[i] } }' \
+	  > "$(VIEWER_OUT)/ten-minutes.csv"
+	dotnet $(REPLAY_DLL) replay "$(VIEWER_OUT)/ten-minutes.csv" --out "$(VIEWER_OUT)/ten-minutes" $(REPLAY_QUICK)
+	@echo "viewer.html of 10 minutes: $$(awk "BEGIN { printf \"%.1f\", $$(stat -c %s "$(VIEWER_OUT)/ten-minutes/viewer.html") / 1048576 }") MiB"
 
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
@@ -135,7 +145,7 @@ headset-acceptance: setup-python setup-dotnet
 	  ( $(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/$$n.pt" --out "$(ACCEPT)/models/$$n" >/dev/null 2>&1 ) || exit 1; \
 	  for f in "$(HEADSET)"/*-truth.json; do r=$$(basename "$$f" -truth.json); \
 	    dotnet dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll replay "$(HEADSET)/$$r.csv" --truth "$$f" \
-	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-warmup --quiet || exit 1; done; done
+	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-viewer --no-warmup --quiet || exit 1; done; done
 	$(GEOPOSE) acceptance --runs "$(ACCEPT)/runs" --out "$(REPORT)/headset-acceptance.md" --command "make headset-acceptance"
 
 golden: setup-python

@@ -53,9 +53,10 @@ namespace GeoPose.Replay
 
         void Pose(in TrackerSample s)
         {
-            bool ok = s.Tracked && s.Position.IsFinite && Quat.TryNormalize(s.Rotation, out _);
+            Quat q = Quat.Identity;
+            bool ok = s.Tracked && s.Position.IsFinite && Quat.TryNormalize(s.Rotation, out q);
+            if (!ok) q = Quat.Identity;
             Point(ok ? s.Position : new Vec3(float.NaN, 0f, 0f));
-            Quat q = ok && Quat.TryNormalize(s.Rotation, out Quat n) ? n : new Quat(0f, 0f, 0f, 1f);
             // Unity's left-handed rotation in the right-handed space: S q S with S = diag(1, 1, -1)
             Trackers.Add(Unit(-q.X)); Trackers.Add(Unit(-q.Y)); Trackers.Add(Unit(q.Z)); Trackers.Add(Unit(q.W));
         }
@@ -65,7 +66,7 @@ namespace GeoPose.Replay
             Trackers.Add(ReplayViewer.Quantize(p.X)); Trackers.Add(ReplayViewer.Quantize(p.Y)); Trackers.Add(ReplayViewer.Quantize(-p.Z));
         }
 
-        static short Unit(float v) => (short)Math.Round(Math.Clamp(v, -1f, 1f) * 32767f);
+        static short Unit(float v) => (short)Math.Round(Math.Clamp(v, -1f, 1f) / ReplayViewer.RotationStep);
     }
 
     /// <summary>
@@ -80,6 +81,8 @@ namespace GeoPose.Replay
         public const string FileName = "viewer.html";
         /// <summary>Metres per int16 step of every position on the page (range +/- 16.4 m).</summary>
         public const double PositionStep = 0.0005;
+        /// <summary>Quaternion component per int16 step.</summary>
+        public const double RotationStep = 1.0 / short.MaxValue;
         /// <summary>The int16 value that stands for "no value" (untracked, no truth).</summary>
         public const short Missing = short.MinValue;
 
@@ -146,6 +149,8 @@ namespace GeoPose.Replay
                 j.WriteString("backend", backend);
                 j.WriteNumber("floor", floor);
                 j.WriteNumber("positionStep", PositionStep);
+                j.WriteNumber("rotationStep", RotationStep);
+                j.WriteNumber("trackerValues", ViewerTrack.TrackerValues);
                 j.WriteNumber("missing", Missing);
                 j.WriteNumber("contactDistance", AvatarMetrics.ContactDistance);
                 j.WriteStartArray("truthParents");

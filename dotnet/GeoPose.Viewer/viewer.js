@@ -4,7 +4,7 @@
 import * as THREE from 'three';
 
 const data = JSON.parse(document.getElementById('geopose-data').textContent);
-const step = data.positionStep, missing = data.missing;
+const step = data.positionStep, missing = data.missing, unit = data.rotationStep;
 
 function bytes(b64) {
   const s = atob(b64), a = new Uint8Array(s.length);
@@ -30,7 +30,7 @@ for (const [name, m] of Object.entries(data.modes)) {
   };
 }
 const modeNames = Object.keys(modes);
-const TRACKER_VALUES = 30;
+const TRACKER_VALUES = data.trackerValues;
 
 // ---- per-frame measures, summed the way summary.json sums them ----
 function measures(m) {
@@ -200,7 +200,7 @@ function framing(m) {
   for (let f = 0; f < m.frames; f++) {
     const t = m.trackers, i = f * TRACKER_VALUES;
     if (t[i] === missing) continue;
-    const q = new THREE.Quaternion(t[i + 3] / 32767, t[i + 4] / 32767, t[i + 5] / 32767, t[i + 6] / 32767).normalize();
+    const q = new THREE.Quaternion(t[i + 3] * unit, t[i + 4] * unit, t[i + 5] * unit, t[i + 6] * unit).normalize();
     const fwd = new THREE.Vector3(0, 0, -1).applyQuaternion(q);
     fwd.y = 0;
     if (fwd.lengthSq() > 1e-4) { facing.copy(fwd.normalize()); break; }
@@ -208,7 +208,7 @@ function framing(m) {
   return { centre: new THREE.Vector3(x, floor + 0.95, z), radius: r, facing };
 }
 
-let frame = 0, playing = false, speed = 1, cameraName = 'front', truthPlace = 'beside', clockTime = 0, frameMarks = null;
+let frame = 0, playing = false, speed = 1, cameraName = 'front', truthPlace = 'beside', clockTime = 0, framed = null;
 const ui = id => document.getElementById(id);
 
 function truthOffset(f) {
@@ -227,7 +227,7 @@ function show(k) {
     d.visible = t[a] !== missing;
     if (!d.visible) return;
     d.position.set(t[a] * step, t[a + 1] * step, t[a + 2] * step);
-    d.quaternion.set(t[a + 3] / 32767, t[a + 4] / 32767, t[a + 5] / 32767, t[a + 6] / 32767).normalize();
+    d.quaternion.set(t[a + 3] * unit, t[a + 4] * unit, t[a + 5] * unit, t[a + 6] * unit).normalize();
   });
   targets.forEach((m, n) => {
     const a = i + 21 + 3 * n;
@@ -235,7 +235,7 @@ function show(k) {
     if (m.visible) m.position.set(t[a] * step, t[a + 1] * step, t[a + 2] * step);
   });
   if (truthFigure) {
-    if (mode.truth && truthPlace !== 'hidden') truthFigure.set(mode.truth, frame * truthParents.length * 3, truthOffset(frameMarks));
+    if (mode.truth && truthPlace !== 'hidden') truthFigure.set(mode.truth, frame * truthParents.length * 3, truthOffset(framed));
     else truthFigure.group.visible = false;
   }
   place();
@@ -249,11 +249,10 @@ function show(k) {
 }
 
 function place() {
-  const f = frameMarks, per = mode.nodes.length * 3, b = mode.bones, k = frame * per;
+  const f = framed, per = mode.nodes.length * 3, b = mode.bones, k = frame * per;
   const hips = new THREE.Vector3(b[k] * step, b[k + 1] * step, b[k + 2] * step);
   const dist = Math.max(3.5, f.radius * 1.6 + 2.5);
   const side = new THREE.Vector3().crossVectors(up, f.facing).normalize();
-  hmd.visible = true;
   if (cameraName === 'first' && mode.trackers[frame * TRACKER_VALUES] !== missing) {
     camera.position.copy(hmd.position);
     camera.quaternion.copy(hmd.quaternion);
@@ -394,7 +393,7 @@ function setMode(name) {
   mode = modes[name];
   for (const n of modeNames) avatars[n].group.visible = n === name;
   avatar = avatars[name];
-  frameMarks = framing(mode);
+  framed = framing(mode);
   ui('mode').value = name;
   ui('mode-name').textContent = name;
   table();

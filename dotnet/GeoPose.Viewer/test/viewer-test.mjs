@@ -59,7 +59,7 @@ function readBvh(file) {
   const frames = Number(lines[1].split(':')[1]), frameTime = Number(lines[2].split(':')[1]);
   const rows = lines.slice(3, 3 + frames);
   if (rows.length !== frames) throw new Error(file + ': ' + rows.length + ' motion lines for ' + frames + ' frames');
-  return { nodes, frames, frameTime, row: f => rows[f].trim().split(/\s+/).map(Number) };
+  return { nodes, frames, frameTime, line: f => rows[f], row: f => rows[f].trim().split(/\s+/).map(Number) };
 }
 
 const mul = (a, b) => [0, 1, 2].map(r => [0, 1, 2].map(c => a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c]));
@@ -133,13 +133,16 @@ async function testFolder(browser, dir, label, screenshot) {
     check(names.join() === bvh.nodes.map(n => n.name).join(), label + ' ' + mode + ': the page draws the BVH\'s ' + names.length + ' joints and end sites');
     let worst = 0;
     for (const u of [0.17, 0.5, 0.83]) {
-      const f = Math.round(u * (bvh.frames - 1));
+      // a frame unlike both neighbours (a replay clock can repeat a BVH frame), so a page one
+      // frame off cannot pass
+      let f = Math.max(1, Math.round(u * (bvh.frames - 1)));
+      while (f < bvh.frames - 2 && (bvh.line(f) === bvh.line(f - 1) || bvh.line(f) === bvh.line(f + 1))) f++;
       await page.evaluate(k => window.geopose.seek(k), f);
       const drawn = await page.evaluate(() => window.geopose.joints());
       const want = fk(bvh, f);
       for (let j = 0; j < want.length; j++) worst = Math.max(worst, Math.hypot(drawn[j][0] - want[j][0], drawn[j][1] - want[j][1], drawn[j][2] - want[j][2]));
     }
-    check(worst <= JOINT_TOLERANCE_M, label + ' ' + mode + ': joints drawn at 17/50/83 % within ' + (worst * 1000).toFixed(3) + ' mm of the BVH (tolerance ' + JOINT_TOLERANCE_M * 1000 + ' mm)');
+    check(worst <= JOINT_TOLERANCE_M, label + ' ' + mode + ': joints drawn at three frames near 17/50/83 % within ' + (worst * 1000).toFixed(3) + ' mm of the BVH (tolerance ' + JOINT_TOLERANCE_M * 1000 + ' mm)');
     const m = await page.evaluate(() => window.geopose.measures());
     check(m.frames === summary.frames, label + ' ' + mode + ': the timeline has every one of the ' + summary.frames + ' input frames');
     for (const [key, digits] of Object.entries(SUMMARY_KEYS)) {
