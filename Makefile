@@ -62,7 +62,7 @@ VIEWER_OUT = $(ABS_BUILD)/test-viewer
 VIEWER_REFERENCE = $(abspath $(PKG))/Documentation~/images/replay-viewer.png
 REPLAY_DLL = dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll
 REPLAY_QUICK = --no-compare --no-pictures --no-warmup --quiet
-test-viewer: setup-viewer
+test-viewer: setup-dotnet setup-viewer
 	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
 	mkdir -p "$(VIEWER_OUT)"
 	set -o pipefail; dotnet $(REPLAY_DLL) --out "$(VIEWER_OUT)/demo" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/demo.log"
@@ -72,7 +72,7 @@ test-viewer: setup-viewer
 	cd $(VIEWER) && node test/viewer-test.mjs --demo "$(VIEWER_OUT)/demo" --real "$(VIEWER_OUT)/real" --reference "$(VIEWER_REFERENCE)" $(VIEWER_TEST_ARGS)
 
 # The page of a 10-minute 90 Hz replay (the real recording played twice over, cut at 600 s) and its size
-viewer-size: setup-npm
+viewer-size: setup-dotnet setup-npm
 	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
 	mkdir -p "$(VIEWER_OUT)"
 	zcat "$(REAL_RECORDING)" | awk -F, '/^#|^t,/ { print; next } { n++; t[n] = $$1; r[n] = substr($$0, index($$0, ",") + 1) } \

@@ -248,6 +248,8 @@ namespace GeoPose.Integration.Tests
             {
                 Recording = csv, OutDir = P("out"), Compare = false, Pictures = true, Warmup = false, ProgressSeconds = 0.5,
                 Modes = new System.Collections.Generic.List<PoseModelKind> { PoseModelKind.Streaming },
+                // viewer.html holds the motion itself, bounded by ViewerTrack.MaxSeconds (ReplayViewerTests)
+                Viewer = false,
             };
             var err = new StringWriter();
             long heap0 = GC.GetTotalMemory(true);

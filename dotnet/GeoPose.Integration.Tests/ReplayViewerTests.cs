@@ -54,6 +54,25 @@ namespace GeoPose.Integration.Tests
             Assert.That(mode.GetProperty("series").GetProperty("t").GetBytesFromBase64().Length, Is.EqualTo(summary.RootElement.GetProperty("frames").GetInt64() * 8));
         }
 
+        [Test]
+        public void PastTheLongestPage_KeepsNothing_AndWritesNoPage()
+        {
+            var track = new ViewerTrack(false);
+            var trackers = new GeoPose.Core.TrackerFrame();
+            var m = AvatarMetrics.FrameValues.None;
+            long frames = 0;
+            for (double t = ViewerTrack.MaxSeconds - 1; t < ViewerTrack.MaxSeconds + 1; t += 0.1) track.Add(++frames, t, in trackers, in m, null);
+            Assert.That(track.TooLong, Is.True);
+            var result = new ModeResult { Viewer = track, BvhPath = Path.Combine(_dir, "none.bvh") };
+            string src = Path.Combine(_dir, "viewer-source"), three = Path.Combine(src, "node_modules", "three", "build");
+            Directory.CreateDirectory(three);
+            foreach (string f in new[] { "three.core.js", "three.module.js" }) File.WriteAllText(Path.Combine(three, f), "");
+            string page = ReplayViewer.Write(src, _dir, "long.csv", Backends.Managed, 0f, new[] { ("streaming", result) }, out string why);
+            Assert.That(page, Is.Null);
+            Assert.That(why, Does.Contain("longer than " + ViewerTrack.MaxSeconds / 60 + " minutes"));
+            Assert.That(File.Exists(Path.Combine(_dir, ReplayViewer.FileName)), Is.False);
+        }
+
         [Test, Timeout(300000)]
         public void WithoutThreeJs_WritesTheRest_AndSaysWhy()
         {

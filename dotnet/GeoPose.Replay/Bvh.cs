@@ -162,12 +162,20 @@ namespace GeoPose.Replay
         int _channels;
 
         /// <summary>Parses a BVH file; errors name the file and the token.</summary>
-        public static BvhFile Parse(string path)
+        public static BvhFile Parse(string path) => Parse(path, null);
+
+        /// <summary>
+        /// Parses a BVH file, handing each motion row to <paramref name="onRow"/> (with the file, for
+        /// <see cref="PositionsOf"/>) instead of keeping it in <see cref="Motion"/> when given, so a long
+        /// file is read in constant memory; the row's array is reused.
+        /// </summary>
+        public static BvhFile Parse(string path, Action<BvhFile, double[]> onRow)
         {
             var b = new BvhFile();
-            string[] tok = File.ReadAllText(path).Split((char[])null, StringSplitOptions.RemoveEmptyEntries);
-            int i = 0;
-            string Next() { if (i >= tok.Length) throw new InvalidDataException(path + ": unexpected end of file"); return tok[i++]; }
+            using var reader = new StreamReader(path);
+            using IEnumerator<string> tok = Tokens(reader).GetEnumerator();
+            long i = 0;
+            string Next() { if (!tok.MoveNext()) throw new InvalidDataException(path + ": unexpected end of file"); i++; return tok.Current; }
             void Expect(string s) { string t = Next(); if (t != s) throw new InvalidDataException(path + ": expected '" + s + "' at token " + (i - 1) + ", found '" + t + "'"); }
             double Num() { string t = Next(); if (!double.TryParse(t, NumberStyles.Float, CultureInfo.InvariantCulture, out double v)) throw new InvalidDataException(path + ": '" + t + "' at token " + (i - 1) + " is not a number"); return v; }
 
@@ -209,20 +217,40 @@ namespace GeoPose.Replay
             int frames = (int)Num();
             Expect("Frame"); Expect("Time:");
             b.FrameTime = Num();
+            double[] shared = onRow != null ? new double[b._channels] : null;
             for (int f = 0; f < frames; f++)
             {
-                var row = new double[b._channels];
+                var row = shared ?? new double[b._channels];
                 for (int k = 0; k < row.Length; k++) row[k] = Num();
-                b.Motion.Add(row);
+                if (onRow != null) onRow(b, row); else b.Motion.Add(row);
             }
-            if (i != tok.Length) throw new InvalidDataException(path + ": " + (tok.Length - i) + " tokens after the last frame");
+            long extra = 0;
+            while (tok.MoveNext()) extra++;
+            if (extra > 0) throw new InvalidDataException(path + ": " + extra + " tokens after the last frame");
             return b;
         }
 
-        /// <summary>World positions of every node at a frame (the file's right-handed space).</summary>
-        public double[][] PositionsAt(int frame)
+        // whitespace-separated tokens, read as they come
+        static IEnumerable<string> Tokens(TextReader r)
         {
-            double[] row = Motion[frame];
+            var t = new StringBuilder();
+            int c;
+            while ((c = r.Read()) >= 0)
+            {
+                if (!char.IsWhiteSpace((char)c)) { t.Append((char)c); continue; }
+                if (t.Length == 0) continue;
+                yield return t.ToString();
+                t.Clear();
+            }
+            if (t.Length > 0) yield return t.ToString();
+        }
+
+        /// <summary>World positions of every node at a frame (the file's right-handed space).</summary>
+        public double[][] PositionsAt(int frame) => PositionsOf(Motion[frame]);
+
+        /// <summary>World positions of every node for a motion row (the file's right-handed space).</summary>
+        public double[][] PositionsOf(double[] row)
+        {
             var pos = new double[Nodes.Count][];
             var rot = new double[Nodes.Count][];
             for (int n = 0; n < Nodes.Count; n++)

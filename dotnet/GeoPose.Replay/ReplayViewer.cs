@@ -26,6 +26,14 @@ namespace GeoPose.Replay
         internal long Samples;
         internal readonly bool HasTruth;
 
+        /// <summary>
+        /// The longest replay a page is written for, seconds: about 270 bytes a frame are kept for it
+        /// (a 10-minute 90 Hz page is about 40 MiB), so a longer one stops collecting and gets no page.
+        /// </summary>
+        public const double MaxSeconds = 1200;
+        /// <summary>Whether the replay ran past <see cref="MaxSeconds"/> (nothing kept, no page).</summary>
+        public bool TooLong { get; private set; }
+
         /// <summary>A track for a replay with or without a ground truth.</summary>
         public ViewerTrack(bool hasTruth) { HasTruth = hasTruth; }
 
@@ -35,6 +43,14 @@ namespace GeoPose.Replay
         /// </summary>
         public void Add(long bvhFrames, double time, in TrackerFrame trackers, in AvatarMetrics.FrameValues m, Vec3[] truth)
         {
+            if (TooLong) return;
+            if (time > MaxSeconds)
+            {
+                TooLong = true;
+                foreach (var l in new[] { Time, LeftSole, RightSole, EyeError, LeftHandError, RightHandError }) { l.Clear(); l.TrimExcess(); }
+                Standing.Clear(); Standing.TrimExcess(); Trackers.Clear(); Trackers.TrimExcess(); Truth.Clear(); Truth.TrimExcess();
+                return;
+            }
             Time.Add(time);
             LeftSole.Add(m.LeftSole); RightSole.Add(m.RightSole);
             EyeError.Add(m.EyeError); LeftHandError.Add(m.LeftHandError); RightHandError.Add(m.RightHandError);
@@ -105,14 +121,42 @@ namespace GeoPose.Replay
                     missing = "three.js is not installed (" + Path.Combine(three, f) + " is missing): run `npm ci` in " + src + " (make setup does)";
                     return null;
                 }
-            string page = File.ReadAllText(Path.Combine(src, "viewer-template.html"));
-            page = Fill(page, "THREE_CORE", Script(Path.Combine(three, ThreeFiles[0])));
-            page = Fill(page, "THREE_MODULE", Script(Path.Combine(three, ThreeFiles[1])));
-            page = Fill(page, "VIEWER", Script(Path.Combine(src, "viewer.js")));
-            page = Fill(page, "DATA", Data(recording, backend, floor, modes));
+            foreach (var (_, r) in modes)
+                if (r.Viewer.TooLong)
+                {
+                    missing = "the replay is longer than " + ViewerTrack.MaxSeconds / 60 + " minutes, the most a page holds";
+                    return null;
+                }
+            string template = File.ReadAllText(Path.Combine(src, "viewer-template.html"));
             string path = Path.Combine(outDir, FileName);
-            File.WriteAllText(path, page, new UTF8Encoding(false));
+            // the page goes to the file piece by piece: the data alone is tens of MiB for a long replay
+            using (var file = new FileStream(path, FileMode.Create, FileAccess.Write))
+            {
+                int at = 0;
+                foreach (string key in new[] { "THREE_CORE", "THREE_MODULE", "VIEWER", "DATA" })
+                {
+                    string mark = "{{" + key + "}}";
+                    int next = template.IndexOf(mark, at, StringComparison.Ordinal);
+                    if (next < 0) throw new InvalidDataException("viewer-template.html has no " + mark + " after offset " + at);
+                    Text(file, template.Substring(at, next - at));
+                    switch (key)
+                    {
+                        case "THREE_CORE": Text(file, Script(Path.Combine(three, ThreeFiles[0]))); break;
+                        case "THREE_MODULE": Text(file, Script(Path.Combine(three, ThreeFiles[1]))); break;
+                        case "VIEWER": Text(file, Script(Path.Combine(src, "viewer.js"))); break;
+                        default: Data(file, recording, backend, floor, modes); break;
+                    }
+                    at = next + mark.Length;
+                }
+                Text(file, template.Substring(at));
+            }
             return path;
+        }
+
+        static void Text(Stream s, string text)
+        {
+            byte[] b = Encoding.UTF8.GetBytes(text);
+            s.Write(b, 0, b.Length);
         }
 
         /// <summary>A position in metres as the page stores it.</summary>
@@ -120,14 +164,6 @@ namespace GeoPose.Replay
         {
             if (double.IsNaN(metres) || double.IsInfinity(metres)) return Missing;
             return (short)Math.Clamp(Math.Round(metres / PositionStep), short.MinValue + 1, short.MaxValue);
-        }
-
-        static string Fill(string page, string key, string text)
-        {
-            string mark = "{{" + key + "}}";
-            int at = page.IndexOf(mark, StringComparison.Ordinal);
-            if (at < 0) throw new InvalidDataException("viewer-template.html has no " + mark);
-            return page.Substring(0, at) + text + page.Substring(at + mark.Length);
         }
 
         // a script's text inside <script type="text/plain">: nothing in it may end or re-open the element
@@ -139,9 +175,8 @@ namespace GeoPose.Replay
             return s;
         }
 
-        static string Data(string recording, string backend, float floor, IReadOnlyList<(string name, ModeResult r)> modes)
+        static void Data(Stream stream, string recording, string backend, float floor, IReadOnlyList<(string name, ModeResult r)> modes)
         {
-            using var stream = new MemoryStream();
             using (var j = new Utf8JsonWriter(stream))
             {
                 j.WriteStartObject();
@@ -161,12 +196,18 @@ namespace GeoPose.Replay
                 foreach (var (name, r) in modes)
                 {
                     ViewerTrack v = r.Viewer;
-                    var bvh = BvhFile.Parse(r.BvhPath);
-                    if (bvh.Motion.Count != v.Samples)
-                        throw new InvalidOperationException(r.BvhPath + " has " + bvh.Motion.Count + " frames, the viewer sampled " + v.Samples);
+                    var bones = new List<short>();
+                    long frames = 0;
+                    var bvh = BvhFile.Parse(r.BvhPath, (file, row) =>
+                    {
+                        foreach (double[] p in file.PositionsOf(row)) { bones.Add(Quantize(p[0])); bones.Add(Quantize(p[1])); bones.Add(Quantize(p[2])); }
+                        frames++;
+                    });
+                    if (frames != v.Samples)
+                        throw new InvalidOperationException(r.BvhPath + " has " + frames + " frames, the viewer sampled " + v.Samples);
                     j.WriteStartObject(name);
                     j.WriteNumber("rate", r.BvhRate);
-                    j.WriteNumber("frames", bvh.Motion.Count);
+                    j.WriteNumber("frames", frames);
                     j.WriteStartArray("nodes");
                     foreach (var node in bvh.Nodes)
                     {
@@ -176,9 +217,6 @@ namespace GeoPose.Replay
                         j.WriteEndObject();
                     }
                     j.WriteEndArray();
-                    var bones = new List<short>(bvh.Motion.Count * bvh.Nodes.Count * 3);
-                    for (int f = 0; f < bvh.Motion.Count; f++)
-                        foreach (double[] p in bvh.PositionsAt(f)) { bones.Add(Quantize(p[0])); bones.Add(Quantize(p[1])); bones.Add(Quantize(p[2])); }
                     j.WriteBase64String("bones", Bytes(bones));
                     j.WriteBase64String("trackers", Bytes(v.Trackers));
                     if (v.HasTruth) j.WriteBase64String("truth", Bytes(v.Truth));
@@ -192,11 +230,11 @@ namespace GeoPose.Replay
                     j.WriteBase64String("standing", v.Standing.ToArray());
                     j.WriteEndObject();
                     j.WriteEndObject();
+                    j.Flush();
                 }
                 j.WriteEndObject();
                 j.WriteEndObject();
             }
-            return Encoding.UTF8.GetString(stream.ToArray());
         }
 
         static byte[] Bytes(List<short> v)
