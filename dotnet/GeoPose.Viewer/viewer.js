@@ -4,6 +4,8 @@
 import * as THREE from 'three';
 
 const data = JSON.parse(document.getElementById('geopose-data').textContent);
+// the page's text is tens of MiB for a long replay: once decoded it is not needed again
+for (const id of ['geopose-data', 'three-core', 'three-module', 'viewer-src']) document.getElementById(id).remove();
 const step = data.positionStep, missing = data.missing, unit = data.rotationStep;
 
 function bytes(b64) {

@@ -191,7 +191,7 @@ try {
   await testFolder(browser, demoDir, 'demo', true);
   if (realDir && fs.existsSync(path.join(realDir, 'viewer.html'))) await testFolder(browser, realDir, 'real', false);
   else if (process.env.CI === 'true') check(false, 'the real recording\'s viewer (' + realDir + ') is required under CI=true');
-  else console.log('skipped: the real recording (../shared/recordings/beatsaber-quest2.csv.gz) is not here');
+  else console.log('skipped: no page of the real recording in ' + realDir + ' (make test-viewer replays ../shared/recordings/beatsaber-quest2.csv.gz when it is there)');
 } finally {
   await browser.close();
 }
