@@ -274,6 +274,9 @@ function place() {
 
 // ---- the timeline: min-max of each pixel column, so any length costs the same to draw ----
 const timeline = ui('timeline');
+// software canvases: the min-max paths of a long replay rasterize slowly through a software GPU
+// (seconds per cursor move in headless Chromium), and fast enough on the CPU everywhere
+const soft = { willReadFrequently: true };
 let background = null;
 const lanes = [
   { label: 'sole height (cm)', series: [['leftSole', '#2e8b57'], ['rightSole', '#7b3fa0']], lo: -0.05, hi: 0.25 },
@@ -292,7 +295,7 @@ function drawBackground() {
   timeline.width = w; timeline.height = h;
   background = document.createElement('canvas');
   background.width = w; background.height = h;
-  const g = background.getContext('2d'), s = mode.series, n = s.t.length;
+  const g = background.getContext('2d', soft), s = mode.series, n = s.t.length;
   const duration = Math.max(1e-9, (mode.frames - 1) / mode.rate), x = t => (t / duration) * (w - 1);
   const col = i => Math.max(0, Math.min(w - 1, Math.floor(x(s.t[i]))));
   g.fillStyle = '#fff'; g.fillRect(0, 0, w, h);
@@ -342,7 +345,7 @@ function drawBackground() {
 
 function drawCursor() {
   if (!background) return;
-  const g = timeline.getContext('2d'), w = timeline.width;
+  const g = timeline.getContext('2d', soft), w = timeline.width;
   g.drawImage(background, 0, 0);
   const c = Math.round((frame / Math.max(1, mode.frames - 1)) * (w - 1)) + 0.5;
   g.strokeStyle = '#000'; g.lineWidth = 1; g.beginPath(); g.moveTo(c, 0); g.lineTo(c, timeline.height); g.stroke();
