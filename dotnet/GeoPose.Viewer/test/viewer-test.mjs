@@ -1,5 +1,5 @@
 // The replay viewer in a real browser (Debian's Chromium, headless, driven by puppeteer-core):
-//   node test/viewer-test.mjs --demo DIR [--real DIR] [--reference PNG] [--update-reference]
+//   node test/viewer-test.mjs --demo DIR --reference PNG [--real DIR] [--update-reference]
 // DIR is a replay's output folder (viewer.html, summary.json, geopose-<mode>.bvh) and DIR.log its
 // standard output (`make test-viewer` writes both). Checks: the replay printed the page's path last; no
 // console error and no request off the page; the joints drawn at three times per mode where this
