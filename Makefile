@@ -10,9 +10,9 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition
+.PHONY: setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer viewer-size demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition
 
-setup: setup-python setup-dotnet
+setup: setup-python setup-dotnet setup-viewer
 
 setup-python:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -29,6 +29,7 @@ setup-dotnet:
 test: setup
 	$(MAKE) test-python
 	$(MAKE) test-dotnet
+	$(MAKE) test-viewer
 	$(MAKE) test-docs
 
 # Numbers in README and Documentation~ come from the commands that measure them (tools/docs.py):
@@ -53,11 +54,52 @@ test-dotnet:
 	# netstandard2.1 (no .NET 9 FMA branches), no AVX2, 4-lane vectors
 	DOTNET_EnableAVX2=0 dotnet test dotnet/GeoPose.Core.Tests.Portable -c Release -v q --filter "FullyQualifiedName~ManagedPoseModel|FullyQualifiedName~PackedLinear|FullyQualifiedName~MathTests" --logger "console;verbosity=normal"
 
+# viewer.html's three.js: npm ci into dotnet/GeoPose.Viewer/node_modules (git-ignored), again
+# whenever package-lock.json is newer than the install
+VIEWER := dotnet/GeoPose.Viewer
+setup-npm:
+	@command -v npm >/dev/null || { echo "installing Debian packages: nodejs npm"; SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q nodejs npm; }
+	@if [ ! -f $(VIEWER)/node_modules/.package-lock.json ] || [ $(VIEWER)/package-lock.json -nt $(VIEWER)/node_modules/.package-lock.json ]; then \
+	  cd $(VIEWER) && npm ci --no-audit --no-fund; fi
+
+# the browser the viewer's test drives
+setup-viewer: setup-npm
+	@dpkg -s chromium >/dev/null 2>&1 || { echo "installing Debian packages: chromium"; SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q chromium; }
+
+# viewer.html in headless Chromium: the demo and the real recording (required under CI=true)
+# replayed, then dotnet/GeoPose.Viewer/test/viewer-test.mjs on both pages. VIEWER_TEST_ARGS=--update-reference
+# rewrites the reference screenshot (the picture in the README and the manual).
+REAL_RECORDING ?= ../shared/recordings/beatsaber-quest2.csv.gz
+VIEWER_OUT = $(ABS_BUILD)/test-viewer
+VIEWER_REFERENCE = $(abspath $(PKG))/Documentation~/images/replay-viewer.png
+REPLAY_DLL = dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll
+REPLAY_QUICK = --no-compare --no-pictures --no-warmup --quiet
+test-viewer: setup-dotnet setup-viewer
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	mkdir -p "$(VIEWER_OUT)"
+	set -o pipefail; dotnet $(REPLAY_DLL) --out "$(VIEWER_OUT)/demo" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/demo.log"
+	set -o pipefail; if [ -f "$(REAL_RECORDING)" ]; then \
+	  dotnet $(REPLAY_DLL) replay "$(REAL_RECORDING)" --out "$(VIEWER_OUT)/real" $(REPLAY_QUICK) | tee "$(VIEWER_OUT)/real.log"; \
+	else rm -rf "$(VIEWER_OUT)/real"; fi
+	cd $(VIEWER) && node test/viewer-test.mjs --demo "$(VIEWER_OUT)/demo" --real "$(VIEWER_OUT)/real" --reference "$(VIEWER_REFERENCE)" $(VIEWER_TEST_ARGS)
+
+# The page of a 10-minute 90 Hz replay (the real recording played twice over, cut at 600 s) and its size
+viewer-size: setup-dotnet setup-npm
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	mkdir -p "$(VIEWER_OUT)"
+	zcat "$(REAL_RECORDING)" | awk -F, '/^#|^t,/ { print; next } { n++; t[n] = $$1; r[n] = substr($$0, index($$0, ",") + 1) } \
+	  END { for (k = 0; ; k++) for (i = 1; i <= n; i++) { s = t[i] + k * (t[n] + 1 / 90); if (s > 600) exit; printf "%.6f,%s\n", s, r[i] } }' \
+	  > "$(VIEWER_OUT)/ten-minutes.csv"
+	dotnet $(REPLAY_DLL) replay "$(VIEWER_OUT)/ten-minutes.csv" --out "$(VIEWER_OUT)/ten-minutes" $(REPLAY_QUICK)
+	@echo "viewer.html of 10 minutes: $$(awk "BEGIN { printf \"%.1f\", $$(stat -c %s "$(VIEWER_OUT)/ten-minutes/viewer.html") / 1048576 }") MiB"
+
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
 
 # .NET only: the replay runs the shipped models in C#, no Python or torch needed.
-demo: setup-dotnet
+demo: setup-dotnet setup-npm
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
 # The shipped network: configs/geopose.json on the held-out-trial split (no trial of its test side is
@@ -127,7 +169,7 @@ headset-acceptance: setup-python setup-dotnet
 	  ( $(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/$$n.pt" --out "$(ACCEPT)/models/$$n" >/dev/null 2>&1 ) || exit 1; \
 	  for f in "$(HEADSET)"/*-truth.json; do r=$$(basename "$$f" -truth.json); \
 	    dotnet dotnet/GeoPose.Demo/bin/Release/net10.0/GeoPose.Demo.dll replay "$(HEADSET)/$$r.csv" --truth "$$f" \
-	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-warmup --quiet || exit 1; done; done
+	      --models "$(ACCEPT)/models/$$n" --out "$(ACCEPT)/runs/$$n/$$r" --no-compare --no-pictures --no-viewer --no-warmup --quiet || exit 1; done; done
 	$(GEOPOSE) acceptance --runs "$(ACCEPT)/runs" --out "$(REPORT)/headset-acceptance.md" --command "make headset-acceptance"
 
 # The auto controller convention's prior (Runtime/Models/geopose-controller-prior.csv) from the

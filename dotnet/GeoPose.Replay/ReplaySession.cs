@@ -36,6 +36,8 @@ namespace GeoPose.Replay
         public long RejectedFrames;
         /// <summary>Whether the final eye height is a measured one clamped into the supported range, and the measured one, metres.</summary>
         public bool EyeHeightClamped; /** <summary>See <see cref="EyeHeightClamped"/>.</summary> */ public float MeasuredEyeHeight;
+        /// <summary>What viewer.html shows beyond the BVH (null: no viewer).</summary>
+        public ViewerTrack Viewer;
     }
 
     /// <summary>
@@ -104,6 +106,7 @@ namespace GeoPose.Replay
             var modelNow = new Vec3[CanonicalSkeleton.PointCount];
             bool rigIsCanonical = rig.BoneCount == CanonicalSkeleton.PointCount;
             Skeleton truthSkeleton = truth != null && truth.Offsets != null ? Skeleton.CanonicalWithOffsets(truth.Offsets) : null;
+            r.Viewer = o.Viewer ? new ViewerTrack(truthSkeleton != null) : null;
             double mp = 0, rp = 0, rmp = 0, rrp = 0, otherSeconds = 0, maxDiff = 0;
             long otherFrames = 0;
             float floor = settings.Rig.FloorHeight;
@@ -152,6 +155,7 @@ namespace GeoPose.Replay
                         if (rigIsCanonical) { rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow); }
                         r.TruthFrames++;
                     }
+                    r.Viewer?.Add(bvh.Frames, clock.Now, in trackers, r.Metrics.Last, haveTruth ? truthNow : null);
                     if (plots != null)
                     {
                         Hand(pose, rig, trackers, settings.Rig, h, out double le, out double re, out double he);
