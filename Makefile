@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance
+.PHONY: setup setup-python setup-dotnet test test-python test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance recordings
 
 setup: setup-python setup-dotnet
 
@@ -114,6 +114,22 @@ bench: setup-dotnet
 
 bench-quick: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"
+
+# Every real headset recording under ../shared/recordings (no ground truth) replayed with the
+# component's defaults, both modes; prints the measures for real recordings (tracker-formats.md)
+# per file. Outputs in build/recordings/<file>.
+RECORDINGS ?= ../shared/recordings
+recordings: setup-dotnet
+	dotnet build dotnet/GeoPose.Demo -c Release -v q
+	@mkdir -p "$(ABS_BUILD)/recordings"; status=0; first=1; \
+	for f in "$(RECORDINGS)"/*.csv "$(RECORDINGS)"/*.csv.gz; do \
+	  [ -f "$$f" ] || continue; n=$$(basename "$$f"); out="$(ABS_BUILD)/recordings/$$n"; \
+	  dotnet run --no-build --project dotnet/GeoPose.Demo -c Release -- replay "$$f" --out "$$out" --no-compare --no-pictures --quiet > "$$out.log" 2>&1; \
+	  code=$$?; [ $$code -eq 0 ] || { echo "$$n: replay exit $$code (see $$out.log)"; status=$$code; }; \
+	  [ -f "$$out/summary.json" ] || continue; \
+	  [ $$first -eq 0 ] || $(PY) tools/summary_keys.py - "$$out/summary.json"; first=0; \
+	  $(PY) tools/summary_keys.py "$$n" "$$out/summary.json"; \
+	done; exit $$status
 
 # The real-headset-like test recordings in Tests/Data~/headset (the integration tests replay them):
 # the same 2.4 s of a start-walk clip (standing, then walking) as players of three eye heights at

@@ -27,10 +27,8 @@ namespace GeoPose.Replay
         readonly RigSettings _settings;
         readonly int _head, _lHand, _rHand, _lAnkle, _rAnkle, _hips;
         readonly int[] _body;
-        // the last four body samples (positions per bone, real time) for jitter; a ring, no growth
-        readonly Vec3[][] _hist = new Vec3[4][];
-        readonly double[] _histT = new double[4];
-        int _histCount, _histHead;
+        readonly Vec3[] _bodyNow;
+        readonly JerkMeter _jerk;
         // HMD samples of the last StandingWindow seconds
         readonly Queue<(double t, Vec3 p)> _hmd = new Queue<(double, Vec3)>();
         Vec3 _prevL, _prevR; bool _prevLContact, _prevRContact, _hasPrev; double _prevTime;
@@ -49,7 +47,6 @@ namespace GeoPose.Replay
         double _skateSum; long _skateN;
         long _pelvisBelowHead;
         double _pelvisSum, _pelvisMin = double.PositiveInfinity, _pelvisMax = double.NegativeInfinity;
-        double _jitterSum; long _jitterN;
         long _standing, _standingContact; double _standingLowestSum;
         double _msSum; long _msN;
         // the same after the eye height was first calibrated (before it the rig has the training size)
@@ -69,8 +66,8 @@ namespace GeoPose.Replay
         /// <summary>Lowest foot point mean over standing frames after calibration, metres.</summary>
         public double? StandingLowestFootPointMeanCalibrated => Mean(_standingLowestSumC, _standingC);
 
-        /// <summary>Measures avatars of this rig solved with these settings.</summary>
-        public AvatarMetrics(RigDescription rig, RigSettings settings)
+        /// <summary>Measures avatars of this rig solved with these settings; framePeriod: the display's frame time for <see cref="Still"/> (NaN: the replay clock as it is).</summary>
+        public AvatarMetrics(RigDescription rig, RigSettings settings, double framePeriod = double.NaN)
         {
             _rig = rig; _settings = settings;
             _head = rig.BoneOf(5); _lHand = rig.BoneOf(RigDescription.LeftHandSlot); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
@@ -83,8 +80,13 @@ namespace GeoPose.Replay
                 if (under) body.Add(b);
             }
             _body = body.ToArray();
-            for (int i = 0; i < 4; i++) _hist[i] = new Vec3[_body.Length];
+            _bodyNow = new Vec3[_body.Length];
+            _jerk = new JerkMeter(_body.Length);
+            Still = new FrameMeasures(rig, framePeriod);
         }
+
+        /// <summary>The measures for real recordings (stillness, eye flicker), fed by <see cref="Add"/>.</summary>
+        public readonly FrameMeasures Still;
 
         /// <summary>
         /// Adds one output frame. time: the replay clock (seconds); advanced: whether it moved since
@@ -102,7 +104,7 @@ namespace GeoPose.Replay
             if (!Finite(o) || (canonical != null && !AllFinite(canonical.Positions)))
             {
                 NanFrames++;
-                _hasPrev = false; _histCount = 0;
+                _hasPrev = false; _jerk.Break(); Still.Break();
                 return;
             }
             float f = o.Scale;
@@ -111,12 +113,14 @@ namespace GeoPose.Replay
             Vec3[] p = o.Positions;
 
             // head: the rig's eye point (head bone plus its eye offset at the rig's scale) vs the HMD
+            double headError = double.NaN;
             if (o.HeadTracked)
             {
                 Quat headFrame = o.Rotations[_head] * _rig.RestRotation(_head).Conjugate;
                 Vec3 eye = p[_head] + headFrame * (_rig.EyeOffset * f);
                 Vec3 hmd = MapHeight(trackers.Head.Position, floor, heightMap);
                 double e = Vec3.Distance(eye, hmd);
+                headError = e;
                 _headSum += e; _headN++; _headMax = Math.Max(_headMax, e);
                 if (_calibrated) { _headSumC += e; _headNC++; }
             }
@@ -173,34 +177,13 @@ namespace GeoPose.Replay
             }
 
             // jitter: third derivative of the body bones' positions over real time
-            if (advanced || _histCount == 0)
+            if (advanced || _jerk.Empty)
             {
-                int slot = _histHead;
-                for (int i = 0; i < _body.Length; i++) _hist[slot][i] = p[_body[i]];
-                _histT[slot] = time;
-                _histHead = (_histHead + 1) % 4;
-                if (_histCount < 4) _histCount++;
-                if (_histCount == 4) AddJitter();
+                for (int i = 0; i < _body.Length; i++) _bodyNow[i] = p[_body[i]];
+                _jerk.Add(time, _bodyNow);
             }
-        }
-
-        void AddJitter()
-        {
-            // oldest to newest: k = head, head+1, ... (mod 4); divided differences for uneven steps:
-            // f''' ~ 6 f[t0, t1, t2, t3]
-            int a = _histHead, b = (a + 1) % 4, c = (a + 2) % 4, d = (a + 3) % 4;
-            double t0 = _histT[a], t1 = _histT[b], t2 = _histT[c], t3 = _histT[d];
-            if (!(t1 > t0 && t2 > t1 && t3 > t2)) return;
-            double sum = 0;
-            for (int i = 0; i < _body.Length; i++)
-            {
-                Vec3 p0 = _hist[a][i], p1 = _hist[b][i], p2 = _hist[c][i], p3 = _hist[d][i];
-                Vec3 d01 = (p1 - p0) * (float)(1 / (t1 - t0)), d12 = (p2 - p1) * (float)(1 / (t2 - t1)), d23 = (p3 - p2) * (float)(1 / (t3 - t2));
-                Vec3 d012 = (d12 - d01) * (float)(1 / (t2 - t0)), d123 = (d23 - d12) * (float)(1 / (t3 - t1));
-                Vec3 d0123 = (d123 - d012) * (float)(1 / (t3 - t0));
-                sum += 6.0 * d0123.Length;
-            }
-            _jitterSum += sum / _body.Length; _jitterN++;
+            bool hmdOk = trackers.Head.Tracked && trackers.Head.Position.IsFinite;
+            Still.Add(o, hmdOk ? trackers.Head.Position : (Vec3?)null, headError, lSole, rSole, time, advanced);
         }
 
         void Hand(bool tracked, TrackerSample c, float signedToWrist, Vec3 hand, float floor, float heightMap)
@@ -253,7 +236,7 @@ namespace GeoPose.Replay
         /// <summary>Hips height above the floor: mean, min, max.</summary>
         public (double? mean, double? min, double? max) PelvisHeight => Finite() > 0 ? (_pelvisSum / Finite(), _pelvisMin, _pelvisMax) : (null, null, null);
         /// <summary>Jitter of the body bones, m/s^3 (null with fewer than four advancing frames).</summary>
-        public double? Jitter => Mean(_jitterSum, _jitterN);
+        public double? Jitter => _jerk.Mean;
         /// <summary>Frames judged standing.</summary>
         public long StandingFrames => _standing;
         /// <summary>Foot contact over standing frames.</summary>

@@ -313,6 +313,14 @@ namespace GeoPose.Replay
                     j.WriteBoolean("eye_height_calibrated", r.EyeHeightCalibrated);
                     if (truth != null && !double.IsNaN(truth.TrackingEyeHeight)) Num(j, "eye_height_error_m", r.EyeHeight - truth.TrackingEyeHeight, 4);
                     Num(j, "jitter_m_per_s3", m.Jitter, 2);
+                    var still = m.Still;
+                    Num(j, "still_fraction", still.StillFraction, 4);
+                    Num(j, "hmd_jitter_m_per_s3", still.HmdJitter, 2);
+                    Num(j, "lower_body_jitter_m_per_s3", still.LowerBodyJitter, 2);
+                    Num(j, "foot_speed_while_still_m_per_s", still.FootSpeedWhileStill, 4);
+                    Num(j, "foot_lifts_per_min_while_still", still.FootLiftsPerMinuteWhileStill, 3);
+                    Num(j, "foot_contact_fraction_while_still", still.FootContactFractionWhileStill, 4);
+                    Num(j, "head_to_hmd_error_flicker_m", still.HeadErrorFlicker, 6);
                     Num(j, "ms_per_frame_mean", m.MsMean, 5);
                     Num(j, "ms_per_frame_p50", m.MsPercentile(50), 5);
                     Num(j, "ms_per_frame_p99", m.MsPercentile(99), 5);

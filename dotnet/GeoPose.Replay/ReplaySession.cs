@@ -48,6 +48,7 @@ namespace GeoPose.Replay
             s.Rig.ArmIK = o.ArmIK;
             s.Rig.GroundContact = o.Feet;
             s.Rig.FootLock = o.Feet;
+            s.Rig.Stance = o.Feet;
             s.Rig.FloorClamp = o.Feet;
             s.Rig.ScaleToUser = o.ScaleRigToUser;
             s.Rig.FloorHeight = o.FloorHeight;
@@ -60,7 +61,8 @@ namespace GeoPose.Replay
         {
             var settings = Settings(o);
             string other = o.Backend == Backends.Managed ? Backends.OnnxRuntime : Backends.Managed;
-            var r = new ModeResult { Kind = kind, Metrics = new AvatarMetrics(rig, settings.Rig) };
+            double bvhRate = o.BvhRate > 0 ? o.BvhRate : DefaultBvhRate(scan);
+            var r = new ModeResult { Kind = kind, Metrics = new AvatarMetrics(rig, settings.Rig, 1.0 / DefaultBvhRate(scan)) };
             using IPoseModel model = ReplayRunner.Open(o.Backend, kind, o.ModelDir);
             using IPoseModel otherModel = o.Compare ? ReplayRunner.Open(other, kind, o.ModelDir) : null;
             if (o.Warmup)
@@ -77,7 +79,6 @@ namespace GeoPose.Replay
                 otherDriver?.CalibrateHeight(o.EyeHeight);
             }
             var clock = new ReplayClock(settings.Pipeline.MaxGapSeconds, settings.Pipeline.NominalFrameSeconds);
-            double bvhRate = o.BvhRate > 0 ? o.BvhRate : DefaultBvhRate(scan);
             r.BvhRate = bvhRate;
             r.BvhPath = Path.Combine(o.OutDir, "geopose-" + modeName + ".bvh");
             var plots = o.Pictures ? new ReplayPlots(scan.Rows) : null;

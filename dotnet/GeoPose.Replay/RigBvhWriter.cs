@@ -63,12 +63,15 @@ namespace GeoPose.Replay
         /// <summary>The sampling rate, Hz.</summary>
         public double Rate => _rate;
 
-        /// <summary>After an input frame at replay time `time`: writes the pose once for every sample time up to it.</summary>
+        /// <summary>After an input frame at replay time `time`: writes the pose once for every sample time up to half a sample after it.</summary>
         public void Sample(double time, RigPose pose)
         {
             if (_done) throw new InvalidOperationException("the BVH is finished");
             bool built = false;
-            while (_next / _rate <= time + 1e-9)
+            // each sample takes the frame nearest to it, not the last one before it: with a headset's
+            // jittered frame times at the BVH's own rate, the last-before rule repeats one frame and
+            // skips the next now and then, a stutter the avatar does not have
+            while ((_next - 0.5) / _rate <= time + 1e-9)
             {
                 if (!built) { Build(pose); built = true; }
                 _motion.WriteLine(_line.ToString());

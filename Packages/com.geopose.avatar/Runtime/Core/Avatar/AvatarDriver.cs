@@ -24,6 +24,9 @@ namespace GeoPose.Core
             public float HistoryScale = float.NaN;
             public double LastSolveTime = double.NaN;
             public bool Pending;
+            // the last two model poses and the pose between them the rig is solved on
+            public AvatarPose Previous, Latest, Between;
+            public long LatestSteps = -1;
         }
 
         readonly PosePipeline _pipeline;
@@ -59,7 +62,14 @@ namespace GeoPose.Core
                     Output = new RigPose(rigs[i]),
                 };
             }
-            _pipeline = new PosePipeline(model, Skeleton.Canonical(), rigs.Length, _settings.Pipeline, ownsModel);
+            Skeleton skeleton = Skeleton.Canonical();
+            foreach (Avatar a in _avatars)
+            {
+                a.Previous = new AvatarPose(skeleton);
+                a.Latest = new AvatarPose(skeleton);
+                a.Between = new AvatarPose(skeleton);
+            }
+            _pipeline = new PosePipeline(model, skeleton, rigs.Length, _settings.Pipeline, ownsModel);
         }
 
         static RigDescription[] Repeat(RigDescription rig, int n)
@@ -132,7 +142,15 @@ namespace GeoPose.Core
                 Avatar a = _avatars[i];
                 if (!a.Pending) continue;
                 a.Pending = false;
-                AvatarPose pose = _pipeline.Pose(i);
+                AvatarPose model = _pipeline.Pose(i);
+                bool cut = restarted && (model.Time <= a.Latest.Time || model.Time - a.Latest.Time > _settings.Pipeline.MaxGapSeconds);
+                if (model.Steps != a.LatestSteps)
+                {
+                    a.Previous.CopyFrom(cut || a.LatestSteps < 0 ? model : a.Latest);
+                    a.Latest.CopyFrom(model);
+                    a.LatestSteps = model.Steps;
+                }
+                AvatarPose pose = _settings.InterpolateTicks ? Interpolate(a, _pipeline.InputTime(i)) : model;
                 double dt = double.IsNaN(a.LastSolveTime) ? 0.0 : pose.Time - a.LastSolveTime;
                 a.LastSolveTime = pose.Time;
                 if (restarted && (dt <= 0.0 || dt > _settings.Pipeline.MaxGapSeconds)) a.Solver.Reset();
@@ -147,6 +165,30 @@ namespace GeoPose.Core
                 };
                 a.Solver.Solve(in input, a.Output);
             }
+        }
+
+        // The rig is shown one model tick late, between the last two ticks, at the display frame's
+        // time minus the tick period: on a 72/90/120 Hz display the body then moves every frame
+        // instead of holding one frame in three (the model runs at 60 Hz). The head, hands and the
+        // eyes' placement still follow this frame's trackers.
+        AvatarPose Interpolate(Avatar a, double now)
+        {
+            AvatarPose p0 = a.Previous, p1 = a.Latest, o = a.Between;
+            double period = p1.Time - p0.Time;
+            if (!(period > 1e-6) || period > _settings.Pipeline.MaxGapSeconds) return p1;
+            float t = (float)Math.Min(1.0, Math.Max(0.0, (now - p1.Time) / period));
+            o.PelvisPosition = Vec3.Lerp(p0.PelvisPosition, p1.PelvisPosition, t);
+            o.PelvisRotation = Quat.Slerp(p0.PelvisRotation, p1.PelvisRotation, t);
+            for (int j = 0; j < o.GlobalRotations.Length; j++)
+            {
+                o.GlobalRotations[j] = Quat.Slerp(p0.GlobalRotations[j], p1.GlobalRotations[j], t);
+                o.GlobalMatrices[j] = o.GlobalRotations[j].ToMat3();
+            }
+            for (int j = 0; j < o.Positions.Length; j++) o.Positions[j] = Vec3.Lerp(p0.Positions[j], p1.Positions[j], t);
+            o.Time = p0.Time + t * period;
+            o.Steps = p1.Steps;
+            o.Held = p1.Held;
+            return o;
         }
 
         /// <summary>The single-avatar path: <see cref="Submit"/> for avatar 0, then <see cref="Update"/>. Returns avatar 0's rig pose.</summary>
@@ -176,6 +218,7 @@ namespace GeoPose.Core
             a.LastTime = double.NaN;
             a.LastSolveTime = double.NaN;
             a.HistoryScale = float.NaN;
+            a.LatestSteps = -1;
             _pipeline.Restart(avatar);
         }
 

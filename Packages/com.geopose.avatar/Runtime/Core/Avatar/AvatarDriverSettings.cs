@@ -18,6 +18,8 @@ namespace GeoPose.Core
         public bool AutoCalibrateHeight = true;
         /// <summary>Standing eye height of the training data, metres: inputs are scaled to it (the resource set's constant).</summary>
         public float TrainingEyeHeight = 1.555f;
+        /// <summary>Solve the rig every display frame on the pose between the last two model ticks (one 60 Hz tick late), not on the latest tick: no 60 Hz cadence on 72/90/120 Hz displays.</summary>
+        public bool InterpolateTicks = true;
         /// <summary>Guard and smoothing of the pose pipeline.</summary>
         public PipelineSettings Pipeline = new PipelineSettings();
         /// <summary>The retarget solve.</summary>

@@ -33,6 +33,8 @@ namespace GeoPose.Core
         public float FootLockSpeed = 0.25f;
         /// <summary>How far the predicted foot may drift from its lock before it is released, metres at the training eye height (scaled with the user).</summary>
         public float FootLockRelease = 0.12f;
+        /// <summary>While the player stands, keep the feet on fixed plants and step procedurally (<see cref="FootStance"/>); the network's feet lead while the player walks. Needs <see cref="GroundContact"/>.</summary>
+        public bool Stance = true;
         /// <summary>Distance from the wrist to the controller's tracked point along the hand at the training scale, metres (conventions.md: 0.08).</summary>
         public float ControllerToWrist = 0.08f;
         /// <summary>Height of the floor in tracking space, metres (0: the XR origin's floor).</summary>

@@ -32,12 +32,15 @@ namespace GeoPose.Core
     /// <item>ground contact: the lower foot is brought onto the floor when it is within
     /// <see cref="RigSettings.GroundContactRange"/> (the other moves with it, never below the
     /// floor), a still foot is pinned (foot lock), both by two-bone leg IK; the floor clamp lifts
-    /// the hips if a foot still sinks;</item>
+    /// the hips if a foot still sinks, or any other bone (a lying body);</item>
+    /// <item>while the player stands (<see cref="RigSettings.Stance"/>), the feet on the fixed
+    /// plants of a <see cref="FootStance"/> instead, the hips held still over them and the spine
+    /// giving so the eyes stay on the HMD (avatar-driver.md, "Stance");</item>
     /// <item>two-bone arm IK so each hand lands on its controller's wrist target; a target beyond the
     /// arm's reach first turns the collar bone towards it (at most <see cref="MaxCollarTurnDegrees"/>),
     /// as a shoulder does when a real arm stretches.</item>
     /// </list>
-    /// Keeps the foot-lock state between frames; allocation-free after construction; never NaN.
+    /// Keeps the foot-lock and stance state between frames; allocation-free after construction; never NaN.
     /// </summary>
     public sealed class RigSolver
     {
@@ -52,12 +55,39 @@ namespace GeoPose.Core
         /// <summary>How far the body may drop below the head's placement so a standing foot reaches the floor, metres on the rig's own scale.</summary>
         public const float MaxContactDrop = 0.03f;
 
+        /// <summary>How far a planted foot may rise onto its toes before the body drops for it, metres at the training eye height.</summary>
+        public const float HeelRise = 0.012f;
+
+        /// <summary>Time constant of the body's drop towards the standing feet, seconds.</summary>
+        public const float DropSeconds = 0.2f;
+
+        /// <summary>Time constant of the hips' horizontal place while the stance holds the feet, seconds.</summary>
+        public const float HipsSeconds = 0.5f;
+
+        /// <summary>Time constant of the pelvis's rotation while the stance holds the feet, seconds.</summary>
+        public const float PelvisSeconds = 0.15f;
+
+        /// <summary>How far the spine's lean may carry the eyes from over the hips' held place, metres at the training eye height.</summary>
+        public const float MaxSpineLean = 0.2f;
+
+        const int StraightenSteps = 3;
+
+        /// <summary>Fraction of a leg's reach from which its IK target is approached softly (never quite straight).</summary>
+        public const float SoftReachStart = 0.995f;
+
         /// <summary>How far a collar bone may turn to bring its shoulder within reach of the hand's target, degrees.</summary>
         public const float MaxCollarTurnDegrees = 35f;
 
         readonly int _hips, _head, _lCollar, _lUpper, _lLower, _lHand, _rCollar, _rUpper, _rLower, _rHand;
         readonly int _lHip, _lKnee, _lAnkle, _rHip, _rKnee, _rAnkle;
         FootState _leftFoot, _rightFoot;
+        readonly FootStance _stance = new FootStance();
+        readonly bool[] _feet;   // the ankles and the bones below them
+        float _drop; bool _hasDrop;
+        readonly int _spine;
+        readonly bool[] _upper;  // the spine's root and every bone above it
+        Vec3 _hips0; bool _hasHips;
+        Quat _pelvis = Quat.Identity; bool _hasPelvis;
 
         /// <summary>Creates a solver for a rig; <paramref name="settings"/> is read every frame (live tuning).</summary>
         public RigSolver(RigDescription rig, RigSettings settings)
@@ -70,7 +100,19 @@ namespace GeoPose.Core
             _rUpper = rig.BoneOf(10); _rLower = rig.BoneOf(11); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
             _lHip = rig.BoneOf(12); _lKnee = rig.BoneOf(13); _rHip = rig.BoneOf(14); _rKnee = rig.BoneOf(15);
             _lAnkle = rig.BoneOf(16); _rAnkle = rig.BoneOf(17);
+            _spine = rig.BoneOf(1);
+            _upper = new bool[rig.BoneCount];
+            for (int b = 0; b < rig.BoneCount && _spine >= 0; b++)
+                for (int x = b; x >= 0; x = rig.Parent(x))
+                    if (x == _spine) { _upper[b] = true; break; }
+            _feet = new bool[rig.BoneCount];
+            for (int b = 0; b < rig.BoneCount; b++)
+                for (int x = b; x >= 0; x = rig.Parent(x))
+                    if (x == _lAnkle || x == _rAnkle) { _feet[b] = true; break; }
         }
+
+        /// <summary>The stance's state (the plants, whether the player walks).</summary>
+        public FootStance Stance => _stance;
 
         /// <summary>The rig solved for.</summary>
         public RigDescription Rig => _rig;
@@ -78,11 +120,14 @@ namespace GeoPose.Core
         /// <summary>The settings read each frame.</summary>
         public RigSettings Settings => _settings;
 
-        /// <summary>Forgets the foot locks (after a teleport or a restart).</summary>
+        /// <summary>Forgets the foot locks, the stance's plants and the body's drop (after a teleport or a restart).</summary>
         public void Reset()
         {
             _leftFoot = default(FootState);
             _rightFoot = default(FootState);
+            _stance.Reset();
+            _drop = 0f; _hasDrop = false;
+            _hasHips = false; _hasPelvis = false;
         }
 
         /// <summary>Solves one frame into <paramref name="output"/> (a pose made for this rig).</summary>
@@ -143,8 +188,47 @@ namespace GeoPose.Core
                 }
             }
 
-            // 4. Legs: ground contact and foot lock by leg IK, then the floor clamp.
+            // 3b. While the stance holds the feet, the hips keep still over them: their horizontal
+            // place follows the eyes' placement only slowly (HipsSeconds), their height stays where
+            // the legs reach the plants, and the spine gives the difference (the upper body swings
+            // about the spine's root towards the HMD), as a standing player leans and dodges from the
+            // waist instead of sliding the feet.
             float dt = MathUtil.IsFinite(input.DeltaTime) && input.DeltaTime > 1e-4f && input.DeltaTime < 1f ? input.DeltaTime : 0f;
+            Vec3 full = p[_hips];
+            if (!_hasHips) { _hips0 = full; _hasHips = true; }
+            _hips0 += new Vec3(full.X - _hips0.X, 0f, full.Z - _hips0.Z) * SolverMath.SmoothingAlpha(dt, HipsSeconds);
+            Vec3 lean = SolverMath.ClampLength(new Vec3(full.X - _hips0.X, 0f, full.Z - _hips0.Z), MaxSpineLean / s);
+            _hips0 = new Vec3(full.X - lean.X, full.Y, full.Z - lean.Z);
+            float hold = set.Stance && set.GroundContact && headOk && set.HeadPositionMaxShift > 0f ? _stance.Weight : 0f;
+            // the pelvis turns smoothly too (PelvisSeconds): its hip joints and the knees' plane
+            // would otherwise carry the network's frame-to-frame wobble into the planted legs
+            _pelvis = _hasPelvis ? Quat.Slerp(_pelvis, pelvis, SolverMath.SmoothingAlpha(dt, PelvisSeconds)) : pelvis;
+            _hasPelvis = true;
+            if (hold > 0f)
+            {
+                pelvis = Quat.Slerp(pelvis, _pelvis, hold);
+                g[_hips] = RetargetMath.BoneWorld(Quat.Identity, pelvis, _rig.RestRotation(_hips));
+                ForwardKinematics(g, p, p[_hips], f);
+            }
+            if (hold > 0f && _spine >= 0)
+            {
+                float lift = Math.Max(0f, Math.Min(Above(p, _lHip, _lKnee, _lAnkle, _stance.Left), Above(p, _rHip, _rKnee, _rAnkle, _stance.Right)));
+                Vec3 move = (lean + new Vec3(0f, Math.Min(lift, MaxSpineLean / s), 0f)) * -hold;
+                if (move.LengthSquared > 1e-10f)
+                {
+                    Translate(p, move);
+                    Straighten(g, p, f, pose, output.HeadTarget, hold);
+                    Vec3 eye = Eye(g, p, f), root = p[_spine];
+                    Quat swing = SolverMath.FromTo(eye - root, output.HeadTarget - root);
+                    for (int b = 0; b < g.Length; b++)
+                        if (_upper[b] && !(b == _head && set.HeadRotation)) g[b] = (swing * g[b]).Normalized;
+                    ForwardKinematics(g, p, p[_hips], f);
+                    Translate(p, SolverMath.ClampLength(output.HeadTarget - Eye(g, p, f), set.HeadPositionMaxShift / s));
+                }
+            }
+
+            // 4. Legs: ground contact and foot lock by leg IK (the network's feet), the stance's
+            // plants while the player stands, then the floor clamp.
             float lSole = p[_lAnkle].Y - ankle - floor, rSole = p[_rAnkle].Y - ankle - floor;
             float lower = Math.Min(lSole, rSole);
             float dy = 0f;
@@ -163,28 +247,66 @@ namespace GeoPose.Core
                 Lock(ref _leftFoot, ref lTarget, lGround || (!set.GroundContact && lSole < 0.04f / s), dt, s);
                 Lock(ref _rightFoot, ref rTarget, rGround || (!set.GroundContact && rSole < 0.04f / s), dt, s);
             }
-            Vec3 knee = pelvis * new Vec3(0f, 0f, 0.1f * f); // knees bend forward
-            bool moved = Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
-            moved |= Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
-            if (moved) ForwardKinematics(g, p, p[_hips], f);
-            if (dy != 0f)
+            // the feet that must reach their targets (the body drops for them): the lower foot on the
+            // floor, or every planted foot of the stance
+            bool lReach = dy != 0f && lSole <= rSole, rReach = dy != 0f && lSole > rSole;
+            if (set.Stance && set.GroundContact)
             {
-                // The floor foot's leg is too short from where the head put the hips (a rig whose
-                // legs are short for its eye height): lower the body by what is missing, at most
-                // MaxContactDrop, so the foot stands rather than floats; the eyes give way first.
-                bool left = lSole <= rSole;
-                float miss = left ? p[_lAnkle].Y - lTarget.Y : p[_rAnkle].Y - rTarget.Y;
-                if (miss > 1e-4f)
+                var st = new FootStance.Input
                 {
-                    Translate(p, new Vec3(0f, -Math.Min(miss, MaxContactDrop * f), 0f));
-                    Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
-                    Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
-                    ForwardKinematics(g, p, p[_hips], f);
+                    Hips = p[_hips], Pelvis = pelvis,
+                    LeftHip = p[_lHip], RightHip = p[_rHip],
+                    LeftAnkle = lTarget, RightAnkle = rTarget,
+                    LeftFoot = pose.GlobalRotations[16], RightFoot = pose.GlobalRotations[17],
+                    LeftLeg = LegLength(p, _lHip, _lKnee, _lAnkle), RightLeg = LegLength(p, _rHip, _rKnee, _rAnkle),
+                    Head = output.HeadTarget, HeadTracked = headOk,
+                    UprightHeight = FootStance.UprightFraction * _rig.EyeHeight * f,
+                    AnkleY = floor + ankle, Floor = floor, MaxDrop = MaxContactDrop * f + HeelRise / s, Scale = s, DeltaTime = dt,
+                };
+                _stance.Update(in st, out Vec3 lPlant, out Quat lHeading, out Vec3 rPlant, out Quat rHeading);
+                float w = _stance.Weight;
+                if (w > 0f)
+                {
+                    lTarget = Vec3.Lerp(lTarget, lPlant, w);
+                    rTarget = Vec3.Lerp(rTarget, rPlant, w);
+                    g[_lAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[16], lHeading, w), _rig.RestRotation(_lAnkle));
+                    g[_rAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[17], rHeading, w), _rig.RestRotation(_rAnkle));
+                    bool lStands = w >= 0.5f && !_stance.Left.Stepping, rStands = w >= 0.5f && !_stance.Right.Stepping;
+                    lGround = lStands; rGround = rStands;
+                    lReach = lStands; rReach = rStands;
                 }
+            }
+            Vec3 knee = pelvis * new Vec3(0f, 0f, 0.1f * f); // knees bend forward
+            Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
+            Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
+            ForwardKinematics(g, p, p[_hips], f);
+            // The standing feet's legs are too short from where the head put the hips (the network's
+            // pelvis too high for its legs, the spine already straight, or the soft reach holding a
+            // knee short of straight): a planted foot first rises onto its toes by at most HeelRise,
+            // then the body drops by the rest, at most MaxContactDrop, so the feet stand rather than
+            // float and the eyes give way last. The give eases in and out over DropSeconds: a drop
+            // that follows each frame's knee flickers the eyes against the HMD.
+            float heelMax = _stance.Weight >= 0.5f && set.Stance && set.GroundContact ? HeelRise / s : 0f;
+            float miss = Math.Max(lReach ? p[_lAnkle].Y - lTarget.Y : 0f, rReach ? p[_rAnkle].Y - rTarget.Y : 0f);
+            float wanted = MathUtil.Clamp(miss, 0f, MaxContactDrop * f + heelMax);
+            _drop = _hasDrop ? _drop + (wanted - _drop) * SolverMath.SmoothingAlpha(dt, DropSeconds) : wanted;
+            _hasDrop = true;
+            float heel = Math.Min(_drop, heelMax), drop = _drop - heel;
+            if (_drop > 1e-5f)
+            {
+                if (lReach) lTarget.Y += heel;
+                if (rReach) rTarget.Y += heel;
+                Translate(p, new Vec3(0f, -drop, 0f));
+                Leg(g, p, _lHip, _lKnee, _lAnkle, lTarget, knee);
+                Leg(g, p, _rHip, _rKnee, _rAnkle, rTarget, knee);
+                ForwardKinematics(g, p, p[_hips], f);
             }
             if (set.FloorClamp)
             {
-                float lowest = Math.Min(p[_lAnkle].Y, p[_rAnkle].Y) - ankle - floor;
+                // no sole below the floor, and no other bone either (a body lying on it)
+                float lowest = Math.Min(p[_lAnkle].Y - ankle, p[_rAnkle].Y - ankle) - floor;
+                for (int b = 0; b < p.Length; b++)
+                    if (_rig.UnderHips[b] && !_feet[b]) lowest = Math.Min(lowest, p[b].Y - floor);
                 if (lowest < 0f) Translate(p, new Vec3(0f, -lowest, 0f));
             }
 
@@ -219,8 +341,8 @@ namespace GeoPose.Core
             output.EyePoint = Eye(g, p, f);
             output.LeftSoleHeight = p[_lAnkle].Y - ankle - floor;
             output.RightSoleHeight = p[_rAnkle].Y - ankle - floor;
-            output.LeftFootGrounded = lGround || _leftFoot.Locked;
-            output.RightFootGrounded = rGround || _rightFoot.Locked;
+            output.LeftFootGrounded = lGround || (_stance.Weight < 0.5f && _leftFoot.Locked);
+            output.RightFootGrounded = rGround || (_stance.Weight < 0.5f && _rightFoot.Locked);
             output.Time = pose.Time;
             output.Frames++;
         }
@@ -257,7 +379,76 @@ namespace GeoPose.Core
             return true;
         }
 
-        static bool Leg(Quat[] g, Vec3[] p, int hip, int knee, int ankle, Vec3 target, Vec3 hint) => Chain(g, p, hip, knee, ankle, target, hint);
+        // The ankle aims short of a target near the leg's full reach, approaching it exponentially
+        // (soft IK): a two-bone solve snaps the knee straight and back as the target crosses the
+        // reach, which a standing leg does many times a second.
+        static bool Leg(Quat[] g, Vec3[] p, int hip, int knee, int ankle, Vec3 target, Vec3 hint)
+        {
+            if (!target.IsFinite || Vec3.Distance(target, p[ankle]) < 1e-5f) return false;
+            float reach = LegLength(p, hip, knee, ankle), start = SoftReachStart * reach, room = reach - start;
+            Vec3 d = target - p[hip];
+            float len = d.Length;
+            if (len > start && room > 1e-5f)
+                target = p[hip] + d * ((start + room * (1f - (float)Math.Exp(-(len - start) / room))) / len);
+            return Chain(g, p, hip, knee, ankle, target, hint);
+        }
+
+        // The hips held low enough for the planted legs leave the eyes short of the HMD when the
+        // network's spine is bent: unbend it (each spine and neck joint towards straight by the same
+        // fraction, found by bisection) until the eye point is as far from the spine's root as the
+        // HMD is, at most straight; the caller's swing then points it at the HMD.
+        void Straighten(Quat[] g, Vec3[] p, float f, AvatarPose pose, Vec3 hmd, float weight)
+        {
+            Vec3 root = p[_spine];
+            float want = Vec3.Distance(hmd, root);
+            if (Vec3.Distance(Eye(g, p, f), root) >= want) return;
+            float lo = 0f, hi = 1f, dLo = Vec3.Distance(Eye(g, p, f), root);
+            SpineAt(g, p, f, pose, hi * weight);
+            float dHi = Vec3.Distance(Eye(g, p, f), root);
+            if (dHi <= want) return;
+            for (int i = 0; i < StraightenSteps; i++)
+            {
+                float mid = 0.5f * (lo + hi);
+                SpineAt(g, p, f, pose, mid * weight);
+                float d = Vec3.Distance(Eye(g, p, f), root);
+                if (d > want) { hi = mid; dHi = d; } else { lo = mid; dLo = d; }
+            }
+            // the last bracket interpolated: a bisection's steps alone would move the body by their
+            // size from one frame to the next
+            float k = dHi - dLo > 1e-7f ? lo + (hi - lo) * (want - dLo) / (dHi - dLo) : hi;
+            SpineAt(g, p, f, pose, MathUtil.Clamp(k, lo, hi) * weight);
+        }
+
+        // the spine and neck joints' local rotations (canonical) a fraction k of the way to straight
+        void SpineAt(Quat[] g, Vec3[] p, float f, AvatarPose pose, float k)
+        {
+            Quat parentIn = pose.GlobalRotations[0];
+            Quat parent = Quat.Slerp(parentIn, FootStance.Yaw(parentIn), k);
+            for (int slot = 1; slot <= 4; slot++)
+            {
+                Quat c = pose.GlobalRotations[slot];
+                Quat local = parentIn.Conjugate * c;
+                parentIn = c;
+                parent = (parent * Quat.Slerp(local, Quat.Identity, k)).Normalized;
+                int b = _rig.BoneOf(slot);
+                if (b >= 0) g[b] = RetargetMath.BoneWorld(Quat.Identity, parent, _rig.RestRotation(b));
+            }
+            ForwardKinematics(g, p, p[_hips], f);
+        }
+
+        // How far the hips stand above the height from which the leg reaches its plant at the soft
+        // reach (negative: below it; 0 for a foot not planted).
+        static float Above(Vec3[] p, int hip, int knee, int ankle, in FootStance.Foot foot)
+        {
+            if (foot.Stepping) return float.PositiveInfinity;
+            float reach = SoftReachStart * LegLength(p, hip, knee, ankle);
+            Vec3 d = p[hip] - foot.Plant;
+            float h2 = d.X * d.X + d.Z * d.Z;
+            if (h2 >= reach * reach) return 0f;
+            return d.Y - (float)Math.Sqrt(reach * reach - h2);
+        }
+
+        static float LegLength(Vec3[] p, int hip, int knee, int ankle) => Vec3.Distance(p[hip], p[knee]) + Vec3.Distance(p[knee], p[ankle]);
 
         // A target beyond the arm's reach: turn the collar towards it by the smallest angle (found by
         // bisection, at most MaxCollarTurnDegrees) that brings the shoulder within reach. The arm's

@@ -72,6 +72,9 @@ namespace GeoPose.Core
         /// <summary>The latest pose of an avatar (the rest pose until its first step). Overwritten by Update.</summary>
         public AvatarPose Pose(int avatar) => _slots[avatar].Pose;
 
+        /// <summary>An avatar's input clock at its latest submitted frame, seconds (the clock <see cref="AvatarPose.Time"/> is on).</summary>
+        public double InputTime(int avatar) => _slots[avatar].Guard.Time;
+
         /// <summary>
         /// Queues one avatar's tracker frame (time in seconds, any rate). Never throws for bad data;
         /// call Update before more than 35 ticks (0.58 s) of frames have queued.

@@ -62,6 +62,9 @@ namespace GeoPose.Core
             Reset();
         }
 
+        /// <summary>The guard's clock at the last processed frame, seconds (0 before any).</summary>
+        public double Time => _cleanTime;
+
         /// <summary>Trackers lost in the last processed frame, as bits (1 head, 2 left, 4 right).</summary>
         public int LostMask { get; private set; }
 

@@ -141,11 +141,13 @@ namespace GeoPose.Core.Tests.Avatar
                 Assert.That(p.LeftFootGrounded && p.RightFootGrounded, Is.True);
             }
             // hips 5 cm above the standing height: the body drops by at most RigSolver.MaxContactDrop
-            // (3 cm on this unscaled rig) towards the floor, the feet hang by the rest (no stretching)
+            // (3 cm on this unscaled rig) towards the floor, the feet hang by the rest (no stretching;
+            // the soft reach holds the knee short of straight by at most its last fraction of the leg)
             var high = new AvatarPose(Skeleton.Canonical());
             high.PelvisPosition = new Vec3(0f, 1.00f, 0f);
             RigPose hung = Solve(rig, s, high, default);
-            Assert.That(hung.LowestSoleHeight, Is.EqualTo(0.05f - RigSolver.MaxContactDrop).Within(1e-3f));
+            float leg = rig.RestPosition(rig.BoneOf(12)).Y - rig.RestPosition(rig.BoneOf(16)).Y;
+            Assert.That(hung.LowestSoleHeight, Is.InRange(0.05f - RigSolver.MaxContactDrop - 1e-3f, 0.05f - RigSolver.MaxContactDrop + (1f - RigSolver.SoftReachStart) * leg));
             Assert.That(hung.HipsPosition.Y, Is.EqualTo(1.00f - RigSolver.MaxContactDrop).Within(1e-3f));
             // off the floor further than the contact range (a jump): left in the air
             high.PelvisPosition = new Vec3(0f, 1.30f, 0f);
