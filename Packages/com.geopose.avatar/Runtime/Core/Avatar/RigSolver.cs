@@ -286,10 +286,12 @@ namespace GeoPose.Core
             // then the body drops by the rest, at most MaxContactDrop, so the feet stand rather than
             // float and the eyes give way last. The give eases in and out over DropSeconds: a drop
             // that follows each frame's knee flickers the eyes against the HMD.
-            float heelMax = _stance.Weight >= 0.5f && set.Stance && set.GroundContact ? HeelRise / s : 0f;
+            // (while walking the drop follows at once: a foot that swings through its reach lags otherwise)
+            bool standing = _stance.Weight >= 0.5f && set.Stance && set.GroundContact;
+            float heelMax = standing ? HeelRise / s : 0f;
             float miss = Math.Max(lReach ? p[_lAnkle].Y - lTarget.Y : 0f, rReach ? p[_rAnkle].Y - rTarget.Y : 0f);
             float wanted = MathUtil.Clamp(miss, 0f, MaxContactDrop * f + heelMax);
-            _drop = _hasDrop ? _drop + (wanted - _drop) * SolverMath.SmoothingAlpha(dt, DropSeconds) : wanted;
+            _drop = _hasDrop && standing ? _drop + (wanted - _drop) * SolverMath.SmoothingAlpha(dt, DropSeconds) : wanted;
             _hasDrop = true;
             float heel = Math.Min(_drop, heelMax), drop = _drop - heel;
             if (_drop > 1e-5f)
