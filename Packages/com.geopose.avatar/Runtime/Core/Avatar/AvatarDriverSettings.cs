@@ -25,6 +25,8 @@ namespace GeoPose.Core
         public ControllerPrior ControllerPrior;
         /// <summary>Measure the user's standing eye height automatically (see <see cref="HeightCalibration"/>).</summary>
         public bool AutoCalibrateHeight = true;
+        /// <summary>Solve the rig every display frame on the pose between the last two model ticks (one 60 Hz tick late), not on the latest tick: no 60 Hz cadence on 72/90/120 Hz displays.</summary>
+        public bool InterpolateTicks = true;
         /// <summary>Guard and smoothing of the pose pipeline.</summary>
         public PipelineSettings Pipeline = new PipelineSettings();
         /// <summary>The retarget solve.</summary>

@@ -42,6 +42,8 @@ namespace GeoPose.Core
         public float FootLockRelease = 0.12f;
         /// <summary>Range of <see cref="FootLockRelease"/>, metres.</summary>
         public const float FootLockReleaseMin = 0f, FootLockReleaseMax = 1f;
+        /// <summary>While the player stands, keep the feet on fixed plants and step procedurally (<see cref="FootStance"/>); the network's feet lead while the player walks. Needs <see cref="GroundContact"/>.</summary>
+        public bool Stance = true;
         /// <summary>Distance from the wrist to the controller's tracked point along the hand at the training scale, metres (conventions.md: 0.08).</summary>
         public float ControllerToWrist = 0.08f;
         /// <summary>Range of <see cref="ControllerToWrist"/>, metres.</summary>
