@@ -98,6 +98,10 @@ namespace GeoPose.Avatar
         [Tooltip("Measure the user's standing eye height automatically while they stand and look ahead.")]
         public bool autoCalibrateHeight = true;
 
+        /// <summary>Solve the rig every display frame between the last two model ticks (one tick late): no 60 Hz cadence on 72-120 Hz displays.</summary>
+        [Tooltip("Solve the rig every display frame between the last two 60 Hz model ticks (the body one tick late, head and hands current): no 60 Hz cadence on 72-120 Hz displays.")]
+        public bool interpolateTicks = true;
+
         /// <summary>The input guard and the output smoothing.</summary>
         [Tooltip("The input guard (teleports, lost and frozen trackers, broken clocks) and the output smoothing.")]
         public PipelineOptions pipeline = new PipelineOptions();
@@ -245,6 +249,7 @@ namespace GeoPose.Avatar
             rig.CopyTo(_settings.Rig);
             deviceOffsets.CopyTo(_settings.DeviceOffsets);
             _settings.AutoCalibrateHeight = autoCalibrateHeight;
+            _settings.InterpolateTicks = interpolateTicks;
             return null;
         }
 

@@ -46,6 +46,10 @@ namespace GeoPose.Avatar
         [Tooltip("Lift the hips so no foot goes below the floor.")]
         public bool floorClamp = Defaults.FloorClamp;
 
+        /// <summary>While the player stands, keep the feet on fixed plants and step procedurally (needs groundContact).</summary>
+        [Tooltip("While the player stands, keep the feet on fixed plants and step when the body leaves them (needs Ground Contact); the network's legs lead while the player walks.")]
+        public bool stance = Defaults.Stance;
+
         /// <summary>Pin a foot that stands still on the floor, to stop foot sliding.</summary>
         [Tooltip("Pin a foot that stands still on the floor (leg IK), to stop foot sliding.")]
         public bool footLock = Defaults.FootLock;
@@ -71,7 +75,7 @@ namespace GeoPose.Avatar
         {
             s.ScaleToUser = scaleToUser; s.ArmIK = armIK; s.HandRotation = handRotation; s.HeadRotation = headRotation;
             s.HeadPositionMaxShift = headPositionMaxShift; s.GroundContact = groundContact; s.GroundContactRange = groundContactRange;
-            s.FloorClamp = floorClamp; s.FootLock = footLock; s.FootLockSpeed = footLockSpeed; s.FootLockRelease = footLockRelease;
+            s.FloorClamp = floorClamp; s.Stance = stance; s.FootLock = footLock; s.FootLockSpeed = footLockSpeed; s.FootLockRelease = footLockRelease;
             s.ControllerToWrist = controllerToWrist; s.FloorHeight = floorHeight;
         }
     }

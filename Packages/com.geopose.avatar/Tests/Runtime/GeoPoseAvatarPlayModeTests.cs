@@ -176,6 +176,7 @@ namespace GeoPose.Tests.Unity
             var avatar = AddAvatar(source, PoseBackend.Managed, a =>
             {
                 a.rig.headPositionMaxShift = 0f; a.rig.groundContact = false; a.rig.floorClamp = false; a.rig.footLock = false;
+                a.interpolateTicks = false;   // the interpolated pose is one tick late against the truth
             });
             Transform hips = _rig.GetBoneTransform(HumanBodyBones.Hips);
             int counted = 0;
