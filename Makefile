@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer viewer-size demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings
+.PHONY: driver-report setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer viewer-size demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -249,3 +249,12 @@ bench-mono: setup-dotnet setup-mono
 	  else dotnet dotnet/GeoPose.MonoBench/bin/Release/net10.0/GeoPose.MonoBench.dll $$W $$R $$m 10; fi || exit 1; \
 	done; done > "$(MONO_OUT)/results.jsonl"
 	$(PY) tools/bench_mono.py "$(MONO_OUT)/results.jsonl" "$(PKG)/Documentation~/benchmarks-mono.md"
+
+# The avatar as a user sees it on the recordings the docs quote (the demo, the training-side clip,
+# arms over a standing body, every real recording under ../shared/recordings), both modes, with the
+# component's defaults: Documentation~/evaluation/driver-report.{json,md}. The docs' measured spans
+# read the JSON (`make docs`).
+driver-report: setup-dotnet
+	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
+	$(PY) tools/driver_report.py $(REPLAY_DLL) "$(RECORDINGS)" "$(REPORT)"
+	$(PY) tools/docs.py

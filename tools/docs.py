@@ -32,6 +32,7 @@ ALIASES = {
     "paper": (DOCS / "evaluation" / "report-paper.json", "make evaluate"),
     "replay": (PKG / "Tests" / "Data~" / "replay-truth.json", "make ship"),
     "bounds": (PKG / "Tests" / "Data~" / "avatar-bounds.json", "hand-set bounds the tests assert"),
+    "driver": (DOCS / "evaluation" / "driver-report.json", "make driver-report"),
 }
 
 # Pages written whole by a command; each names it at its top.

@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""`make driver-report`: the avatar as a user sees it, measured by the replay CLI with the
+component's defaults on the recordings the docs quote, into Documentation~/evaluation/
+driver-report.json (the summaries, which the docs' measured spans read) and driver-report.md.
+
+Usage: driver_report.py REPLAY_DLL REAL_RECORDING_DIR OUT_DIR
+"""
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "Packages" / "com.geopose.avatar" / "Tests" / "Data~"
+
+# name -> (recording, truth or None, what it is)
+CASES = {
+    "demo": (DATA / "replay.csv", DATA / "replay-truth.json",
+             "CMU 09_12, a trial of the held-out split's test side, 8.2 s at 60 Hz (`make demo`'s recording)"),
+    "train-clip": (DATA / "train-clip.csv", DATA / "train-clip-truth.json",
+                   "CMU 131_01, a training-side trial: standing, then walking; 8.2 s at 60 Hz"),
+    "arms-over-standing": (DATA / "arms-over-standing" / "arms-over-standing.csv",
+                           DATA / "arms-over-standing" / "arms-over-standing-truth.json",
+                           "CMU 29_07 standing with the arms of 17_10 boxing, 4 s at 90 Hz"),
+}
+MODES = ("streaming", "windowed")
+# (key, label, scale, unit, digits)
+ROWS = [
+    ("hand_to_controller_error_mean_m", "hands to their wrist targets, mean", 100, "cm", 2),
+    ("head_to_hmd_error_mean_m", "eyes to the HMD, mean", 100, "cm", 2),
+    ("head_to_hmd_error_flicker_m", "eye error flicker, mean frame-to-frame change", 1000, "mm", 2),
+    ("foot_contact_fraction", "lower sole within 2 cm of the floor", 100, "%", 1),
+    ("foot_contact_fraction_standing", "... while standing", 100, "%", 1),
+    ("lowest_foot_point_mean_m", "lowest sole above the floor, mean", 100, "cm", 2),
+    ("still_fraction", "frames with the HMD still", 100, "%", 1),
+    ("foot_speed_while_still_m_per_s", "feet, mean horizontal speed while still", 1, "m/s", 3),
+    ("foot_lifts_per_min_while_still", "sole lifts over 5 cm per minute while still", 1, "", 1),
+    ("foot_contact_fraction_while_still", "lower sole within 2 cm while still", 100, "%", 1),
+    ("hmd_jitter_m_per_s3", "HMD jitter", 1, "m/s^3", 0),
+    ("lower_body_jitter_m_per_s3", "lower-body jitter", 1, "m/s^3", 0),
+    ("calibrated_eye_height_m", "calibrated eye height", 1, "m", 3),
+    ("mpjpe_cm", "MPJPE against the truth (canonical skeleton)", 1, "cm", 2),
+    ("nan_frames", "NaN frames", 1, "", 0),
+]
+
+
+def replay(dll, recording, truth, out):
+    cmd = ["dotnet", str(dll), "replay", str(recording), "--out", str(out), "--no-compare", "--no-pictures",
+           "--no-viewer", "--quiet"]
+    if truth is not None:
+        cmd += ["--truth", str(truth)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 3):        # 3: written, with a warning the summary lists
+        raise SystemExit(f"driver-report: {' '.join(cmd)} exited {r.returncode}:\n{r.stderr[-2000:]}")
+    return json.loads((Path(out) / "summary.json").read_text())
+
+
+def cell(summary, key, scale, digits):
+    v = summary.get(key)
+    return "-" if v is None else f"{v * scale:.{digits}f}"
+
+
+def main(dll, real_dir, out_dir):
+    cases = dict(CASES)
+    for rec in sorted(Path(real_dir).glob("*.csv*")):
+        cases[rec.name.split(".")[0]] = (rec, None, f"a real headset session ({rec.name}), no ground truth")
+    report = {"command": "make driver-report", "cases": {}}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, (rec, truth, what) in cases.items():
+            s = replay(dll, rec, truth, Path(tmp) / name)
+            report["cases"][name] = {"what": what, **{m: s[m] for m in MODES},
+                                     "warnings": s.get("warnings", [])}
+            print(f"driver-report: {name} done", file=sys.stderr)
+    out_dir = Path(out_dir)
+    (out_dir / "driver-report.json").write_text(json.dumps(report, indent=1, sort_keys=True) + "\n")
+    md = ["# The avatar as a user sees it: the driver on the docs' recordings", "",
+          "Command: `make driver-report` (the replay CLI, `dotnet/GeoPose.Demo replay`, with the component's "
+          "defaults, both modes; the summaries are in driver-report.json, whose keys tracker-formats.md "
+          "describes). Each table is streaming / windowed.", ""]
+    for name, c in report["cases"].items():
+        md += [f"## {name}", "", c["what"] + ".", "", "| measure | streaming | windowed |", "|---|---|---|"]
+        for key, label, scale, unit, digits in ROWS:
+            if c["streaming"].get(key) is None:
+                continue
+            u = f" {unit}" if unit else ""
+            md.append(f"| {label} | {cell(c['streaming'], key, scale, digits)}{u} | "
+                      f"{cell(c['windowed'], key, scale, digits)}{u} |")
+        md.append("")
+    (out_dir / "driver-report.md").write_text("\n".join(md))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        raise SystemExit(__doc__)
+    main(*sys.argv[1:])
