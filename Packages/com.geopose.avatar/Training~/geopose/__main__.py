@@ -67,6 +67,21 @@ def _pelvis_pitch(a):
     return 0
 
 
+def _smoothing_sweep(a):
+    import itertools
+    import sys as _sys
+    from .dataset import Dataset
+    from .evaluate import smoothing_sweep, sweep_report
+    from .smoothing import Smoothing
+    from .train import model_from_checkpoint
+    model_from_checkpoint(Path(a.model))
+    grid = [Smoothing(*v) for v in itertools.product(a.min_cutoff, a.beta, a.derivative_cutoff)]
+    rows = smoothing_sweep(Dataset.load(Path(a.dataset)), Path(a.model), Path(a.config), grid)
+    cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
+    print(sweep_report(rows, Path(a.out), cmd))
+    return 0
+
+
 def _acceptance(a):
     from .acceptance import main as acceptance_main
     return acceptance_main(a)
@@ -213,6 +228,17 @@ def main(argv=None) -> int:
     s.add_argument("--note", default="")
     s.add_argument("--name", default="", help="report file name without .md (default ablation-<split>)")
     s.set_defaults(fn=_ablation)
+
+    s = sub.add_parser("smoothing-sweep", help="one-euro settings on the validation runs, with and without tracker noise")
+    s.add_argument("--dataset", required=True)
+    s.add_argument("--model", required=True)
+    s.add_argument("--config", required=True, help="the model's training config (its validation runs)")
+    s.add_argument("--min-cutoff", type=float, nargs="+", default=[4.0])
+    s.add_argument("--beta", type=float, nargs="+", default=[0.7])
+    s.add_argument("--derivative-cutoff", type=float, nargs="+", default=[1.0])
+    s.add_argument("--out", required=True, help="the table (.md)")
+    s.add_argument("--command")
+    s.set_defaults(fn=_smoothing_sweep)
 
     s = sub.add_parser("acceptance", help="table of the runtime's bounds on the headset-like replays, per candidate")
     s.add_argument("--runs", required=True, help="folder of <candidate>/<recording>/summary.json")

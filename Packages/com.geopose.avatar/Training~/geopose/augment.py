@@ -112,14 +112,22 @@ class SequenceAugmenter:
             rc = r[:, :, 1:]
             p = torch.cat([p[:, :, :1], p[:, :, 1:] + (rc @ self.grip_p[:, None, :, :, None])[..., 0]], 2)
             r = torch.cat([r[:, :, :1], rc @ self.grip_r[:, None]], 2)
-        if c.noise_m > 0:
-            p = p + torch.randn(p.shape, generator=self.gen) * c.noise_m
-        if c.noise_deg > 0:
-            r = r @ _random_rotations((b, t, 3), np.radians(c.noise_deg), self.gen)
+        p, r = tracker_noise(p, r, c.noise_m, c.noise_deg, self.gen)
         s = self.scale[:, None, None, None]
         x = torch.cat([p * s, r[..., :, 0], r[..., :, 1]], -1).reshape(b, t, 27)
         y = torch.cat([y[..., 0:3] * self.scale[:, None, None], y[..., 3:]], -1)
         return x, y
+
+
+def tracker_noise(p: torch.Tensor, r: torch.Tensor, noise_m: float, noise_deg: float, gen: torch.Generator):
+    """Per-frame white tracker noise, the same for training and the evaluation's noisy rows: positions
+    (..., 3) get N(0, noise_m) per axis, rotations (..., 3, 3) turn by an N(0, noise_deg) angle about a
+    uniformly random axis of the tracker's own frame."""
+    if noise_m > 0:
+        p = p + torch.randn(p.shape, generator=gen) * noise_m
+    if noise_deg > 0:
+        r = r @ _random_rotations(r.shape[:-2], np.radians(noise_deg), gen)
+    return p, r
 
 
 def _sixd_to_mat(d: torch.Tensor) -> torch.Tensor:

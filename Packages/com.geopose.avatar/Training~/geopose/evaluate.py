@@ -6,20 +6,25 @@ Methods scored on the same frames:
   baseline-head-world (b)  the same network and training recipe fed head-relative world inputs
   baseline-hung-pelvis (a) no learning: pelvis hung below the HMD at a fixed ratio of its height,
                      facing the avatar frame's heading, every joint in the rest pose
+  ...-noisy          the streaming networks fed trackers with white noise and a lag (NOISE), the
+                     frame computed from those trackers as the runtime does; scored against the truth
 """
 from __future__ import annotations
 
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from . import features as F
 from . import geometry as g
 from . import jsonio
 from . import metrics as MX
 from . import skeleton as sk
+from .augment import tracker_noise
 from .dataset import Dataset, prepare
 from .constants import RATE_HZ
 from .inference import run_streaming, run_windowed
@@ -88,13 +93,47 @@ def baseline_hung(x, ratio):
 # The streaming networks once more as the runtime shows them: the pipeline's one-euro smoothing with
 # its defaults (smoothing.py), on the decoded pose, before the rig solve (which these metrics leave out).
 SMOOTHED = {"geopose-streaming": "geopose-streaming-smoothed",
-            "baseline-head-world-streaming": "baseline-head-world-streaming-smoothed"}
-ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "baseline-head-world-streaming",
-         "baseline-head-world-windowed", "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis")
+            "baseline-head-world-streaming": "baseline-head-world-streaming-smoothed",
+            "geopose-streaming-noisy": "geopose-streaming-noisy-smoothed",
+            "baseline-head-world-streaming-noisy": "baseline-head-world-streaming-noisy-smoothed"}
+ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-noisy",
+         "geopose-streaming-noisy-smoothed", "baseline-head-world-streaming", "baseline-head-world-windowed",
+         "baseline-head-world-streaming-smoothed", "baseline-head-world-streaming-noisy",
+         "baseline-head-world-streaming-noisy-smoothed", "baseline-hung-pelvis")
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Tracker error of the -noisy rows: per-frame white noise of 5 mm per axis and 1 deg on every
+    tracker, more than the shipped network's training augmentation (3 mm, 1 deg), and inputs that
+    arrive 2 frames (33 ms at 60 Hz) after the truth they are scored against, a tracking-to-display
+    delay that no pose prediction hides. The same draw (seeded per clip) feeds both networks."""
+    m: float = 0.005
+    deg: float = 1.0
+    lag_frames: int = 2
+    seed: int = 0
+
+
+def noisy_trackers(x, origin, m, clip: int, noise: Noise = Noise()):
+    """World tracker positions (T, 3, 3) and rotations (T, 3, 3, 3) of a clip's stored X as noisy,
+    lagged trackers report them: frame t shows the trackers of frame t - lag (the first frame held)."""
+    tp, tr = F.decode_trackers(x, origin, m)
+    gen = torch.Generator().manual_seed(noise.seed * 100003 + clip)
+    p, r = tracker_noise(torch.from_numpy(tp).float(), torch.from_numpy(tr).float(), noise.m, noise.deg, gen)
+    idx = np.maximum(np.arange(len(tp)) - noise.lag_frames, 0)
+    return p.numpy()[idx], r.numpy()[idx]
+
+
+def noisy_inputs(x, origin, m, clip: int, head_world: bool, noise: Noise = Noise()):
+    """(X, origin, M) that the runtime computes from noisy_trackers: the avatar frame (or baseline
+    b's head-world frame) is taken from the noisy trackers too."""
+    p, r = noisy_trackers(x, origin, m, clip, noise)
+    o2, m2 = F.head_world_frame(p) if head_world else F.avatar_frame(p, r)
+    return F.encode_x(p, r, o2, m2).astype(np.float32), o2, m2
 
 
 def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print,
-             windowed: bool = True) -> dict:
+             windowed: bool = True, noisy: bool = True) -> dict:
     from .train import model_from_checkpoint
     net = model_from_checkpoint(model_path)
     net_b = model_from_checkpoint(head_world) if head_world else None
@@ -110,6 +149,11 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
     xs = [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips]
     stream = run_streaming(net, xs)
     require_finite_predictions(str(model_path), stream, clips, ds)
+    sl_of = [slice(ds.starts[c], ds.starts[c + 1]) for c in clips]
+    if noisy:
+        nz = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False) for c, sl in zip(clips, sl_of)]
+        stream_n = run_streaming(net, [n[0] for n in nz])
+        require_finite_predictions(str(model_path), stream_n, clips, ds)
     if net_b is not None:
         xb, ob, mb = [], [], []
         for c in clips:
@@ -122,6 +166,10 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             mb.append(m2)
         stream_b = run_streaming(net_b, xb)
         require_finite_predictions(str(head_world), stream_b, clips, ds)
+        if noisy:
+            nzb = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True) for c, sl in zip(clips, sl_of)]
+            stream_bn = run_streaming(net_b, [n[0] for n in nzb])
+            require_finite_predictions(str(head_world), stream_bn, clips, ds)
     series = {k: [] for k in ORDER}
     meta = {"dataset": [], "category": [], "clip": []}
     for i, c in enumerate(clips):
@@ -134,10 +182,15 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
         if windowed:
             preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
+        if noisy:
+            preds["geopose-streaming-noisy"] = (stream_n[i][frames], nz[i][1][frames], nz[i][2][frames])
         if net_b is not None:
             preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
             if windowed:
                 preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
+            if noisy:
+                preds["baseline-head-world-streaming-noisy"] = (stream_bn[i][frames], nzb[i][1][frames],
+                                                                nzb[i][2][frames])
         # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
         # separated by training frames, and velocity, jerk and sliding must not difference across them.
         bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
@@ -368,7 +421,8 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         val = hist.get(state["step"], {})
         cfg = state.get("config", {})
         head_world = cfg.get("frame") == "head-world"
-        res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False)
+        res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False,
+                       noisy=False)
         test = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]["all"]
         rows.append((ck.stem, state["step"], val, test))
     name = name or f"ablation-{split}"
@@ -386,3 +440,51 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
     path = out / f"{name}.md"
     path.write_text("\n".join(md) + "\n")
     return path
+
+
+def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: list, noise: Noise = Noise()) -> list:
+    """Headline metrics and jitter of the streaming network's validation runs (the seeded share of the
+    train side that selects checkpoints, never the test side), raw and through each one-euro setting,
+    with clean and with noisy, lagged trackers. One row per (setting or None for raw, noisy)."""
+    from .train import model_from_checkpoint, read_config, train_runs
+    net = model_from_checkpoint(model_path)
+    _, runs = train_runs(ds, read_config(config_path), with_clip=True)
+    runs = [(a, b, c) for a, b, c in runs if b - a >= 4]
+    if not runs:
+        raise SystemExit(f"smoothing-sweep: {config_path} leaves no validation run in {ds.folder}")
+    truth = [F.decode_y(ds.y[a:b], ds.origin[a:b], ds.m[a:b], ds.offsets[c]) for a, b, c in runs]
+    rows = []
+    for noisy in (False, True):
+        if noisy:
+            inputs = [noisy_inputs(ds.x[a:b], ds.origin[a:b], ds.m[a:b], i, False, noise) for i, (a, b, _) in enumerate(runs)]
+        else:
+            inputs = [(ds.x[a:b], ds.origin[a:b], ds.m[a:b]) for a, b, _ in runs]
+        preds = run_streaming(net, [x for x, _, _ in inputs])
+        decoded = [F.decode_y(y, o, m, ds.offsets[c]) for y, (_, o, m), (_, _, c) in zip(preds, inputs, runs)]
+        for s in [None] + list(settings):
+            series = []
+            for (pp, pr), (tp, tr), (_, _, c) in zip(decoded, truth, runs):
+                if s is not None:
+                    pp, pr = smooth_pose(pp, pr, ds.offsets[c], 1.0 / RATE_HZ, s)
+                series.append(MX.per_frame(pp, pr, tp, tr))
+            joined = {k: np.concatenate([d[k] for d in series]) for k in series[0]}
+            rows.append({"smoothing": s, "noisy": noisy, **MX.summarize(joined)})
+    return rows
+
+
+def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) -> Path:
+    md = ["# One-euro smoothing on the validation runs", "", "Produced by:", "", "```", command, "```", "",
+          f"The shipped streaming network on its validation runs (each from a zero state), raw and through the "
+          f"runtime's one-euro filter with each setting; noisy: {noise.m * 1000:g} mm / {noise.deg:g} deg white "
+          f"tracker noise and a {noise.lag_frames}-frame lag, scored against the un-noised truth. "
+          "Jitter: mean jerk of the joints (m/s^3).", "",
+          "| min cutoff Hz | beta | derivative cutoff Hz | noisy | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg "
+          "| jitter | truth jitter | jitter / truth |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        s = r["smoothing"]
+        head = "| raw | | " if s is None else f"| {s.min_cutoff_hz:g} | {s.beta:g} | {s.derivative_cutoff_hz:g} "
+        md.append(head + f"| {'yes' if r['noisy'] else 'no'} | " + " | ".join(f"{r[k]:.2f}" for k in HEADLINE)
+                  + f" | {r['jitter']:.0f} | {r['jitter_truth']:.0f} | {r['jitter'] / r['jitter_truth']:.2f} |")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(md) + "\n")
+    return out

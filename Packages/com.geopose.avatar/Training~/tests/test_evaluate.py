@@ -24,7 +24,9 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
     r = json.loads((tmp_path / "report-all.json").read_text())
     assert set(r["methods"]) == {"geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed",
                                  "baseline-head-world-streaming", "baseline-head-world-windowed",
-                                 "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis"}
+                                 "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis",
+                                 "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed",
+                                 "baseline-head-world-streaming-noisy", "baseline-head-world-streaming-noisy-smoothed"}
     for m in r["methods"].values():
         assert set(m["per_dataset"]) == {"CMU", "HDM05"}
         assert "walk" in m["per_category"]
@@ -37,6 +39,30 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
     # the runtime's smoothing is a low-pass: it lowers the jerk of the same network's output
     m = r["methods"]
     assert m["geopose-streaming-smoothed"]["all"]["jitter"] < m["geopose-streaming"]["all"]["jitter"]
+    # white tracker noise raises the jerk of the raw output; the truth it is scored against is the same
+    assert m["geopose-streaming-noisy"]["all"]["jitter"] > m["geopose-streaming"]["all"]["jitter"]
+    assert m["geopose-streaming-noisy"]["all"]["jitter_truth"] == m["geopose-streaming"]["all"]["jitter_truth"]
+
+
+def test_noisy_trackers_are_the_lagged_trackers_plus_seeded_white_noise(small_dataset):
+    from geopose import features as F
+    from geopose.dataset import Dataset
+    from geopose.evaluate import Noise, noisy_inputs, noisy_trackers
+    ds = Dataset.load(small_dataset[0])
+    sl = slice(ds.starts[0], ds.starts[1])
+    x, o, m = ds.x[sl], ds.origin[sl], ds.m[sl]
+    tp, tr = F.decode_trackers(x, o, m)
+    lag = noisy_trackers(x, o, m, 0, Noise(m=0.0, deg=0.0, lag_frames=2))
+    assert np.allclose(lag[0][2:], tp[:-2], atol=1e-5) and np.allclose(lag[0][:3], tp[0], atol=1e-5)
+    assert np.allclose(lag[1][2:], tr[:-2], atol=1e-5)
+    p, r = noisy_trackers(x, o, m, 0, Noise(lag_frames=0))
+    assert np.std(p - tp) == pytest.approx(0.005, rel=0.1)
+    ang = np.degrees(np.arccos(np.clip((np.einsum("...ii", np.swapaxes(tr, -1, -2) @ r) - 1) / 2, -1, 1)))
+    assert np.sqrt(np.mean(ang ** 2)) == pytest.approx(1.0, rel=0.1)     # N(0, 1 deg) about a random axis
+    assert np.array_equal(p, noisy_trackers(x, o, m, 0, Noise(lag_frames=0))[0])     # seeded
+    # the runtime's frame comes from the noisy trackers: without noise it is the stored frame
+    x2, o2, m2 = noisy_inputs(x, o, m, 0, False, Noise(m=0.0, deg=0.0, lag_frames=0))
+    assert np.allclose(x2, x, atol=1e-4) and np.allclose(o2, o, atol=1e-5) and np.allclose(m2, m, atol=1e-5)
 
 
 def test_ablation_table_rows_match_the_evaluation_of_each_checkpoint(small_dataset, tiny_model, tmp_path):
@@ -52,3 +78,18 @@ def test_ablation_table_rows_match_the_evaluation_of_each_checkpoint(small_datas
     assert len(rows) == 2
     # column 8 is the test MPJPE: the same number the evaluation report gives for this checkpoint
     assert all(float(r.split("|")[8]) == pytest.approx(mpjpe, abs=0.006) for r in rows)
+
+
+def test_smoothing_sweep_scores_each_setting_clean_and_noisy(small_dataset, tiny_model, tmp_path):
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text(json.dumps({"split": "heldout", "val_fraction": 0.5}))
+    out = tmp_path / "sweep.md"
+    rc = main(["smoothing-sweep", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--config", str(cfg),
+               "--min-cutoff", "4", "1", "--out", str(out)])
+    assert rc == 0
+    rows = [r.split("|") for r in out.read_text().splitlines() if r.startswith("| raw") or r.startswith("| 4") or r.startswith("| 1 ")]
+    assert len(rows) == 6                       # (raw, 4 Hz, 1 Hz) x (clean, noisy)
+    jitter = {(r[1].strip(), r[4].strip()): float(r[9]) for r in rows}
+    # a lower minimum cutoff smooths more; noise raises the raw jerk
+    assert jitter[("1", "yes")] < jitter[("4", "yes")] < jitter[("raw", "yes")]
+    assert jitter[("raw", "yes")] > jitter[("raw", "no")]
