@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior
+.PHONY: setup setup-python setup-dotnet setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior smoothing-sweep
 
 setup: setup-python setup-dotnet
 
@@ -100,6 +100,10 @@ NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json
 NOTE_PAPER = The paper protocol: configs/paper-protocol.json, the augmented recipe (configs/augmented.json: all five augmentations, which the shipped recipe narrows to grip offsets and tracker noise), trained for 3100 iterations of 256 on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training; the checkpoint of step 3100 was chosen on validation. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128, so about a tenth of the budget).
 NOTE_RECIPES = The candidate recipes at the shipped budget (3100 iterations of 256 on the held-out split), each checkpoint chosen on validation; all sample every training frame and use the balanced loss. geopose (shipped): grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg, the two augmentations that helped alone at the ablation budget. augmented: all five (plus mirroring, body scale 0.85-1.2, time warp 0.8-1.25). no-augmentation: none. head-world: no-augmentation on head-relative world inputs (baseline b; the runtime has no such input path). The shipped network is the avatar-frame candidate with the best validation score among those that keep the runtime's bounds on the headset-like replays (headset-acceptance.md: no-augmentation, better on validation than augmented, leaves the eyes more than 1 cm from the HMD in 5 of 16 replays). The test columns played no part in the choice.
 NOTE_ABLATION = Each numbered row adds changes to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. 0: the first recipe (sequences only from runs of 4 x 35 frames, the paper's lambdas l4 = 0.01). 1: sequences from any window to the end of their run, and the balanced loss (l4 = 0.15). 1-mirror, 1-scale, 1-warp, 1-grip, 1-noise: row 1 plus that one augmentation (mirroring; body scale 0.85-1.2; time warp 0.8-1.25; grip offsets 2 cm / 5 deg; tracker noise 3 mm / 1 deg). 1-weight-decay: row 1 with Adam weight decay 1e-4 (the only regulariser tried). 2: row 1 plus all five augmentations (the augmented recipe). 2-head-world: row 2 on head-relative world inputs.
+# The runtime's one-euro settings on the shipped network's validation runs, clean and under tracker noise.
+smoothing-sweep: setup-python prepare
+	$(GEOPOSE) smoothing-sweep --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --config configs/geopose.json --min-cutoff 4 2 1 0.5 --beta 0.7 3 10 --derivative-cutoff 1 4 --out "$(REPORT)/smoothing-validation.md" --command "make smoothing-sweep"
+
 evaluate: setup-python prepare
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-protocol.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"

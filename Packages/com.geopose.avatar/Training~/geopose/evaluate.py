@@ -474,7 +474,7 @@ def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: 
 
 def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) -> Path:
     md = ["# One-euro smoothing on the validation runs", "", "Produced by:", "", "```", command, "```", "",
-          f"The shipped streaming network on its validation runs (each from a zero state), raw and through the "
+          f"The streaming network (--model) on its validation runs (each from a zero state), raw and through the "
           f"runtime's one-euro filter with each setting; noisy: {noise.m * 1000:g} mm / {noise.deg:g} deg white "
           f"tracker noise and a {noise.lag_frames}-frame lag, scored against the un-noised truth. "
           "Jitter: mean jerk of the joints (m/s^3).", "",
