@@ -76,6 +76,25 @@ def test_grip_offset_moves_controllers_only_by_the_offset():
     np.testing.assert_allclose(ya[0].numpy(), y, atol=1e-6)  # the body is the same
 
 
+def test_training_noise_is_the_evaluations_tracker_noise():
+    # the -noisy evaluation rows claim the same noise as training: the augmenter's draw equals
+    # tracker_noise with the same generator, and its size is what the config says
+    from geopose.augment import _sixd_to_mat, tracker_noise
+    x, y, _, _ = F.features(_clip(3, t=400))
+    xt = torch.from_numpy(x[None].astype(np.float32))
+    aug = SequenceAugmenter(AugmentConfig(noise_m=0.005, noise_deg=1.0), 1, torch.Generator().manual_seed(4))
+    xa, ya = aug(xt, torch.from_numpy(y[None].astype(np.float32)))
+    gen = torch.Generator().manual_seed(4)
+    SequenceAugmenter(AugmentConfig(), 1, gen)                 # the same draws at the start of a sequence
+    tr = xt.reshape(1, -1, 3, 9)
+    p, r = tracker_noise(tr[..., 0:3], _sixd_to_mat(tr[..., 3:9]), 0.005, 1.0, gen)
+    np.testing.assert_allclose(xa.reshape(1, -1, 3, 9)[..., 0:3].numpy(), p.numpy(), atol=1e-6)
+    np.testing.assert_allclose(xa.reshape(1, -1, 3, 9)[..., 3:6].numpy(), r[..., :, 0].numpy(), atol=1e-6)
+    d = (xa - xt).reshape(-1, 3, 9)[..., 0:3].numpy()
+    assert d.std() == pytest.approx(0.005, rel=0.1)
+    np.testing.assert_allclose(ya[0].numpy(), y, atol=1e-6)   # the body is the same
+
+
 def test_every_training_frame_is_covered_and_no_window_leaves_its_run():
     runs = [(0, 28), (28, 64), (64, 203), (203, 345), (345, 900)]   # 28 frames < one window
     assert window_coverage(runs, 35) == 1.0
