@@ -73,7 +73,16 @@ def _smoothing_sweep(a):
     from .dataset import Dataset
     from .evaluate import smoothing_sweep, sweep_report
     from .smoothing import Smoothing
-    from .train import model_from_checkpoint
+    from .outputs import check_folder
+    from .train import model_from_checkpoint, read_config
+    # the ranges PipelineSettings.Validate accepts: a zero cutoff would freeze the pose
+    for flag, values, lo in (("--min-cutoff", a.min_cutoff, 0.01), ("--beta", a.beta, 0.0),
+                             ("--derivative-cutoff", a.derivative_cutoff, 0.01)):
+        bad = [v for v in values if not lo <= v <= 100.0]
+        if bad:
+            raise SystemExit(f"smoothing-sweep: {flag} {bad[0]} is outside [{lo:g}, 100]")
+    check_folder(Path(a.out).parent, "smoothing-sweep: --out's folder")
+    read_config(Path(a.config))
     model_from_checkpoint(Path(a.model))
     grid = [Smoothing(*v) for v in itertools.product(a.min_cutoff, a.beta, a.derivative_cutoff)]
     rows = smoothing_sweep(Dataset.load(Path(a.dataset)), Path(a.model), Path(a.config), grid)

@@ -93,3 +93,13 @@ def test_smoothing_sweep_scores_each_setting_clean_and_noisy(small_dataset, tiny
     # a lower minimum cutoff smooths more; noise raises the raw jerk
     assert jitter[("1", "yes")] < jitter[("4", "yes")] < jitter[("raw", "yes")]
     assert jitter[("raw", "yes")] > jitter[("raw", "no")]
+
+
+@pytest.mark.parametrize("flag,value", [("--min-cutoff", "0"), ("--beta", "-1"), ("--derivative-cutoff", "nan")])
+def test_smoothing_sweep_refuses_a_setting_the_runtime_refuses(small_dataset, tiny_model, tmp_path, flag, value):
+    from geopose.__main__ import run
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text(json.dumps({"split": "heldout", "val_fraction": 0.5}))
+    rc = run(["smoothing-sweep", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--config", str(cfg),
+              flag, value, "--out", str(tmp_path / "sweep.md")])
+    assert rc == 2 and not (tmp_path / "sweep.md").exists()
