@@ -180,7 +180,7 @@ headset-acceptance: setup-python setup-dotnet
 # train side of the held-out split, and the estimate's error on the test side's clips of 10 s or
 # more (Documentation~/controllers.md). Seconds once the dataset is prepared.
 controller-prior: setup-python prepare
-	$(GEOPOSE) controller-prior --dataset "$(ABS_BUILD)/dataset" --out "$(abspath $(PKG))/Runtime/Models"
+	$(GEOPOSE) controller-prior --dataset "$(ABS_BUILD)/dataset" --out "$(abspath $(PKG))/Runtime/Models" --report "$(REPORT)/controller-prior.json"
 
 golden: setup-python
 	$(GEOPOSE) golden --out "$(abspath $(PKG))/Tests/Data~"

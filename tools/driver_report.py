@@ -5,6 +5,7 @@ driver-report.json (the summaries, which the docs' measured spans read) and driv
 
 Usage: driver_report.py REPLAY_DLL REAL_RECORDING_DIR OUT_DIR
 """
+import gzip
 import json
 import subprocess
 import sys
@@ -45,9 +46,9 @@ ROWS = [
 ]
 
 
-def replay(dll, recording, truth, out):
+def replay(dll, recording, truth, out, *extra):
     cmd = ["dotnet", str(dll), "replay", str(recording), "--out", str(out), "--no-compare", "--no-pictures",
-           "--no-viewer", "--quiet"]
+           "--quiet", *extra]
     if truth is not None:
         cmd += ["--truth", str(truth)]
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -61,17 +62,52 @@ def cell(summary, key, scale, digits):
     return "-" if v is None else f"{v * scale:.{digits}f}"
 
 
+CONVENTIONS = ("tracker", "openxr-grip", "openxr-aim", "auto")
+
+
+def ten_minutes(real: Path, out: Path) -> Path:
+    """The real recording played over again until 600 s (a long session for the viewer's size)."""
+    lines = gzip.open(real, "rt").read().splitlines() if real.suffix == ".gz" else real.read_text().splitlines()
+    head = [l for l in lines if l.startswith("#") or l.startswith("t,")]
+    rows = [l.split(",", 1) for l in lines if l and not l.startswith("#") and not l.startswith("t,")]
+    span = float(rows[-1][0]) - float(rows[0][0]) + 1 / 90
+    body, k = [], 0
+    while True:
+        for t, rest in rows:
+            stamp = float(t) + k * span
+            if stamp > 600:
+                out.write_text("\n".join(head + body) + "\n")
+                return out
+            body.append(f"{stamp:.6f},{rest}")
+        k += 1
+
+
 def main(dll, real_dir, out_dir):
     cases = dict(CASES)
-    for rec in sorted(Path(real_dir).glob("*.csv*")):
+    reals = sorted(Path(real_dir).glob("*.csv*"))
+    for rec in reals:
         cases[rec.name.split(".")[0]] = (rec, None, f"a real headset session ({rec.name}), no ground truth")
-    report = {"command": "make driver-report", "cases": {}}
+    report = {"command": "make driver-report", "cases": {}, "conventions": {}, "viewer_mib": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for name, (rec, truth, what) in cases.items():
-            s = replay(dll, rec, truth, Path(tmp) / name)
+            viewer = name == "demo" or rec in reals
+            s = replay(dll, rec, truth, Path(tmp) / name, *([] if viewer else ["--no-viewer"]))
             report["cases"][name] = {"what": what, **{m: s[m] for m in MODES},
                                      "warnings": s.get("warnings", [])}
+            page = Path(tmp) / name / "viewer.html"
+            if viewer and page.exists():
+                report["viewer_mib"][name] = round(page.stat().st_size / 2 ** 20, 1)
             print(f"driver-report: {name} done", file=sys.stderr)
+        for rec in reals[:1]:                  # each convention on the first real recording
+            for c in CONVENTIONS:
+                s = replay(dll, rec, None, Path(tmp) / f"conv-{c}", "--no-viewer", "--controllers", c)
+                report["conventions"][c] = {m: s[m] for m in MODES}
+                print(f"driver-report: --controllers {c} done", file=sys.stderr)
+            long = ten_minutes(rec, Path(tmp) / "ten-minutes.csv")
+            replay(dll, long, None, Path(tmp) / "ten-minutes")
+            page = Path(tmp) / "ten-minutes" / "viewer.html"
+            if page.exists():
+                report["viewer_mib"]["ten-minutes"] = round(page.stat().st_size / 2 ** 20, 1)
     out_dir = Path(out_dir)
     (out_dir / "driver-report.json").write_text(json.dumps(report, indent=1, sort_keys=True) + "\n")
     md = ["# The avatar as a user sees it: the driver on the docs' recordings", "",

@@ -150,7 +150,7 @@ def _golden(a):
 
 def _controller_prior(a):
     from .controller_prior import from_dataset
-    print(from_dataset(Path(a.dataset), Path(a.out), a.split))
+    print(from_dataset(Path(a.dataset), Path(a.out), a.split, Path(a.report) if a.report else None))
     return 0
 
 
@@ -300,6 +300,7 @@ def main(argv=None) -> int:
     s.add_argument("--dataset", required=True, help="a prepared dataset (prepare --out)")
     s.add_argument("--out", required=True, help="file or folder (Runtime/Models)")
     s.add_argument("--split", default="heldout", choices=("heldout", "paper"), help="its train side is used")
+    s.add_argument("--report", help="JSON of the hanging hands and the estimate's error on the test side")
     s.set_defaults(fn=_controller_prior)
 
     s = sub.add_parser("render", help="PNG of one clip's frame: skeleton, trackers, avatar frame")

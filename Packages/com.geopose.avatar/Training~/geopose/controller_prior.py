@@ -10,6 +10,8 @@ Runtime/Models/geopose-controller-prior.csv (format in Documentation~/controller
 """
 from __future__ import annotations
 
+import json
+
 from pathlib import Path
 
 import numpy as np
@@ -135,9 +137,10 @@ def hanging_hands(x: np.ndarray) -> list:
     return rows
 
 
-def from_dataset(dataset: Path, out: Path, split: str = "heldout") -> str:
+def from_dataset(dataset: Path, out: Path, split: str = "heldout", report: Path | None = None) -> str:
     """The prior from the train side of a prepared dataset's split (no test clip contributes), and
-    the estimate's error on the test side's clips of 10 s or more."""
+    the estimate's error on the test side's clips of 10 s or more (also as JSON into ``report``,
+    which the docs' measured spans read)."""
     from .dataset import Dataset
     d = Dataset.load(Path(dataset))
     segs = d.segments(split, "train")
@@ -150,9 +153,19 @@ def from_dataset(dataset: Path, out: Path, split: str = "heldout") -> str:
     lines += [f"  {h} ({n} frames): fingers {v(f)}, palm {v(p)}, thumb {v(t)}" for h, n, f, p, t in hanging_hands(x)]
     lines += [f"auto estimate on the {split} test side, {len(rows)} clips of 10 s or more (degrees from the truth):"]
     lines += [f"  {clip} ({n} frames): left {l:.1f}, right {r:.1f}" for clip, n, l, r in rows]
+    doc = {"split": split, "train_frames": int(len(x)),
+           "hanging_hands": {h: {"frames": n, "fingers": list(map(float, f)), "palm": list(map(float, p)),
+                                 "thumb": list(map(float, t))} for h, n, f, p, t in hanging_hands(x)},
+           "clips": [{"clip": clip, "frames": int(n), "left_deg": float(l), "right_deg": float(r)}
+                     for clip, n, l, r in rows]}
     for k, name in ((2, "left"), (3, "right")):
         v = np.array([row[k] for row in rows if np.isfinite(row[k])])
         if len(v):
-            lines.append(f"  {name}: quartiles {np.percentile(v, 25):.1f} / {np.percentile(v, 50):.1f} / {np.percentile(v, 75):.1f}, "
+            q = [float(np.percentile(v, 25)), float(np.percentile(v, 50)), float(np.percentile(v, 75))]
+            doc[name] = {"quartiles_deg": q, "within_10_deg": int((v <= 10).sum()), "clips": int(len(v)),
+                         "worst_deg": float(v.max())}
+            lines.append(f"  {name}: quartiles {q[0]:.1f} / {q[1]:.1f} / {q[2]:.1f}, "
                          f"within 10 deg: {int((v <= 10).sum())} of {len(v)}")
+    if report is not None:
+        Path(report).write_text(json.dumps(doc, indent=1) + "\n")
     return "\n".join(lines)
