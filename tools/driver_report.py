@@ -109,6 +109,7 @@ def main(dll, real_dir, out_dir):
             if page.exists():
                 report["viewer_mib"]["ten-minutes"] = round(page.stat().st_size / 2 ** 20, 1)
     out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "driver-report.json").write_text(json.dumps(report, indent=1, sort_keys=True) + "\n")
     md = ["# The avatar as a user sees it: the driver on the docs' recordings", "",
           "Command: `make driver-report` (the replay CLI, `dotnet/GeoPose.Demo replay`, with the component's "
