@@ -4,7 +4,8 @@
 Hand-written pages (README.md and Documentation~/*.md, except the pages a command writes whole)
 may hold a number in two ways only:
 - a measured number sits in a span, `<!--m:SOURCE-->7.89<!--/m-->`, whose SOURCE names where the
-  value lives: `ALIAS:dotted.key:format` for a JSON file a command writes (ALIASES below),
+  value lives: `ALIAS:dotted.key:format` for a JSON file a command writes (ALIASES below; the
+  format is Python's, optionally after a scale, `*100,.2f` for metres in cm),
   `table:PAGE:CELL|CELL:COLUMN` for a table cell of a page a command writes whole (GENERATED), or
   `code:PATH:NAME` for a constant in the code (the number assigned to NAME in PATH);
 - any other number (a format's byte count, a version, a command's setting, a count that follows
@@ -33,6 +34,7 @@ ALIASES = {
     "replay": (PKG / "Tests" / "Data~" / "replay-truth.json", "make ship"),
     "bounds": (PKG / "Tests" / "Data~" / "avatar-bounds.json", "hand-set bounds the tests assert"),
     "driver": (DOCS / "evaluation" / "driver-report.json", "make driver-report"),
+    "cp": (DOCS / "evaluation" / "controller-prior.json", "make controller-prior"),
 }
 
 # Pages written whole by a command; each names it at its top.
@@ -89,8 +91,9 @@ def value(source: str) -> str:
     if path not in _cache:
         _cache[path] = json.loads(path.read_text())
     v = _dig(_cache[path], key, path.name)
-    if fmt.endswith("%"):
-        return format(float(v) * 100, fmt[:-1])
+    if fmt.startswith("*"):                        # "*100,.2f": scaled (metres to cm, fractions to %)
+        scale, _, fmt = fmt[1:].partition(",")
+        v = float(v) * float(scale)
     if fmt == ",":
         return f"{int(v):,}"
     return format(v, fmt) if fmt else str(v)
