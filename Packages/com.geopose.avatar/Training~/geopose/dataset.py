@@ -21,6 +21,7 @@ import numpy as np
 
 from . import features as F
 from . import jsonio
+from .outputs import check_folder
 from .errors import MocapError
 from .progress import bar as progress_bar
 
@@ -171,17 +172,6 @@ def check_finite(path: str, arrays: dict) -> None:
                                          f"(values too large for the clip's units?)")
 
 
-def check_out(out: Path) -> None:
-    """SystemExit, before any clip is read, unless ``out`` is (or can be made) a writable folder."""
-    if out.exists() and not out.is_dir():
-        raise SystemExit(f"prepare: --out {out} exists and is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".write-test-{os.getpid()}"
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as e:
-        raise SystemExit(f"prepare: cannot write to --out {out}: {e.strerror or e}") from None
 
 
 def dedupe(infos: list[ClipInfo], namings: dict) -> tuple[list[ClipInfo], list[tuple[ClipInfo, str]]]:
@@ -253,7 +243,7 @@ def prepare(data: Path, out: Path, seed: int = 0, workers: int | None = None, fo
         if isinstance(s, dict) and s.get("fingerprint") == fp and (out / "data.npz").exists():
             s["cached"] = True
             return s
-    check_out(out)                                  # a cached dataset may be read-only; a new one not
+    check_folder(out, "prepare: --out")             # a cached dataset may be read-only; a new one not
     manifest = read_manifest(data)
     infos = [describe(p, data, manifest) for p in files]
     t0 = time.time()

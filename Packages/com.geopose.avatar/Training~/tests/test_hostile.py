@@ -395,14 +395,14 @@ def test_prepare_checks_out_before_reading_any_clip(tmp_path, monkeypatch):
     a_file = _write_bytes(tmp_path / "out.txt", b"")
     with pytest.raises(SystemExit, match=re.escape(f"--out {a_file} exists and is not a folder")):
         prepare(tmp_path / "mocap", a_file, workers=1, progress=False)
-    with pytest.raises(SystemExit, match=re.escape(f"cannot write to --out {a_file / 'sub'}")):
+    with pytest.raises(SystemExit, match=re.escape(f"cannot write to prepare: --out {a_file / 'sub'}")):
         prepare(tmp_path / "mocap", a_file / "sub", workers=1, progress=False)
     if os.name == "posix" and os.geteuid() != 0:     # root writes anywhere
         ro = tmp_path / "ro"
         ro.mkdir()
         ro.chmod(0o500)
         try:
-            with pytest.raises(SystemExit, match="cannot write to --out"):
+            with pytest.raises(SystemExit, match="cannot write to prepare: --out"):
                 prepare(tmp_path / "mocap", ro, workers=1, progress=False)
         finally:
             ro.chmod(0o700)
