@@ -299,9 +299,12 @@ namespace GeoPose.Core
                     rTarget = Vec3.Lerp(rTarget, rPlant, w);
                     g[_lAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[16], lHeading, w), _rig.RestRotation(_lAnkle));
                     g[_rAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[17], rHeading, w), _rig.RestRotation(_rAnkle));
-                    bool lStands = w >= 0.5f && !_stance.Left.Stepping, rStands = w >= 0.5f && !_stance.Right.Stepping;
-                    lGround = lStands; rGround = rStands;
-                    lReach = lStands; rReach = rStands;
+                    if (w >= 0.5f)
+                    {
+                        bool lStands = !_stance.Left.Stepping, rStands = !_stance.Right.Stepping;
+                        lGround = lStands; rGround = rStands;
+                        lReach = lStands; rReach = rStands;
+                    }
                 }
             }
             Vec3 knee = pelvis * new Vec3(0f, 0f, 0.1f * f); // knees bend forward
