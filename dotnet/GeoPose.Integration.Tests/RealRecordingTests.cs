@@ -76,7 +76,7 @@ namespace GeoPose.Integration.Tests
         // stance takes when its plants go out of the legs' reach; bounded at what the driver reaches.
         [TestCaseSource(nameof(Modes))]
         public void WhileStillTheFeetRarelyLift_NotYetTheTarget(string mode) =>
-            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(8));
+            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(4.5));
 
         [TestCaseSource(nameof(Modes))]
         public void TheEyesAndHandsStayOnTheirTrackers(string mode)

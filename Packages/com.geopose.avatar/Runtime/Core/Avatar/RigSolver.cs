@@ -64,6 +64,9 @@ namespace GeoPose.Core
         /// <summary>Time constant of the hips' horizontal place while the stance holds the feet, seconds.</summary>
         public const float HipsSeconds = 0.5f;
 
+        /// <summary>How far (horizontally) the hips' held place may be from the middle of the stance's plants, metres at the training eye height.</summary>
+        public const float HipsOverSupport = 0.1f;
+
         /// <summary>Time constant of the pelvis's rotation while the stance holds the feet, seconds.</summary>
         public const float PelvisSeconds = 0.15f;
 
@@ -225,6 +228,15 @@ namespace GeoPose.Core
             Vec3 full = p[_hips];
             if (!_hasHips) { _hips0 = full; _hasHips = true; }
             _hips0 += new Vec3(full.X - _hips0.X, 0f, full.Z - _hips0.Z) * SolverMath.SmoothingAlpha(dt, HipsSeconds);
+            if (_stance.Weight > 0f && !_stance.Left.Stepping && !_stance.Right.Stepping)
+            {
+                // and stay over the plants: where the network puts the pelvis under a still HMD
+                // wanders with its reading of the arms, and the spine gives the rest, so a plant
+                // goes out of reach only when the HMD has left the support
+                Vec3 mid = 0.5f * (_stance.Left.Plant + _stance.Right.Plant);
+                Vec3 off = SolverMath.ClampLength(new Vec3(_hips0.X - mid.X, 0f, _hips0.Z - mid.Z), HipsOverSupport / s);
+                _hips0 = new Vec3(mid.X + off.X, _hips0.Y, mid.Z + off.Z);
+            }
             Vec3 lean = SolverMath.ClampLength(new Vec3(full.X - _hips0.X, 0f, full.Z - _hips0.Z), MaxSpineLean / s);
             _hips0 = new Vec3(full.X - lean.X, full.Y, full.Z - lean.Z);
             float hold = set.Stance && set.GroundContact && headOk && set.HeadPositionMaxShift > 0f ? _stance.Weight : 0f;
