@@ -512,6 +512,8 @@ namespace GeoPose.Replay
                         Num(j, "root_pe_cm", r.RootPeCm, 4);
                         Num(j, "rig_mpjpe_cm", r.RigMpjpeCm, 4);
                         Num(j, "rig_root_pe_cm", r.RigRootPeCm, 4);
+                        Num(j, "foot_error_while_truth_planted_m", r.Planted.Error, 4);
+                        Num(j, "foot_speed_while_truth_planted_m_per_s", r.Planted.Speed, 4);
                         if (truth.TryExpected(r.Kind, out var ex))
                         {
                             Num(j, "python_mpjpe_cm", ex.MpjpeCm, 4);

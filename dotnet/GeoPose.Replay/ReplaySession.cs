@@ -22,6 +22,8 @@ namespace GeoPose.Replay
         public double MpjpeCm = double.NaN, RootPeCm = double.NaN, RigMpjpeCm = double.NaN, RigRootPeCm = double.NaN;
         /// <summary>See <see cref="MpjpeCm"/>.</summary>
         public long TruthFrames;
+        /// <summary>The rig's feet against the truth's planted feet (canonical-layout rigs with ground truth).</summary>
+        public readonly PlantedFeet Planted = new PlantedFeet();
         /// <summary>Frames written to the BVH, and its rate.</summary>
         public long BvhFrames; /** <summary>See <see cref="BvhFrames"/>.</summary> */ public double BvhRate;
         /// <summary>Files written.</summary>
@@ -153,7 +155,11 @@ namespace GeoPose.Replay
                             modelNow[j] = modelNow[par] + canonical.GlobalMatrices[par] * truthSkeleton.Offset(j);
                         }
                         mp += PoseMetrics.MpjpeCm(modelNow, truthNow); rp += PoseMetrics.RootPeCm(modelNow, truthNow);
-                        if (rigIsCanonical) { rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow); }
+                        if (rigIsCanonical)
+                        {
+                            rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow);
+                            r.Planted.Add(truthNow, canonical.Time, pose.Positions, clock.Now);
+                        }
                         r.TruthFrames++;
                     }
                     r.Viewer?.Add(bvh.Frames, clock.Now, in trackers, r.Metrics.Last, haveTruth ? truthNow : null);

@@ -311,6 +311,8 @@ namespace GeoPose.Core
                     rTarget = Vec3.Lerp(rTarget, rPlant, w);
                     g[_lAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[16], lHeading, w), _rig.RestRotation(_lAnkle));
                     g[_rAnkle] = RetargetMath.BoneWorld(Quat.Identity, Quat.Slerp(pose.GlobalRotations[17], rHeading, w), _rig.RestRotation(_rAnkle));
+                    // under one half (blending in or out, at every slow-down of a walk) the
+                    // network's lower foot keeps its ground contact and the drop for it
                     if (w >= 0.5f)
                     {
                         bool lStands = !_stance.Left.Stepping, rStands = !_stance.Right.Stepping;
