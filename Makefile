@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: driver-report setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer viewer-size demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep
+.PHONY: driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -86,15 +86,6 @@ test-viewer: setup-dotnet setup-viewer
 	cd $(VIEWER) && node test/viewer-test.mjs --demo "$(VIEWER_OUT)/demo" --real "$(VIEWER_OUT)/real" --reference "$(VIEWER_REFERENCE)" $(VIEWER_TEST_ARGS)
 
 # The page of a 10-minute 90 Hz replay (the real recording played twice over, cut at 600 s) and its size
-viewer-size: setup-dotnet setup-npm
-	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
-	mkdir -p "$(VIEWER_OUT)"
-	zcat "$(REAL_RECORDING)" | awk -F, '/^#|^t,/ { print; next } { n++; t[n] = $$1; r[n] = substr($$0, index($$0, ",") + 1) } \
-	  END { for (k = 0; ; k++) for (i = 1; i <= n; i++) { s = t[i] + k * (t[n] + 1 / 90); if (s > 600) exit; printf "%.6f,%s\n", s, r[i] } }' \
-	  > "$(VIEWER_OUT)/ten-minutes.csv"
-	dotnet $(REPLAY_DLL) replay "$(VIEWER_OUT)/ten-minutes.csv" --out "$(VIEWER_OUT)/ten-minutes" $(REPLAY_QUICK)
-	@echo "viewer.html of 10 minutes: $$(awk "BEGIN { printf \"%.1f\", $$(stat -c %s "$(VIEWER_OUT)/ten-minutes/viewer.html") / 1048576 }") MiB"
-
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
 
@@ -187,6 +178,10 @@ golden: setup-python
 
 bench: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --summary "$(PKG)/Documentation~/benchmarks.md" --artifacts "$(BUILD)/bench"
+
+# The avatar driver alone (one avatar, 32 in one batched call, the solve): Documentation~/benchmarks-driver.md.
+bench-driver: setup-dotnet
+	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --driver-only --summary "$(PKG)/Documentation~/benchmarks-driver.md" --artifacts "$(ABS_BUILD)/bench-driver"
 
 bench-quick: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"

@@ -41,6 +41,7 @@ ALIASES = {
 GENERATED = {
     "benchmarks.md": "dotnet run --project dotnet/GeoPose.Benchmarks",   # make bench
     "benchmarks-mono.md": "make bench-mono",
+    "benchmarks-driver.md": "dotnet run --project dotnet/GeoPose.Benchmarks",   # make bench-driver
 }
 
 

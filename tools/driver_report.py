@@ -40,6 +40,8 @@ ROWS = [
     ("foot_contact_fraction_while_still", "lower sole within 2 cm while still", 100, "%", 1),
     ("hmd_jitter_m_per_s3", "HMD jitter", 1, "m/s^3", 0),
     ("lower_body_jitter_m_per_s3", "lower-body jitter", 1, "m/s^3", 0),
+    ("foot_error_while_truth_planted_m", "feet to the truth's planted feet (horizontal)", 100, "cm", 1),
+    ("foot_speed_while_truth_planted_m_per_s", "feet, speed while the truth's feet are planted", 100, "cm/s", 2),
     ("calibrated_eye_height_m", "calibrated eye height", 1, "m", 3),
     ("mpjpe_cm", "MPJPE against the truth (canonical skeleton)", 1, "cm", 2),
     ("nan_frames", "NaN frames", 1, "", 0),
