@@ -58,6 +58,9 @@ namespace UnityEditor
         public static void SetDirty(Object target) => throw F.X();
     }
 
+    /// <summary>UnityEditor.AssetPostprocessor: subclasses receive the static OnPostprocessAllAssets message (compile check only).</summary>
+    public class AssetPostprocessor { }
+
     public sealed class AssetDatabase
     {
         public static string[] FindAssets(string filter) => throw F.X();

@@ -6,6 +6,7 @@ using System.Runtime.CompilerServices;
 // the dotnet test projects compile the same files under the same names where they share them), and
 // the multiplayer sample, and the .NET harness that measures and replays the internals.
 [assembly: InternalsVisibleTo("GeoPose.Avatar")]                 // Runtime/ (Unity layer)
+[assembly: InternalsVisibleTo("GeoPose.Avatar.Editor")]          // Editor/ (the model import check)
 [assembly: InternalsVisibleTo("GeoPose.Core.Tests")]             // Tests/Editor/Core asmdef; dotnet/GeoPose.Core.Tests
 [assembly: InternalsVisibleTo("GeoPose.Core.Tests.Portable")]    // dotnet/GeoPose.Core.Tests.Portable
 [assembly: InternalsVisibleTo("GeoPose.Avatar.Tests.Editor")]    // Tests/Editor asmdef

@@ -76,6 +76,26 @@ namespace GeoPose.Core
             return true;
         }
 
+        /// <summary>
+        /// For the Editor's import check: null when <paramref name="path"/> is not a model file
+        /// (<c>.onnx</c>, <c>.bytes</c>), its folder has no checksum file, or it matches; otherwise
+        /// the problem, naming the file (see <see cref="Verify"/>).
+        /// </summary>
+        public static string ProblemOfFile(string path)
+        {
+            string ext = Path.GetExtension(path ?? "");
+            if (!string.Equals(ext, ".onnx", StringComparison.OrdinalIgnoreCase) && !string.Equals(ext, ".bytes", StringComparison.OrdinalIgnoreCase)) return null;
+            try
+            {
+                Verify(path, File.ReadAllBytes(path));
+                return null;
+            }
+            catch (Exception e) when (e is InvalidDataException || e is IOException || e is UnauthorizedAccessException)
+            {
+                return e.Message;
+            }
+        }
+
         /// <summary>Lower-case hex SHA-256 of bytes.</summary>
         public static string Sha256Hex(byte[] bytes)
         {

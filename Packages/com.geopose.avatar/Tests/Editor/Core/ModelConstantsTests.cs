@@ -120,6 +120,13 @@ namespace GeoPose.Core.Tests
                 File.WriteAllText(sums, hex + "  geopose-windowed.onnx\n");
                 e = Assert.Throws<InvalidDataException>(() => PoseWeights.Read(path));
                 Assert.That(e.Message, Does.StartWith(Path.GetFullPath(path) + ": not listed in " + sums));
+
+                // the Editor's import check says the same, and nothing for files that are not models
+                Assert.That(ModelChecksums.ProblemOfFile(path), Does.StartWith(Path.GetFullPath(path) + ": not listed in " + sums));
+                File.WriteAllText(Path.Combine(dir, "notes.txt"), "not a model");
+                Assert.That(ModelChecksums.ProblemOfFile(Path.Combine(dir, "notes.txt")), Is.Null);
+                File.WriteAllText(sums, hex + "  geopose-weights.bytes\n");
+                Assert.That(ModelChecksums.ProblemOfFile(path), Is.Null);
             }
             finally { Directory.Delete(dir, true); }
         }
