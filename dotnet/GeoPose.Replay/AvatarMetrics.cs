@@ -26,7 +26,8 @@ namespace GeoPose.Replay
         readonly RigDescription _rig;
         readonly RigSettings _settings;
         readonly int _head, _lHand, _rHand, _lAnkle, _rAnkle, _hips;
-        readonly int[] _body, _aboveFeet;
+        readonly int[] _body;
+        readonly bool[] _aboveFeet;
         readonly Vec3[] _bodyNow;
         readonly JerkMeter _jerk;
         // HMD samples of the last StandingWindow seconds
@@ -68,7 +69,7 @@ namespace GeoPose.Replay
         public long HeldFrames;
         double _handSum, _handMax; long _handN;
         double _headSum, _headMax; long _headN;
-        long _contact; double _lowestSum, _lowestMin = double.PositiveInfinity, _bodyLowestMin = double.PositiveInfinity;
+        long _contact; double _lowestSum, _lowestMin = double.PositiveInfinity, _bodyBelowMax;
         double _skateSum; long _skateN;
         long _pelvisBelowHead;
         double _pelvisSum, _pelvisMin = double.PositiveInfinity, _pelvisMax = double.NegativeInfinity;
@@ -98,22 +99,9 @@ namespace GeoPose.Replay
             _head = rig.BoneOf(5); _lHand = rig.BoneOf(RigDescription.LeftHandSlot); _rHand = rig.BoneOf(RigDescription.RightHandSlot);
             _lAnkle = rig.BoneOf(16); _rAnkle = rig.BoneOf(17); _hips = rig.Hips;
             var body = new List<int>();
-            for (int b = 0; b < rig.BoneCount; b++)
-            {
-                bool under = false;
-                for (int x = b; x >= 0; x = rig.Parent(x)) if (x == _hips) { under = true; break; }
-                if (under) body.Add(b);
-            }
+            for (int b = 0; b < rig.BoneCount; b++) if (rig.UnderHips[b]) body.Add(b);
             _body = body.ToArray();
-            // the body above the feet: every bone under the hips with no ankle at or above it
-            var above = new List<int>();
-            foreach (int b in _body)
-            {
-                bool foot = false;
-                for (int x = b; x >= 0 && !foot; x = rig.Parent(x)) foot = x == _lAnkle || x == _rAnkle;
-                if (!foot) above.Add(b);
-            }
-            _aboveFeet = above.ToArray();
+            _aboveFeet = RigSolver.BodyBones(rig);     // the joints the floor clamp keeps up besides the soles
             _bodyNow = new Vec3[_body.Length];
             _jerk = new JerkMeter(_body.Length);
             Still = new FrameMeasures(rig, framePeriod);
@@ -173,7 +161,7 @@ namespace GeoPose.Replay
             bool contact = Math.Abs(lowest) <= ContactDistance;
             if (contact) _contact++;
             _lowestSum += lowest; _lowestMin = Math.Min(_lowestMin, lowest);
-            foreach (int b in _aboveFeet) _bodyLowestMin = Math.Min(_bodyLowestMin, p[b].Y - floor);
+            _bodyBelowMax = Math.Max(_bodyBelowMax, RigSolver.BodyBelowFloor(p, _aboveFeet, floor));
             bool lC = Math.Abs(lSole) <= ContactDistance, rC = Math.Abs(rSole) <= ContactDistance;
             if (_hasPrev && time > _prevTime)
             {
@@ -269,7 +257,7 @@ namespace GeoPose.Replay
         /// <summary>Deepest the lower sole went below the floor, metres (0 if never).</summary>
         public double? FloorPenetrationMax => Finite() > 0 ? Math.Max(0, -_lowestMin) : (double?)null;
         /// <summary>Deepest any joint above the feet (hips, spine, head, arms, knees) went below the floor, metres (0 if never).</summary>
-        public double? BodyFloorPenetrationMax => Finite() > 0 ? Math.Max(0, -_bodyLowestMin) : (double?)null;
+        public double? BodyFloorPenetrationMax => Finite() > 0 ? _bodyBelowMax : (double?)null;
         /// <summary>Mean horizontal speed of a sole while it stays in contact, m/s.</summary>
         public double? FootSkate => Mean(_skateSum, _skateN);
         /// <summary>Fraction of frames with the hips below the head bone.</summary>
