@@ -11,6 +11,9 @@ empty for the whole trial. Lines starting with # are comments.
 - people: held-out people (CMU subjects, HDM05 actors, ReActIdle persons), about 10 % of each
   dataset's frames.
 - cross-dataset: train on everything but HDM05, test on HDM05.
+- shipped: the shipped network's split: trains only on what both `people` and `trials-strict` train
+  on, so one network is measured on held-out people and on held-out trials without having seen
+  either test side.
 `write_lists` made them (`geopose splits`); from then on the files are the definition.
 """
 from __future__ import annotations
@@ -24,7 +27,7 @@ import numpy as np
 LISTS = Path(__file__).resolve().parents[1] / "splits"
 COLUMNS = ["side", "dataset", "subject", "trial", "start", "end"]
 SIDES = ("train", "test")
-PROTOCOLS = ("trials-strict", "people", "cross-dataset")
+PROTOCOLS = ("trials-strict", "people", "cross-dataset", "shipped")
 TEST_SHARE = 0.10
 HDM05_TRIAL = re.compile(r"^HDM_([a-z]{2})_(.+)_(\d{3})_(\d+)$")   # actor, motion, repetition, rate
 
@@ -162,11 +165,12 @@ def protocol_sides(trials: list[dict], heldout: dict, seed: int = 0) -> dict:
         test = _pick_share(per, rng)
         people.update({(ds, t["trial"]): "test" if t["subject"] in test else "train" for t in trials if t["dataset"] == ds})
     cross = {(t["dataset"], t["trial"]): "test" if t["dataset"] == "HDM05" else "train" for t in trials}
-    return {"trials-strict": strict, "people": people, "cross-dataset": cross}
+    shipped = {k: "train" if strict[k] == people[k] == "train" else "test" for k in people}
+    return {"trials-strict": strict, "people": people, "cross-dataset": cross, "shipped": shipped}
 
 
 def write_lists(dataset: Path, mocap: Path, out: Path = LISTS, seed: int = 0) -> list[Path]:
-    """The five lists from a prepared dataset (its paper and heldout draws, its clips' frames) and
+    """The six lists from a prepared dataset (its paper and heldout draws, its clips' frames) and
     the mocap folder's MANIFEST.tsv (the trials of datasets the readers cannot read yet, with
     frames from their duration)."""
     import json
@@ -201,7 +205,9 @@ def write_lists(dataset: Path, mocap: Path, out: Path = LISTS, seed: int = 0) ->
                               "one side), 10 % of the groups; other datasets 10 % of their trials",
              "people": "held-out people: whole CMU subjects, HDM05 actors and ReActIdle persons, about 10 % of each "
                        "dataset's frames (HDM05 has five actors: the one closest to 10 %)",
-             "cross-dataset": "train on every dataset but HDM05, test on HDM05"}
+             "cross-dataset": "train on every dataset but HDM05, test on HDM05",
+             "shipped": "the shipped network's split: train on what both `people` and `trials-strict` train on; "
+                        "its test side is both of theirs"}
     for name in PROTOCOLS:
         rows = [(sides[name][(t["dataset"], t["trial"])], t["dataset"], t["subject"], t["trial"], None, None)
                 for t in trials]
