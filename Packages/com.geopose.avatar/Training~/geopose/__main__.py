@@ -59,6 +59,15 @@ def _train(a):
     return 0
 
 
+def _protocols(a):
+    import sys
+    from .evaluate import protocols_report
+    path = protocols_report(Path(a.report), a.splits, Path(a.report) / "protocols.md",
+                            a.command or "python3 -m geopose " + " ".join(sys.argv[1:]), a.note)
+    print(path)
+    return 0
+
+
 def _evaluate(a):
     from .evaluate import main as evaluate_main
     return evaluate_main(a)
@@ -240,6 +249,13 @@ def main(argv=None) -> int:
     from .evaluate import add_arguments
     add_arguments(s)
     s.set_defaults(fn=_evaluate)
+
+    s = sub.add_parser("protocols", help="the test protocols' reports side by side (protocols.md)")
+    s.add_argument("--report", required=True, help="the folder of the report-<protocol>.json files")
+    s.add_argument("--splits", nargs="+", required=True, choices=split_names())
+    s.add_argument("--command")
+    s.add_argument("--note", default="")
+    s.set_defaults(fn=_protocols)
 
     s = sub.add_parser("calibrate-sources", help="measure the per-naming corrections against ASF/AMC (source_calibration.json)")
     s.add_argument("--data", required=True)

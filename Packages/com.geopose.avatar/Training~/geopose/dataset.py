@@ -369,6 +369,14 @@ class Dataset:
                              f"holds {len(arrays[5]) - 1}: run `prepare` again with --force")
         return cls(folder, *arrays, clips, splits)
 
+    def standing_hmd_height(self) -> float:
+        """The subjects' standing HMD height `prepare` measured (summary.json), metres."""
+        try:
+            return float(json.loads((self.folder / "summary.json").read_text())["standing_hmd_height"])
+        except (OSError, KeyError, ValueError, TypeError):
+            raise SystemExit(f"dataset {self.folder}: summary.json gives no standing_hmd_height: run `prepare` "
+                             f"again with --force") from None
+
     def segments(self, split: str, side: str) -> list:
         """[clip, start, end) segments of a side: `all` (every frame), the splits prepare drew
         (paper, heldout), or a committed list of splits/ (splits.py) by its name."""

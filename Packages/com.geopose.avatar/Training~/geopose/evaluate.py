@@ -11,6 +11,7 @@ Methods scored on the same frames:
 """
 from __future__ import annotations
 
+import json
 import sys
 import time
 from dataclasses import dataclass
@@ -37,9 +38,19 @@ PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HD
 }
 HEADLINE = ("mpjpe", "mpjre", "root_pe", "root_re")
 AVATARPOSER = ("mpjpe", "mpjre_aa", "root_pe_xyz", "root_re_xyz")
-# Held-out-trial targets of the shipped network (MPJPE, MPJRE, rootPE, rootRE); every other metric
-# must beat both baselines.
+# Targets of the shipped network per test protocol (the streaming network's headline numbers); on
+# every protocol the four headline numbers must also beat both baselines.
 HELDOUT_TARGETS = {"mpjpe": 7.0, "mpjre": 14.0, "root_pe": 6.0, "root_re": 9.0}
+TARGETS = {"heldout": HELDOUT_TARGETS,
+           "trials-strict": {"mpjpe": 7.0, "root_pe": 6.0},
+           "people": {"mpjpe": 8.0, "mpjre": 15.0, "root_pe": 7.0, "root_re": 12.0},
+           "cross-dataset": {}}
+PROTOCOL_TITLES = {"people": "held-out people", "trials-strict": "held-out trials (strict)",
+                   "cross-dataset": "cross-dataset (HDM05 never trained on)", "heldout": "held-out trials",
+                   "paper": "the paper's random chunks"}
+# Posture of a frame by the truth's head height over the training subjects' standing eye height:
+# upright above the first share, near the floor below the second, crouched between.
+POSTURES = (("upright", 0.75), ("crouched", 0.40), ("near the floor", 0.0))
 COLUMNS = {
     "mpjpe": "mean joint position error over the 22 points, pelvis subtracted from both (cm)",
     "mpjre": "Eq. 16: mean geodesic angle of the 18 rotation joints' global rotations (deg)",
@@ -172,7 +183,8 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             stream_bn = run_streaming(net_b, [n[0] for n in nzb])
             require_finite_predictions(str(head_world), stream_bn, clips, ds)
     series = {k: [] for k in ORDER}
-    meta = {"dataset": [], "category": [], "clip": []}
+    meta = {"dataset": [], "category": [], "clip": [], "posture": []}
+    standing = ds.standing_hmd_height()
     for i, c in enumerate(clips):
         frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
         sl = slice(ds.starts[c], ds.starts[c + 1])
@@ -206,19 +218,45 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         meta["dataset"] += [info["dataset"]] * len(frames)
         meta["category"] += [info["category"]] * len(frames)
         meta["clip"] += [info["clip"]] * len(frames)
+        meta["posture"] += list(posture_of(true_p[:, sk.INDEX["head"], 1] / standing))
     log(f"evaluated {sum(len(v) for v in by_clip.values())} segments of {len(clips)} clips in {time.time() - t0:.0f} s")
     joined = {k: {m: np.concatenate([d[m] for d in series[k]]) for m in series[k][0]} for k in ORDER if series[k]}
-    ds_arr, cat_arr = np.array(meta["dataset"]), np.array(meta["category"])
+    ds_arr, cat_arr, pos_arr = np.array(meta["dataset"]), np.array(meta["category"]), np.array(meta["posture"])
     result = {"split": split, "frames": int(len(ds_arr)), "clips": len(clips), "hung_pelvis_ratio": ratio,
               "methods": {}}
     for k, ser in joined.items():
         r = {"all": MX.summarize(ser)}
         r["per_dataset"] = {d: MX.summarize(ser, ds_arr == d) for d in sorted(set(ds_arr))}
         r["per_category"] = {cat: MX.summarize(ser, cat_arr == cat) for cat in sorted(set(cat_arr))}
+        r["per_posture"] = {p: MX.summarize(ser, pos_arr == p) for p, _ in POSTURES if (pos_arr == p).any()}
         result["methods"][k] = r
     result["_series"] = joined
     result["_meta"] = meta
     return result
+
+
+def posture_of(height_share: np.ndarray) -> np.ndarray:
+    """POSTURES' name of each frame from its head height as a share of the standing eye height."""
+    out = np.full(len(height_share), POSTURES[-1][0], dtype=object)
+    for name, above in reversed(POSTURES[:-1]):
+        out[height_share >= above] = name
+    return out
+
+
+def check_held_out(ds: Dataset, model_path: Path, split: str) -> None:
+    """SystemExit when a test frame of `split` lies on the training side of the split the network was
+    trained on: a report may only call frames held out that the network never saw."""
+    if split == "all":
+        return
+    from .train import load_checkpoint
+    trained = load_checkpoint(model_path)["config"].get("split", "paper")
+    if trained == split:
+        return
+    seen = {c for c, _, _ in ds.segments(trained, "train")}
+    overlap = sorted({ds.clips[c]["clip"] for c, _, _ in ds.segments(split, "test") if c in seen})
+    if overlap:
+        raise SystemExit(f"evaluate: {model_path} was trained on split '{trained}', whose training side holds "
+                         f"{len(overlap)} test clip(s) of split '{split}' (e.g. {overlap[0]}): not held out")
 
 
 def per_joint_errors(ds: Dataset, model_path: Path, split: str):
@@ -282,10 +320,13 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
         for m, m2, t in zip(HEADLINE, AVATARPOSER, PAPER["GeoPose (paper)"]["CMU"]):
             md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} | "
                       f"{ours[m2]:.2f} | {'yes' if ours[m2] <= t else 'no'} |")
-    if result["split"] == "heldout":
+    if result["split"] in TARGETS:
         ours = result["methods"][main]["all"]
-        md += ["", "## Targets on held-out trials", "", "| metric | target | geopose-streaming | met |", "|---|---|---|---|"]
-        for m, t in HELDOUT_TARGETS.items():
+        targets = TARGETS[result["split"]]
+        if targets:
+            md += ["", f"## Targets on {PROTOCOL_TITLES[result['split']]}", "",
+                   "| metric | target | geopose-streaming | met |", "|---|---|---|---|"]
+        for m, t in targets.items():
             md.append(f"| {m} | <= {t:.2f} | {ours[m]:.2f} | {'yes' if ours[m] <= t else 'no'} |")
         for title, mine, base in [
                 ("Better than both baselines, raw network output (lower is better; `jitter_truth` is not a "
@@ -316,6 +357,17 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     cats = np.array(meta["category"])
     for cat, v in result["methods"][main]["per_category"].items():
         md.append(f"| {cat} | {int((cats == cat).sum())} | " + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
+    md += ["", f"## Per posture ({main} and the baselines; head height over the standing eye height: upright "
+           f">= {POSTURES[0][1]:.2f}, crouched >= {POSTURES[1][1]:.2f}, near the floor below)", "",
+           "| posture | method | frames | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg | lower PE cm |",
+           "|---|---|---|---|---|---|---|---|"]
+    postures = np.array(meta["posture"])
+    for p, _ in POSTURES:
+        for k in (main, "baseline-head-world-streaming", "baseline-hung-pelvis"):
+            v = result["methods"].get(k, {}).get("per_posture", {}).get(p)
+            if v:
+                md.append(f"| {p} | {k} | {int((postures == p).sum())} | "
+                          + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
     md += ["", "## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots]
     (folder / f"report-{name}.md").write_text("\n".join(md) + "\n")
     return folder / f"report-{name}.md"
@@ -398,6 +450,9 @@ def main(a) -> int:
             raise SystemExit(f"evaluate: --plot-clip {a.plot_clip!r} is not a test clip of split '{a.split}' in "
                              f"{dataset} (manifest.tsv names the clips; {len(test)} on the test side"
                              + (f", e.g. {test[0]!r})" if test else ")"))
+    for p in (a.model, a.head_world):
+        if p:
+            check_held_out(ds, Path(p), a.split)
     res = evaluate(ds, Path(a.model), a.split, Path(a.head_world) if a.head_world else None,
                    windowed=not a.streaming_only)
     cmd = a.command or "python3 -m geopose " + " ".join(sys.argv[1:])
@@ -488,4 +543,46 @@ def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) ->
                   + f" | {r['jitter']:.0f} | {r['jitter_truth']:.0f} | {r['jitter'] / r['jitter_truth']:.2f} |")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(md) + "\n")
+    return out
+
+
+PROTOCOL_METHODS = ("geopose-streaming", "geopose-streaming-smoothed", "baseline-head-world-streaming",
+                    "baseline-hung-pelvis")
+
+
+def protocols_report(folder: Path, names: list, out: Path, command: str, note: str = "") -> Path:
+    """One table of the test protocols side by side from their reports (report-NAME.json in folder):
+    the four headline numbers of the streaming network, as the runtime smooths it, and both baselines;
+    the protocol's targets and whether the network beats both baselines on each of the four."""
+    md = ["# GeoPose evaluation — the test protocols side by side", "", note, "", "Produced by:", "", "```",
+          command, "```", "",
+          "| protocol | method | frames | clips | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg |",
+          "|---|---|---|---|---|---|---|---|"]
+    checks = []
+    for name in names:
+        path = Path(folder) / f"report-{name}.json"
+        if not path.is_file():
+            raise SystemExit(f"protocols: {path} not found: run `geopose evaluate --split {name}` first")
+        r = json.loads(path.read_text())
+        methods = r["methods"]
+        for k in PROTOCOL_METHODS:
+            if k in methods:
+                v = methods[k]["all"]
+                md.append(f"| {PROTOCOL_TITLES.get(name, name)} | {k} | {r['frames']} | {r['clips']} | "
+                          + " | ".join(f"{v[m]:.2f}" for m in HEADLINE) + " |")
+        ours = methods["geopose-streaming"]["all"]
+        for m, t in TARGETS.get(name, {}).items():
+            checks.append((name, f"{m} <= {t:.2f}", ours[m], ours[m] <= t))
+        base = [k for k in ("baseline-head-world-streaming", "baseline-hung-pelvis") if k in methods]
+        for m in HEADLINE:
+            best = min(methods[b]["all"][m] for b in base)
+            checks.append((name, f"{m} below both baselines ({best:.2f})", ours[m], ours[m] < best))
+    md += ["", "## Targets (geopose-streaming)", "", "| protocol | target | value | met |", "|---|---|---|---|"]
+    md += [f"| {PROTOCOL_TITLES.get(n, n)} | {what} | {v:.2f} | {'yes' if ok else 'no'} |" for n, what, v, ok in checks]
+    out = Path(out)
+    out.write_text("\n".join(md) + "\n")
+    (out.with_suffix(".json")).write_text(json.dumps(
+        {"command": command, "protocols": names,
+         "targets": [{"protocol": n, "target": w, "value": round(v, 4), "met": ok} for n, w, v, ok in checks]},
+        indent=1) + "\n")
     return out

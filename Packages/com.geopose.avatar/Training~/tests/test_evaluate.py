@@ -103,3 +103,49 @@ def test_smoothing_sweep_refuses_a_setting_the_runtime_refuses(small_dataset, ti
     rc = run(["smoothing-sweep", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--config", str(cfg),
               flag, value, "--out", str(tmp_path / "sweep.md")])
     assert rc == 2 and not (tmp_path / "sweep.md").exists()
+
+
+def test_posture_bands_by_head_height():
+    from geopose.evaluate import posture_of
+    got = posture_of(np.array([1.0, 0.75, 0.7499, 0.40, 0.3999, 0.0]))
+    assert list(got) == ["upright", "upright", "crouched", "crouched", "near the floor", "near the floor"]
+
+
+def test_a_network_is_only_scored_on_frames_it_never_trained_on(small_mocap, small_dataset, tiny_model, tmp_path):
+    # The committed lists: `cross-dataset` trains on every CMU trial, `people` tests on CMU subject 02, so
+    # a network of the cross-dataset split has trained on 02_01, a test clip of `people`.
+    import torch
+    from geopose.train import load_checkpoint
+    state = load_checkpoint(tiny_model)
+    state["config"] = dict(state["config"], split="cross-dataset")
+    crossed = tmp_path / "cross.pt"
+    torch.save(state, crossed)
+    with pytest.raises(SystemExit, match=r"trained on split 'cross-dataset'.*02_01.*not held out"):
+        main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(crossed), "--split", "people",
+              "--report", str(tmp_path), "--streaming-only"])
+    # the held-out people of `shipped` are its own test side: scored
+    state["config"] = dict(state["config"], split="shipped")
+    torch.save(state, crossed)
+    assert main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(crossed), "--split", "people",
+                 "--report", str(tmp_path), "--streaming-only"]) == 0
+
+
+def test_protocols_side_by_side(small_dataset, tiny_model, tmp_path):
+    rc = main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--head-world",
+               str(tiny_model), "--split", "heldout", "--report", str(tmp_path), "--streaming-only"])
+    assert rc == 0
+    r = json.loads((tmp_path / "report-heldout.json").read_text())
+    for m in r["methods"].values():
+        assert set(m["per_posture"]) <= {"upright", "crouched", "near the floor"} and m["per_posture"]
+    assert "## Per posture" in (tmp_path / "report-heldout.md").read_text()
+    assert main(["protocols", "--report", str(tmp_path), "--splits", "heldout", "--command", "x"]) == 0
+    md = (tmp_path / "protocols.md").read_text()
+    ours = r["methods"]["geopose-streaming"]["all"]["mpjpe"]
+    assert f"| held-out trials | geopose-streaming | {r['frames']} | {r['clips']} | {ours:.2f} |" in md
+    t = json.loads((tmp_path / "protocols.json").read_text())["targets"]
+    want_met = ours <= 7.0
+    assert {"protocol": "heldout", "target": "mpjpe <= 7.00", "value": round(ours, 4), "met": want_met} in t
+    # the head-world baseline is the same network here: it cannot be beaten, so that check says no
+    assert [x["met"] for x in t if "below both baselines" in x["target"]] == [False] * 4
+    with pytest.raises(SystemExit, match="report-people.json not found"):
+        main(["protocols", "--report", str(tmp_path), "--splits", "people"])
