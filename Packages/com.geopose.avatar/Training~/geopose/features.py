@@ -83,8 +83,31 @@ def canonicalize(motion, calibrate: bool = True) -> Clip:
     # therefore re-derived by forward kinematics, so the imaginary trackers sit exactly on the body
     # that the targets describe.
     pos, _ = forward_kinematics(pos[:, 0], local_rotations(rot), offsets)
-    return Clip(name=str(motion.path), fps=float(motion.fps), rotations=rot, positions=pos,
-                offsets=offsets)
+    clip = Clip(name=str(motion.path), fps=float(motion.fps), rotations=rot, positions=pos, offsets=offsets)
+    # A skeleton that no hand-written naming reads has no correction measured against the ASF
+    # bodies, and where such a rig puts its joints follows no anatomy (ReActIdle's pelvis sits at the
+    # hip joints, its pelvis at 0.51 of the HMD's height against 0.61-0.65 in CMU and HDM05): its
+    # motion goes onto the reference proportions, so every clip tells the network one body.
+    return retarget_to_reference(clip) if motion.naming == "auto" else clip
+
+
+BODY_CHAIN = ("spine1", "spine2", "spine3", "neck", "head", "left_hip", "left_knee", "left_ankle")
+
+
+def body_size(offsets: np.ndarray) -> float:
+    """Length of the chain from the ankle up to the head (metres): the size a retarget keeps."""
+    return float(sum(np.linalg.norm(offsets[sk.INDEX[n]]) for n in BODY_CHAIN))
+
+
+def retarget_to_reference(clip: Clip) -> Clip:
+    """The clip's rotations on the reference adult's proportions (skeleton.REFERENCE_OFFSETS) scaled
+    to the clip's own size; the pelvis keeps its horizontal path and moves vertically by one constant
+    that keeps the lower ankle at the height it had on average."""
+    offsets = sk.REFERENCE_OFFSETS * (body_size(clip.offsets) / body_size(sk.REFERENCE_OFFSETS))
+    pos, _ = forward_kinematics(clip.positions[:, 0], local_rotations(clip.rotations), offsets)
+    ankles = [sk.INDEX["left_ankle"], sk.INDEX["right_ankle"]]
+    pos[..., 1] += float(np.mean(clip.positions[:, ankles, 1].min(1) - pos[:, ankles, 1].min(1)))
+    return Clip(name=clip.name, fps=clip.fps, rotations=clip.rotations, positions=pos, offsets=offsets)
 
 
 def local_rotations(glob: np.ndarray) -> np.ndarray:

@@ -169,3 +169,33 @@ def test_source_t_pose_rests_are_near_identity_and_3dsmax_arms_down_is_corrected
 def test_left_hand_is_on_the_left_of_the_avatar(clip):
     x, _, _, _ = F.features(clip)
     assert np.mean(x[:, 9] < x[:, 18]) > 0.95       # left controller x_a < right controller x_a
+
+
+def test_an_automapped_body_goes_onto_the_reference_proportions():
+    # A ReActIdle-like rig: hip joints level with the pelvis, legs 10 cm shorter, trunk 10 cm longer,
+    # standing in the T-pose (identity rotations) with its pelvis at (0.3, 0.8, -0.2).
+    ref = sk.REFERENCE_OFFSETS
+    src = ref.copy()
+    for side in ("left", "right"):
+        src[sk.INDEX[f"{side}_hip"], 1] = 0.0
+        src[sk.INDEX[f"{side}_knee"], 1] += 0.05
+        src[sk.INDEX[f"{side}_ankle"], 1] += 0.05
+    src[sk.INDEX["spine2"], 1] += 0.10
+    t = 3
+    rot = np.broadcast_to(np.eye(3), (t, sk.N_POINTS, 3, 3)).copy()
+    pelvis = np.tile([0.3, 0.8, -0.2], (t, 1))
+    pos, _ = F.forward_kinematics(pelvis, F.local_rotations(rot), src)
+    out = F.retarget_to_reference(F.Clip(name="x", fps=60.0, rotations=rot, positions=pos, offsets=src))
+    # the sizes by hand: ankle to head, the hip's drop included (0 in the source)
+    size_ref = np.hypot(0.123, 0.027) + 0.132 + 0.112 + 0.093 + 0.091 + np.linalg.norm([0.086, 0.100, 0.041]) \
+        + 0.405 + 0.434
+    size_src = np.hypot(0.123, 0.027) + 0.232 + 0.112 + 0.093 + 0.091 + np.linalg.norm([0.086, 0.0, 0.041]) \
+        + 0.355 + 0.384
+    assert np.allclose(out.offsets, ref * size_src / size_ref, atol=1e-9)
+    ankle_y = 0.8 - 0.355 - 0.384                      # the source's ankles, kept on their floor
+    assert np.allclose(out.positions[:, sk.INDEX["left_ankle"], 1], ankle_y, atol=1e-9)
+    assert np.allclose(out.positions[:, 0, [0, 2]], [0.3, -0.2], atol=1e-12)
+    # the pelvis now sits above its hip joints, by the reference's share of the size
+    drop = out.positions[:, 0, 1] - out.positions[:, sk.INDEX["left_hip"], 1]
+    assert np.allclose(drop, 0.100 * size_src / size_ref, atol=1e-9)
+    assert out.rotations is rot
