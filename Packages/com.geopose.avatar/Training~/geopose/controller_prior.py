@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import geometry as g
+from . import skeleton as sk
 
 CELL = 0.15            # metres: a hand moves through several per second, and each keeps >= MIN_FRAMES
 MIN_FRAMES = 200       # a cube with fewer training frames is left out (its mean is noise)
@@ -109,16 +110,32 @@ def estimate(prior: dict, x: np.ndarray) -> list:
     return out
 
 
+def swing_twist_deg(q: np.ndarray, hand: str) -> tuple[float, float]:
+    """An offset error q (x, y, z, w) split about the hand's forearm axis (the tracker's axis along
+    the T-pose arm, towards the fingers: CONTROLLER_OFFSET's direction), degrees: the swing, how far
+    it turns that axis, and the twist, the rest, a turn about the axis. The forearm's pronation is a
+    twist; hand positions constrain only the swing (where the forearm can point from the shoulder)."""
+    a = g.normalize(np.asarray(sk.CONTROLLER_OFFSET[hand], dtype=np.float64))
+    q = g.normalize(np.asarray(q, dtype=np.float64))
+    r = g.quat_to_mat(q)
+    swing = float(np.degrees(np.arccos(np.clip(a @ (r @ a), -1.0, 1.0))))
+    twist = float(np.degrees(2 * np.arctan2(abs(q[:3] @ a), abs(q[3]))))
+    return swing, twist
+
+
 def heldout_bias(d, prior: dict, split: str, min_frames: int = 600) -> list:
     """Per test-side clip of at least min_frames (10 s): the estimate's angle from the truth (no
-    offset: the identity), degrees, per hand. Equivariance makes this the error for any offset."""
+    offset: the identity), degrees, per hand, then per hand its swing and twist (swing_twist_deg).
+    Equivariance makes this the error for any offset."""
     rows = []
     for c, s, e in d.segments(split, "test"):
         if e - s < min_frames:
             continue
         est = estimate(prior, d.x[d.starts[c] + s:d.starts[c] + e].astype(np.float64))
         ang = [float(np.degrees(2 * np.arccos(min(1.0, abs(q[3]))))) if q is not None else float("nan") for q in est]
-        rows.append((d.clips[c]["clip"], e - s, ang[0], ang[1]))
+        parts = [swing_twist_deg(q, hand) if q is not None else (float("nan"), float("nan"))
+                 for q, hand in zip(est, HANDS)]
+        rows.append((d.clips[c]["clip"], e - s, ang[0], ang[1], parts[0], parts[1]))
     return rows
 
 
@@ -152,20 +169,28 @@ def from_dataset(dataset: Path, out: Path, split: str = "heldout", report: Path 
     lines = [str(path), "hands hanging at the side, mean directions in avatar axes (x right, y up, z forward):"]
     lines += [f"  {h} ({n} frames): fingers {v(f)}, palm {v(p)}, thumb {v(t)}" for h, n, f, p, t in hanging_hands(x)]
     lines += [f"auto estimate on the {split} test side, {len(rows)} clips of 10 s or more (degrees from the truth):"]
-    lines += [f"  {clip} ({n} frames): left {l:.1f}, right {r:.1f}" for clip, n, l, r in rows]
+    lines += [f"  {clip} ({n} frames): left {l:.1f} (swing {ls:.1f}, twist {lt:.1f}), "
+              f"right {r:.1f} (swing {rs:.1f}, twist {rt:.1f})" for clip, n, l, r, (ls, lt), (rs, rt) in rows]
     doc = {"split": split, "train_frames": int(len(x)),
            "hanging_hands": {h: {"frames": n, "fingers": list(map(float, f)), "palm": list(map(float, p)),
                                  "thumb": list(map(float, t))} for h, n, f, p, t in hanging_hands(x)},
-           "clips": [{"clip": clip, "frames": int(n), "left_deg": float(l), "right_deg": float(r)}
-                     for clip, n, l, r in rows]}
+           "clips": [{"clip": clip, "frames": int(n), "left_deg": float(l), "right_deg": float(r),
+                      "left_swing_deg": float(ls), "left_twist_deg": float(lt),
+                      "right_swing_deg": float(rs), "right_twist_deg": float(rt)}
+                     for clip, n, l, r, (ls, lt), (rs, rt) in rows]}
+    quartiles = lambda v: [float(np.percentile(v, 25)), float(np.percentile(v, 50)), float(np.percentile(v, 75))]
     for k, name in ((2, "left"), (3, "right")):
-        v = np.array([row[k] for row in rows if np.isfinite(row[k])])
+        ok = [row for row in rows if np.isfinite(row[k])]
+        v = np.array([row[k] for row in ok])
         if len(v):
-            q = [float(np.percentile(v, 25)), float(np.percentile(v, 50)), float(np.percentile(v, 75))]
+            q = quartiles(v)
+            swing = quartiles([row[k + 2][0] for row in ok])
+            twist = quartiles([row[k + 2][1] for row in ok])
             doc[name] = {"quartiles_deg": q, "within_10_deg": int((v <= 10).sum()), "clips": int(len(v)),
-                         "worst_deg": float(v.max())}
+                         "worst_deg": float(v.max()), "swing_quartiles_deg": swing, "twist_quartiles_deg": twist}
             lines.append(f"  {name}: quartiles {q[0]:.1f} / {q[1]:.1f} / {q[2]:.1f}, "
-                         f"within 10 deg: {int((v <= 10).sum())} of {len(v)}")
+                         f"within 10 deg: {int((v <= 10).sum())} of {len(v)}; swing {swing[0]:.1f} / {swing[1]:.1f} / "
+                         f"{swing[2]:.1f}, twist {twist[0]:.1f} / {twist[1]:.1f} / {twist[2]:.1f}")
     if report is not None:
         Path(report).write_text(json.dumps(doc, indent=1) + "\n")
     return "\n".join(lines)

@@ -100,3 +100,39 @@ def test_shipped_prior_is_well_formed():
         assert abs(np.linalg.norm([float(v) for v in f[5:9]]) - 1.0) < 1e-4, line
         assert 0.0 <= float(f[9]) <= 1.0
     assert hands == {"left", "right"}
+
+
+def test_swing_twist_splits_an_offset_about_the_forearm_axis():
+    for hand, axis in (("left", np.array([-1.0, 0.0, 0.0])), ("right", np.array([1.0, 0.0, 0.0]))):
+        for swing, twist in ((0.0, 35.0), (25.0, 0.0), (30.0, 50.0), (70.0, 120.0)):
+            # a turn about the forearm axis, then one about an axis across it
+            across = g.normalize(np.array([0.0, 0.6, -0.8]))
+            r = g.axis_angle(across, np.radians(swing)) @ g.axis_angle(axis, np.radians(twist))
+            q = g.mat_to_quat(r)
+            for sign in (1.0, -1.0):
+                s, t = cp.swing_twist_deg(sign * q, hand)
+                assert abs(s - swing) < 1e-6 and abs(t - twist) < 1e-6, (hand, swing, twist, s, t)
+
+
+class _Clips:
+    """The parts of a prepared dataset heldout_bias reads: one test-side clip."""
+    def __init__(self, x):
+        self.x, self.starts, self.clips = x, np.array([0, len(x)]), [{"clip": "twisted"}]
+
+    def segments(self, split, side):
+        return [[0, 0, len(self.x)]] if side == "test" else []
+
+
+def test_heldout_report_puts_a_forearm_twist_in_the_twist(monkeypatch):
+    monkeypatch.setattr(cp, "MIN_FRAMES", 20)
+    rng = np.random.default_rng(4)
+    x = _inputs(rng)
+    prior = cp.build(x)
+    # the test clip's hands are the training ones turned 30 deg about the forearm (more pronation)
+    twisted = x.copy()
+    for k, axis in ((1, [-1.0, 0.0, 0.0]), (2, [1.0, 0.0, 0.0])):
+        r = g.sixd_decode(x[:, 9 * k + 3:9 * k + 9]) @ g.axis_angle(np.array(axis), np.radians(30.0))
+        twisted[:, 9 * k + 3:9 * k + 9] = g.sixd_encode(r)
+    (clip, n, left, right, (ls, lt), (rs, rt)), = cp.heldout_bias(_Clips(twisted), prior, "heldout")
+    for total, swing, twist in ((left, ls, lt), (right, rs, rt)):
+        assert abs(total - 30.0) < 3.0 and abs(twist - 30.0) < 3.0 and swing < 3.0, (total, swing, twist)
