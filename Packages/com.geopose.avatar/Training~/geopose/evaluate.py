@@ -249,10 +249,16 @@ def check_held_out(ds: Dataset, model_path: Path, split: str) -> None:
     if split == "all":
         return
     from .train import load_checkpoint
-    trained = load_checkpoint(model_path)["config"].get("split", "paper")
-    if trained == split:
+    state = load_checkpoint(model_path)
+    trained = state["config"].get("split", "paper")
+    names = (state.get("data") or {}).get("train_trials")
+    if names:      # shipped with the trials it trained on (`geopose ship --dataset`)
+        names = set(names)
+        seen = {c for c, info in enumerate(ds.clips) if f"{info['dataset']}/{info['trial']}" in names}
+    elif trained == split:
         return
-    seen = {c for c, _, _ in ds.segments(trained, "train")}
+    else:
+        seen = {c for c, _, _ in ds.segments(trained, "train")}
     overlap = sorted({ds.clips[c]["clip"] for c, _, _ in ds.segments(split, "test") if c in seen})
     if overlap:
         raise SystemExit(f"evaluate: {model_path} was trained on split '{trained}', whose training side holds "

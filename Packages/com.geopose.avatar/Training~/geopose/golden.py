@@ -91,7 +91,7 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
     rng = np.random.default_rng(seed)
     doc = {"schema": SCHEMA, "version": 1,
            "skeleton": {"points": list(sk.POINTS), "parents": sk.PARENTS.tolist(),
-                        "offsets": sk.REFERENCE_OFFSETS.tolist()},
+                        "offsets": sk.REFERENCE_OFFSETS.tolist(), "ankle_height": sk.REFERENCE_ANKLE_HEIGHT},
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
            "smoothing_cases": smoothing.golden_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)

@@ -96,3 +96,7 @@ REFERENCE_OFFSETS = np.array([
     [-0.186, 0.0, 0.0], [0.186, 0.0, 0.0], [0.0, -0.027, 0.136], [0.0, -0.027, 0.136],
 ])
 REFERENCE_PELVIS_HEIGHT = 0.98   # metres, mean over the prepared clips
+# Where the reference adult's ankles stand above the floor, metres: the median height of the lower
+# ankle over the upright frames of the prepared CMU + HDM05 clips (a mocap ankle is a joint centre,
+# its toe point the ball of the foot: the sole lies below both). A runtime stands its default rig on it.
+REFERENCE_ANKLE_HEIGHT = 0.085

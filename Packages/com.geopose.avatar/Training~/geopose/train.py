@@ -602,6 +602,11 @@ def strip_checkpoint(src: Path, dst: Path, dataset: Path | None = None) -> Path:
             raise SystemExit(f"checkpoint {src} was trained on dataset {old['fingerprint']}, not {dataset} "
                              f"({rec['fingerprint']})")
         state["data"] = {**rec, **(old or {})}
+        # the trials it trained on (validation included), by name: evaluate then knows which
+        # frames are held out from it whatever split another dataset's draw gives that name
+        ds = Dataset.load(dataset)
+        state["data"]["train_trials"] = sorted({f"{ds.clips[c]['dataset']}/{ds.clips[c]['trial']}"
+                                                for c, _, _ in ds.segments(state["config"].get("split", "paper"), "train")})
     dst.parent.mkdir(parents=True, exist_ok=True)
     torch.save(state, dst)
     return dst

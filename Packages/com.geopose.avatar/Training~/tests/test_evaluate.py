@@ -123,6 +123,14 @@ def test_a_network_is_only_scored_on_frames_it_never_trained_on(small_mocap, sma
     with pytest.raises(SystemExit, match=r"trained on split 'cross-dataset'.*02_01.*not held out"):
         main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(crossed), "--split", "people",
               "--report", str(tmp_path), "--streaming-only"])
+    # a shipped checkpoint names the trials it trained on: they decide, whatever the split's name
+    state["config"] = dict(state["config"], split="people")
+    state["data"] = dict(state.get("data") or {}, train_trials=["CMU/02_01"])
+    torch.save(state, crossed)
+    with pytest.raises(SystemExit, match=r"02_01.*not held out"):
+        main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(crossed), "--split", "people",
+              "--report", str(tmp_path), "--streaming-only"])
+    state["data"]["train_trials"] = ["CMU/08_01"]
     # the held-out people of `shipped` are its own test side: scored
     state["config"] = dict(state["config"], split="shipped")
     torch.save(state, crossed)

@@ -199,3 +199,18 @@ def test_an_automapped_body_goes_onto_the_reference_proportions():
     drop = out.positions[:, 0, 1] - out.positions[:, sk.INDEX["left_hip"], 1]
     assert np.allclose(drop, 0.100 * size_src / size_ref, atol=1e-9)
     assert out.rotations is rot
+
+
+def test_the_reference_ankle_height_is_where_standing_mocap_ankles_are(small_dataset):
+    # the runtime stands its default rig on this height; the toe point (2.7 cm below the ankle) is not
+    # the sole, so a rig stood on its toes is 5-6 cm short of the legs the network learned
+    from geopose.dataset import Dataset
+    ds = Dataset.load(small_dataset[0])
+    heights = []
+    for c in range(len(ds.clips)):
+        sl = slice(ds.starts[c], ds.starts[c + 1])
+        p, _ = F.decode_y(ds.y[sl], ds.origin[sl], ds.m[sl], ds.offsets[c])
+        tp, _ = F.decode_trackers(ds.x[sl], ds.origin[sl], ds.m[sl])
+        up = tp[:, 0, 1] > 0.9 * ds.standing_hmd_height()
+        heights.append(np.minimum(p[:, sk.INDEX["left_ankle"], 1], p[:, sk.INDEX["right_ankle"], 1])[up])
+    assert np.median(np.concatenate(heights)) == pytest.approx(sk.REFERENCE_ANKLE_HEIGHT, abs=0.015)

@@ -142,7 +142,8 @@ namespace GeoPose.Core
         /// <summary>
         /// The rig of a canonical-layout <see cref="Skeleton"/> (22 points; the wrists are the hands,
         /// the toes follow the ankles): rest rotations identity, positions from forward kinematics
-        /// with the lowest point on y = 0. This is the avatar the replay and the tests measure.
+        /// with the ankles at <see cref="CanonicalSkeleton.DefaultAnkleHeight"/> (scaled by the legs'
+        /// length) above y = 0, where a sole stands. This is the avatar the replay and the tests measure.
         /// </summary>
         public static RigDescription FromSkeleton(Skeleton skeleton)
         {
@@ -151,6 +152,10 @@ namespace GeoPose.Core
                 throw new ArgumentException("a canonical-layout skeleton has " + CanonicalSkeleton.PointCount + " points, " + CanonicalSkeleton.RotationJointCount + " rotation joints", nameof(skeleton));
             var pose = new AvatarPose(skeleton); // rest, lowest point on the floor
             int n = skeleton.PointCount;
+            Vec3[] positions = pose.Positions;
+            float ankle = AnkleHeightOf(skeleton);
+            float lift = ankle - 0.5f * (positions[16].Y + positions[17].Y);
+            for (int i = 0; i < n; i++) positions[i] = positions[i] + new Vec3(0f, lift, 0f);
             var names = new string[n];
             var parents = new int[n];
             var rotations = new Quat[n];
@@ -159,7 +164,17 @@ namespace GeoPose.Core
             for (int j = 0; j < CanonicalSkeleton.RotationJointCount; j++) slots[j] = j;
             slots[LeftHandSlot] = 18;
             slots[RightHandSlot] = 19;
-            return new RigDescription(names, parents, pose.Positions, rotations, slots);
+            return new RigDescription(names, parents, positions, rotations, slots);
+        }
+
+        // the reference ankle height for a skeleton of these legs (hip to knee to ankle)
+        static float AnkleHeightOf(Skeleton skeleton)
+        {
+            float Leg(Vec3 knee, Vec3 ankle) => knee.Length + ankle.Length;
+            Vec3[] d = CanonicalSkeleton.DefaultOffsets;
+            float reference = Leg(d[13], d[16]) + Leg(d[15], d[17]);
+            float legs = Leg(skeleton.Offset(13), skeleton.Offset(16)) + Leg(skeleton.Offset(15), skeleton.Offset(17));
+            return CanonicalSkeleton.DefaultAnkleHeight * (legs > 1e-3f ? legs / reference : 1f);
         }
 
         /// <summary>The rig of the default canonical skeleton.</summary>

@@ -60,5 +60,14 @@ namespace GeoPose.Core
             new Vec3(0f, -0.027f, 0.136f),     // left_toe
             new Vec3(0f, -0.027f, 0.136f),     // right_toe
         };
+
+        /// <summary>
+        /// Where the reference adult's ankles stand above the floor, metres (Training~'s
+        /// skeleton.REFERENCE_ANKLE_HEIGHT, which golden-frame.json carries): the median standing ankle
+        /// of the training data. A mocap ankle is a joint centre and the toe point the ball of the
+        /// foot, so a skeleton stood on its toe point stands its ankles 5-6 cm lower than the
+        /// network's legs reach; <see cref="RigDescription.FromSkeleton"/> stands its rigs on this.
+        /// </summary>
+        public const float DefaultAnkleHeight = 0.085f;
     }
 }

@@ -87,6 +87,16 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void Skeleton_DefaultAnkleHeightIsThePythonReference()
+        {
+            var s = MiniJson.Obj(MiniJson.Get(Root(), "skeleton"), "skeleton");
+            Near(CanonicalSkeleton.DefaultAnkleHeight, (double)MiniJson.Get(s, "ankle_height"), "ankle_height");
+            // and the default rig stands its ankles there, its toe points above the floor
+            RigDescription rig = RigDescription.Canonical();
+            Assert.That(rig.AnkleHeight, Is.EqualTo(CanonicalSkeleton.DefaultAnkleHeight).Within(1e-5f));
+        }
+
+        [Test]
         public void FrameCases_OriginRotationAndX()
         {
             int n = 0;

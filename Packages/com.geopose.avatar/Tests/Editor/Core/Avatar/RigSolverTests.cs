@@ -34,11 +34,12 @@ namespace GeoPose.Core.Tests.Avatar
             Assert.That(rig.AnkleHeight, Is.EqualTo(0.06f).Within(1e-4f));
             Assert.That(rig.SlotOf(17), Is.EqualTo(-1), "toes follow the feet");
             RigDescription canonical = RigDescription.Canonical();
-            // canonical (the reference adult of golden-frame.json): toe at the floor, ankle 0.027 above
-            // it; shin 0.434, thigh 0.405, hip 0.100 below the pelvis; spine 0.123 + 0.132 + 0.112,
-            // neck 0.093, head 0.091; the eye 0.08 above the head joint
-            Assert.That(canonical.AnkleHeight, Is.EqualTo(0.027f).Within(1e-4f));
-            Assert.That(canonical.EyeHeight, Is.EqualTo(0.027f + 0.434f + 0.405f + 0.100f + 0.123f + 0.132f + 0.112f + 0.093f + 0.091f + 0.08f).Within(1e-4f));
+            // canonical (the reference adult of golden-frame.json): ankle 0.085 above the floor (its toe
+            // point 0.027 below the ankle, so 0.058 up: the sole is under the ball of the foot); shin
+            // 0.434, thigh 0.405, hip 0.100 below the pelvis; spine 0.123 + 0.132 + 0.112, neck
+            // 0.093, head 0.091; the eye 0.08 above the head joint
+            Assert.That(canonical.AnkleHeight, Is.EqualTo(0.085f).Within(1e-4f));
+            Assert.That(canonical.EyeHeight, Is.EqualTo(0.085f + 0.434f + 0.405f + 0.100f + 0.123f + 0.132f + 0.112f + 0.093f + 0.091f + 0.08f).Within(1e-4f));
         }
 
         [Test]

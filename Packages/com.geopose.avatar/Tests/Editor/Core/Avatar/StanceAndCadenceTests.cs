@@ -16,12 +16,14 @@ namespace GeoPose.Core.Tests.Avatar
     {
         static RigSettings Feet() => new RigSettings { ScaleToUser = false, HeadPositionMaxShift = 0.25f };
 
-        // A standing canonical pose at the rest rotations with the pelvis at (x, 0.93, z), its ankles
-        // moved horizontally by the given offsets (the network's feet wandering).
+        // A standing canonical pose at the rest rotations with the pelvis at (x, z), 3.6 cm below where
+        // straight legs put it on the rig (its ankles at the default ankle height), its ankles moved
+        // horizontally by the given offsets (the network's feet wandering).
         static AvatarPose Standing(Skeleton sk, float x, float z, Vec3 leftFoot, Vec3 rightFoot)
         {
             var pose = new AvatarPose(sk);
-            Vec3 d = new Vec3(x, 0.93f, z) - pose.PelvisPosition;
+            float y = pose.PelvisPosition.Y + CanonicalSkeleton.DefaultAnkleHeight - pose.Positions[16].Y - 0.036f;
+            Vec3 d = new Vec3(x, y, z) - pose.PelvisPosition;
             for (int i = 0; i < pose.Positions.Length; i++) pose.Positions[i] += d;
             pose.Positions[16] += leftFoot; pose.Positions[17] += rightFoot;
             pose.PelvisPosition = pose.Positions[0];
@@ -35,9 +37,12 @@ namespace GeoPose.Core.Tests.Avatar
             return t;
         }
 
+        // the user and the training subjects as tall as the canonical rig: heights map one to one
+        static readonly float Eye = RigDescription.Canonical().EyeHeight;
+
         static RigSolveInput Input(AvatarPose pose, TrackerFrame t, double time) => new RigSolveInput
         {
-            Pose = pose, Trackers = t, InputScale = 1f, UserEyeHeight = 1.555f, TrainingEyeHeight = 1.555f, DeltaTime = 1f / 90f,
+            Pose = pose, Trackers = t, InputScale = 1f, UserEyeHeight = Eye, TrainingEyeHeight = Eye, DeltaTime = 1f / 90f,
         };
 
         [Test]
