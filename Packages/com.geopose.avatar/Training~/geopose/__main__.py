@@ -98,7 +98,9 @@ def _smoothing_sweep(a):
     from .train import model_from_checkpoint, read_config
     # the ranges PipelineSettings.Validate accepts: a zero cutoff would freeze the pose
     for flag, values, lo in (("--min-cutoff", a.min_cutoff, 0.01), ("--beta", a.beta, 0.0),
-                             ("--derivative-cutoff", a.derivative_cutoff, 0.01)):
+                             ("--derivative-cutoff", a.derivative_cutoff, 0.01),
+                             ("--input-min-cutoff", a.input_min_cutoff, 0.01), ("--input-beta", a.input_beta, 0.0),
+                             ("--input-derivative-cutoff", a.input_derivative_cutoff, 0.01)):
         bad = [v for v in values if not lo <= v <= 100.0]
         if bad:
             raise SystemExit(f"smoothing-sweep: {flag} {bad[0]} is outside [{lo:g}, 100]")
@@ -106,7 +108,8 @@ def _smoothing_sweep(a):
     read_config(Path(a.config))
     model_from_checkpoint(Path(a.model))
     grid = [Smoothing(*v) for v in itertools.product(a.min_cutoff, a.beta, a.derivative_cutoff)]
-    rows = smoothing_sweep(Dataset.load(Path(a.dataset)), Path(a.model), Path(a.config), grid)
+    inputs = [Smoothing(*v) for v in itertools.product(a.input_min_cutoff, a.input_beta, a.input_derivative_cutoff)]
+    rows = smoothing_sweep(Dataset.load(Path(a.dataset)), Path(a.model), Path(a.config), grid, inputs)
     cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
     print(sweep_report(rows, Path(a.out), cmd))
     return 0
@@ -277,13 +280,17 @@ def main(argv=None) -> int:
     s.add_argument("--name", default="", help="report file name without .md (default ablation-<split>)")
     s.set_defaults(fn=_ablation)
 
-    s = sub.add_parser("smoothing-sweep", help="one-euro settings on the validation runs, with and without tracker noise")
+    s = sub.add_parser("smoothing-sweep", help="one-euro settings of the input and output filters on the validation runs, with and without tracker noise")
     s.add_argument("--dataset", required=True)
     s.add_argument("--model", required=True)
     s.add_argument("--config", required=True, help="the model's training config (its validation runs)")
     s.add_argument("--min-cutoff", type=float, nargs="+", default=[4.0])
     s.add_argument("--beta", type=float, nargs="+", default=[0.7])
     s.add_argument("--derivative-cutoff", type=float, nargs="+", default=[1.0])
+    s.add_argument("--input-min-cutoff", type=float, nargs="*", default=[],
+                   help="input filter settings (the grid of the three; none: raw trackers only)")
+    s.add_argument("--input-beta", type=float, nargs="+", default=[0.7])
+    s.add_argument("--input-derivative-cutoff", type=float, nargs="+", default=[1.0])
     s.add_argument("--out", required=True, help="the table (.md)")
     s.add_argument("--command")
     s.set_defaults(fn=_smoothing_sweep)

@@ -8,6 +8,8 @@ Methods scored on the same frames:
                      facing the avatar frame's heading, every joint in the rest pose
   ...-noisy          the streaming networks fed trackers with white noise and a lag (NOISE), the
                      frame computed from those trackers as the runtime does; scored against the truth
+  ...-smoothed       the streaming networks through the runtime's smoothing with its defaults: the
+                     input filter on the trackers they read, the output filter on the decoded pose
 """
 from __future__ import annotations
 
@@ -30,7 +32,7 @@ from .dataset import Dataset, prepare
 from .constants import RATE_HZ
 from .inference import run_streaming, run_windowed
 from .outputs import check_folder, plain_name
-from .smoothing import smooth_pose
+from .smoothing import INPUT, Smoothing, smooth_pose, smooth_trackers
 
 PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
@@ -103,11 +105,10 @@ def baseline_hung(x, ratio):
 
 
 # The streaming networks once more as the runtime shows them: the pipeline's one-euro smoothing with
-# its defaults (smoothing.py), on the decoded pose, before the rig solve (which these metrics leave out).
-SMOOTHED = {"geopose-streaming": "geopose-streaming-smoothed",
-            "baseline-head-world-streaming": "baseline-head-world-streaming-smoothed",
-            "geopose-streaming-noisy": "geopose-streaming-noisy-smoothed",
-            "baseline-head-world-streaming-noisy": "baseline-head-world-streaming-noisy-smoothed"}
+# its defaults (smoothing.py), on the input trackers and on the decoded pose, before the rig solve
+# (which these metrics leave out). The output filter runs on the predictions of these rows.
+SMOOTHED = ("geopose-streaming-smoothed", "baseline-head-world-streaming-smoothed",
+            "geopose-streaming-noisy-smoothed", "baseline-head-world-streaming-noisy-smoothed")
 ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-noisy",
          "geopose-streaming-noisy-smoothed", "baseline-head-world-streaming", "baseline-head-world-windowed",
          "baseline-head-world-streaming-smoothed", "baseline-head-world-streaming-noisy",
@@ -136,12 +137,26 @@ def noisy_trackers(x, origin, m, clip: int, noise: Noise = Noise()):
     return p.numpy()[idx], r.numpy()[idx]
 
 
-def noisy_inputs(x, origin, m, clip: int, head_world: bool, noise: Noise = Noise()):
-    """(X, origin, M) that the runtime computes from noisy_trackers: the avatar frame (or baseline
-    b's head-world frame) is taken from the noisy trackers too."""
-    p, r = noisy_trackers(x, origin, m, clip, noise)
+def tracker_inputs(p, r, head_world: bool, presmooth: Smoothing | None = None):
+    """(X, origin, M) that the runtime computes from world trackers (T, 3, 3) and (T, 3, 3, 3):
+    through the input filter when presmooth is given, then the avatar frame (or baseline b's
+    head-world frame) taken from those trackers."""
+    if presmooth is not None:
+        p, r = smooth_trackers(p, r, 1.0 / RATE_HZ, presmooth)
     o2, m2 = F.head_world_frame(p) if head_world else F.avatar_frame(p, r)
     return F.encode_x(p, r, o2, m2).astype(np.float32), o2, m2
+
+
+def noisy_inputs(x, origin, m, clip: int, head_world: bool, noise: Noise = Noise(),
+                 presmooth: Smoothing | None = None):
+    """tracker_inputs of noisy_trackers: the frame is taken from the noisy trackers too."""
+    p, r = noisy_trackers(x, origin, m, clip, noise)
+    return tracker_inputs(p, r, head_world, presmooth)
+
+
+def clean_inputs(x, origin, m, head_world: bool, presmooth: Smoothing | None = None):
+    """tracker_inputs of a clip's stored trackers."""
+    return tracker_inputs(*F.decode_trackers(x, origin, m), head_world, presmooth)
 
 
 def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print,
@@ -162,10 +177,18 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
     stream = run_streaming(net, xs)
     require_finite_predictions(str(model_path), stream, clips, ds)
     sl_of = [slice(ds.starts[c], ds.starts[c + 1]) for c in clips]
+
+    def run(network, name, inputs):
+        y = run_streaming(network, [n[0] for n in inputs])
+        require_finite_predictions(name, y, clips, ds)
+        return y
+    sm = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], False, INPUT) for sl in sl_of]
+    stream_s = run(net, str(model_path), sm)
     if noisy:
         nz = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False) for c, sl in zip(clips, sl_of)]
-        stream_n = run_streaming(net, [n[0] for n in nz])
-        require_finite_predictions(str(model_path), stream_n, clips, ds)
+        stream_n = run(net, str(model_path), nz)
+        nzs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False, presmooth=INPUT) for c, sl in zip(clips, sl_of)]
+        stream_ns = run(net, str(model_path), nzs)
     if net_b is not None:
         xb, ob, mb = [], [], []
         for c in clips:
@@ -178,10 +201,13 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             mb.append(m2)
         stream_b = run_streaming(net_b, xb)
         require_finite_predictions(str(head_world), stream_b, clips, ds)
+        smb = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], True, INPUT) for sl in sl_of]
+        stream_bs = run(net_b, str(head_world), smb)
         if noisy:
             nzb = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True) for c, sl in zip(clips, sl_of)]
-            stream_bn = run_streaming(net_b, [n[0] for n in nzb])
-            require_finite_predictions(str(head_world), stream_bn, clips, ds)
+            stream_bn = run(net_b, str(head_world), nzb)
+            nzbs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True, presmooth=INPUT) for c, sl in zip(clips, sl_of)]
+            stream_bns = run(net_b, str(head_world), nzbs)
     series = {k: [] for k in ORDER}
     meta = {"dataset": [], "category": [], "clip": [], "posture": []}
     standing = ds.standing_hmd_height()
@@ -191,29 +217,33 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         x, y, origin, m, off = ds.x[sl], ds.y[sl], ds.origin[sl], ds.m[sl], ds.offsets[c]
         o, mm = origin[frames], m[frames]
         true_p, true_r = F.decode_y(y[frames], o, mm, off)
+        def at(y, inputs):
+            return y[i][frames], inputs[i][1][frames], inputs[i][2][frames]
         preds = {"geopose-streaming": (stream[i][frames], o, mm),
+                 "geopose-streaming-smoothed": at(stream_s, sm),
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
         if windowed:
             preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
         if noisy:
-            preds["geopose-streaming-noisy"] = (stream_n[i][frames], nz[i][1][frames], nz[i][2][frames])
+            preds["geopose-streaming-noisy"] = at(stream_n, nz)
+            preds["geopose-streaming-noisy-smoothed"] = at(stream_ns, nzs)
         if net_b is not None:
             preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
+            preds["baseline-head-world-streaming-smoothed"] = at(stream_bs, smb)
             if windowed:
                 preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
             if noisy:
-                preds["baseline-head-world-streaming-noisy"] = (stream_bn[i][frames], nzb[i][1][frames],
-                                                                nzb[i][2][frames])
+                preds["baseline-head-world-streaming-noisy"] = at(stream_bn, nzb)
+                preds["baseline-head-world-streaming-noisy-smoothed"] = at(stream_bns, nzbs)
         # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
         # separated by training frames, and velocity, jerk and sliding must not difference across them.
         bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
         for k, (yp, oo, mmm) in preds.items():
             pp, pr = F.decode_y(yp, oo, mmm, off)
             for a, b in zip(bounds[:-1], bounds[1:]):
-                series[k].append(MX.per_frame(pp[a:b], pr[a:b], true_p[a:b], true_r[a:b]))
-                if k in SMOOTHED:
-                    sp, sr = smooth_pose(pp[a:b], pr[a:b], off, 1.0 / RATE_HZ)
-                    series[SMOOTHED[k]].append(MX.per_frame(sp, sr, true_p[a:b], true_r[a:b]))
+                sp, sr = (smooth_pose(pp[a:b], pr[a:b], off, 1.0 / RATE_HZ) if k in SMOOTHED
+                          else (pp[a:b], pr[a:b]))
+                series[k].append(MX.per_frame(sp, sr, true_p[a:b], true_r[a:b]))
         info = ds.clips[c]
         meta["dataset"] += [info["dataset"]] * len(frames)
         meta["category"] += [info["category"]] * len(frames)
@@ -332,7 +362,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
                 ("Better than both baselines, raw network output (lower is better; `jitter_truth` is not a "
                  "method's property):", main, ("baseline-head-world-streaming", "baseline-hung-pelvis")),
                 ("The same as the runtime shows it: both networks through the pipeline's one-euro smoothing "
-                 "(its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
+                 "of their input trackers and their output (its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
                  ("baseline-head-world-streaming-smoothed", "baseline-hung-pelvis"))]:
             if mine not in result["methods"]:
                 continue
@@ -498,10 +528,12 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
     return path
 
 
-def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: list, noise: Noise = Noise()) -> list:
+def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: list, inputs: list = (),
+                    noise: Noise = Noise()) -> list:
     """Headline metrics and jitter of the streaming network's validation runs (the seeded share of the
-    train side that selects checkpoints, never the test side), raw and through each one-euro setting,
-    with clean and with noisy, lagged trackers. One row per (setting or None for raw, noisy)."""
+    train side that selects checkpoints, never the test side), with clean and with noisy, lagged
+    trackers, each fed raw or through each input setting, and the output raw and through each output
+    setting. One row per (input setting or None, noisy, output setting or None)."""
     from .train import model_from_checkpoint, read_config, train_runs
     net = model_from_checkpoint(model_path)
     _, runs = train_runs(ds, read_config(config_path), with_clip=True)
@@ -510,36 +542,42 @@ def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: 
         raise SystemExit(f"smoothing-sweep: {config_path} leaves no validation run in {ds.folder}")
     truth = [F.decode_y(ds.y[a:b], ds.origin[a:b], ds.m[a:b], ds.offsets[c]) for a, b, c in runs]
     rows = []
-    for noisy in (False, True):
-        if noisy:
-            inputs = [noisy_inputs(ds.x[a:b], ds.origin[a:b], ds.m[a:b], i, False, noise) for i, (a, b, _) in enumerate(runs)]
-        else:
-            inputs = [(ds.x[a:b], ds.origin[a:b], ds.m[a:b]) for a, b, _ in runs]
-        preds = run_streaming(net, [x for x, _, _ in inputs])
-        decoded = [F.decode_y(y, o, m, ds.offsets[c]) for y, (_, o, m), (_, _, c) in zip(preds, inputs, runs)]
-        for s in [None] + list(settings):
-            series = []
-            for (pp, pr), (tp, tr), (_, _, c) in zip(decoded, truth, runs):
-                if s is not None:
-                    pp, pr = smooth_pose(pp, pr, ds.offsets[c], 1.0 / RATE_HZ, s)
-                series.append(MX.per_frame(pp, pr, tp, tr))
-            joined = {k: np.concatenate([d[k] for d in series]) for k in series[0]}
-            rows.append({"smoothing": s, "noisy": noisy, **MX.summarize(joined)})
+    for pre in [None] + list(inputs):
+        for noisy in (False, True):
+            if noisy:
+                fed = [noisy_inputs(ds.x[a:b], ds.origin[a:b], ds.m[a:b], i, False, noise, pre)
+                       for i, (a, b, _) in enumerate(runs)]
+            elif pre is not None:
+                fed = [clean_inputs(ds.x[a:b], ds.origin[a:b], ds.m[a:b], False, pre) for a, b, _ in runs]
+            else:
+                fed = [(ds.x[a:b], ds.origin[a:b], ds.m[a:b]) for a, b, _ in runs]
+            preds = run_streaming(net, [x for x, _, _ in fed])
+            decoded = [F.decode_y(y, o, m, ds.offsets[c]) for y, (_, o, m), (_, _, c) in zip(preds, fed, runs)]
+            for s in [None] + list(settings):
+                series = []
+                for (pp, pr), (tp, tr), (_, _, c) in zip(decoded, truth, runs):
+                    if s is not None:
+                        pp, pr = smooth_pose(pp, pr, ds.offsets[c], 1.0 / RATE_HZ, s)
+                    series.append(MX.per_frame(pp, pr, tp, tr))
+                joined = {k: np.concatenate([d[k] for d in series]) for k in series[0]}
+                rows.append({"input": pre, "smoothing": s, "noisy": noisy, **MX.summarize(joined)})
     return rows
 
 
 def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) -> Path:
     md = ["# One-euro smoothing on the validation runs", "", "Produced by:", "", "```", command, "```", "",
-          f"The streaming network (--model) on its validation runs (each from a zero state), raw and through the "
-          f"runtime's one-euro filter with each setting; noisy: {noise.m * 1000:g} mm / {noise.deg:g} deg white "
-          f"tracker noise and a {noise.lag_frames}-frame lag, scored against the un-noised truth. "
-          "Jitter: mean jerk of the joints (m/s^3).", "",
-          "| min cutoff Hz | beta | derivative cutoff Hz | noisy | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg "
-          "| jitter | truth jitter | jitter / truth |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+          f"The streaming network (--model) on its validation runs (each from a zero state); input: the "
+          f"runtime's one-euro filter on the trackers the network reads (raw: none), output: the same filter "
+          f"on the decoded pose, with each setting (min cutoff Hz / beta / derivative cutoff Hz); noisy: "
+          f"{noise.m * 1000:g} mm / {noise.deg:g} deg white tracker noise and a {noise.lag_frames}-frame lag, "
+          "scored against the un-noised truth. Jitter: mean jerk of the joints (m/s^3).", "",
+          "| input | output | noisy | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg "
+          "| jitter | truth jitter | jitter / truth |", "|---|---|---|---|---|---|---|---|---|---|"]
+    def name(s):
+        return "raw" if s is None else f"{s.min_cutoff_hz:g} / {s.beta:g} / {s.derivative_cutoff_hz:g}"
     for r in rows:
-        s = r["smoothing"]
-        head = "| raw | | " if s is None else f"| {s.min_cutoff_hz:g} | {s.beta:g} | {s.derivative_cutoff_hz:g} "
-        md.append(head + f"| {'yes' if r['noisy'] else 'no'} | " + " | ".join(f"{r[k]:.2f}" for k in HEADLINE)
+        md.append(f"| {name(r['input'])} | {name(r['smoothing'])} | {'yes' if r['noisy'] else 'no'} | "
+                  + " | ".join(f"{r[k]:.2f}" for k in HEADLINE)
                   + f" | {r['jitter']:.0f} | {r['jitter_truth']:.0f} | {r['jitter'] / r['jitter_truth']:.2f} |")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(md) + "\n")

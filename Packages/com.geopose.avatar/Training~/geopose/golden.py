@@ -22,7 +22,10 @@ SCHEMA = ("skeleton: points, parents, offsets [22][3] (parent canonical frame, m
           "matrix_rows. decode_cases: y [111] + origin + m_rows + skeleton -> positions [22][3] world, "
           "rotations [18][4] xyzw global. Tolerance 1e-5. smoothing_cases: the pipeline's one-euro filter, "
           "dt + min_cutoff_hz + beta + derivative_cutoff_hz, positions [T][3] and rotations [T][18][4] xyzw -> "
-          "filtered_positions, filtered_rotations (each joint its own filter state; tolerance 1e-4).")
+          "filtered_positions, filtered_rotations (each joint its own filter state; tolerance 1e-4). "
+          "input_smoothing_cases: the same filter on the trackers the network reads, with the input defaults: "
+          "positions [T][3][3] and rotations [T][3][4] xyzw of head, left, right -> filtered_positions, "
+          "filtered_rotations.")
 
 
 def _case_trackers(rng, name, head_rot, yaw=0.0, shift=(0.0, 0.0)):
@@ -93,7 +96,7 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
            "skeleton": {"points": list(sk.POINTS), "parents": sk.PARENTS.tolist(),
                         "offsets": sk.REFERENCE_OFFSETS.tolist()},
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
-           "smoothing_cases": smoothing.golden_cases(rng)}
+           "smoothing_cases": smoothing.golden_cases(rng), "input_smoothing_cases": smoothing.input_golden_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-frame.json"
     path.write_text(jsonio.dumps(doc, indent=0))

@@ -1,5 +1,12 @@
-"""The runtime's output smoothing, for evaluating the body a user sees: the one-euro filter
-(Casiez et al. 2012) that Runtime/Core's pose pipeline runs on the decoded pose, with its defaults.
+"""The runtime's smoothing, for evaluating the body a user sees: the one-euro filter (Casiez et al.
+2012) that Runtime/Core's pose pipeline runs on the trackers the network reads (INPUT) and on the
+decoded pose (Smoothing()), with its defaults.
+
+Tracker noise reaches the network's output amplified (its jerk rises about fivefold under 5 mm /
+1 deg of white noise), so it is cheaper to take out before the network than after: the input filter
+works on three smooth tracker paths instead of a body of 22 joints, and the output filter can then
+stay mild. Only the network's copy of the trackers is filtered; the rig's IK keeps the raw poses so
+that the eyes and hands stay on the devices.
 
 Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
 the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
@@ -15,14 +22,21 @@ import numpy as np
 from . import features as F
 from . import geometry as g
 from . import skeleton as sk
+from .constants import RATE_HZ
 
 
 @dataclass(frozen=True)
 class Smoothing:
     """PipelineSettings' defaults (SmoothingMinCutoffHz, SmoothingBeta, SmoothingDerivativeCutoffHz)."""
-    min_cutoff_hz: float = 4.0
-    beta: float = 0.7
+    min_cutoff_hz: float = 2.0
+    beta: float = 3.0
     derivative_cutoff_hz: float = 1.0
+
+
+# PipelineSettings' InputSmoothing defaults (InputSmoothingMinCutoffHz, InputSmoothingBeta,
+# InputSmoothingDerivativeCutoffHz): the filter on each tracker before the avatar frame and the
+# features, chosen on the validation runs (`make smoothing-sweep`).
+INPUT = Smoothing(min_cutoff_hz=2.0, beta=5.0, derivative_cutoff_hz=1.0)
 
 
 def alpha(cutoff_hz, dt: float):
@@ -63,6 +77,12 @@ def filter_rotations(q: np.ndarray, dt: float, s: Smoothing = Smoothing()) -> np
     return _one_euro(q, dt, s, _angle, g.slerp)
 
 
+def smooth_trackers(p: np.ndarray, r: np.ndarray, dt: float, s: Smoothing = INPUT):
+    """World tracker positions (T, 3, 3) and rotation matrices (T, 3, 3, 3) dt apart as the network
+    reads them: each tracker's position and rotation through its own filter state."""
+    return filter_positions(p, dt, s), g.quat_to_mat(filter_rotations(g.mat_to_quat(r), dt, s))
+
+
 def smooth_pose(positions: np.ndarray, rotations: np.ndarray, offsets: np.ndarray, dt: float,
                 s: Smoothing = Smoothing()):
     """A decoded pose sequence (positions (T, 22, 3), global rotations (T, 18, 3, 3)) as the runtime
@@ -91,4 +111,26 @@ def golden_cases(rng: np.random.Generator, frames: int = 90, dt: float = 1.0 / 7
                       "positions": p.tolist(), "rotations": q.tolist(),
                       "filtered_positions": filter_positions(p, dt, s).tolist(),
                       "filtered_rotations": filter_rotations(q, dt, s).tolist()})
+    return cases
+
+
+def input_golden_cases(rng: np.random.Generator, frames: int = 90, dt: float = 1.0 / RATE_HZ) -> list:
+    """Seeded tracker sequences at the model's tick rate (head, left, right: smooth paths with noise, a fast swing of the
+    right hand in the second case) and what the input filter with INPUT makes of them."""
+    cases = []
+    for i in range(2):
+        t = np.arange(frames) * dt
+        base = np.array([[0.0, 1.6, 0.0], [-0.3, 1.1, 0.3], [0.3, 1.1, 0.3]])
+        p = base + 0.2 * np.sin(t[:, None, None] * rng.uniform(1, 4, (1, 3, 3))) + rng.normal(0, 0.005, (frames, 3, 3))
+        if i:
+            p[:, 2] += np.stack([np.sin(8.0 * t), np.cos(8.0 * t), np.zeros_like(t)], -1) * 0.5   # 4 m/s
+        axes = rng.normal(size=(3, 3))
+        ang = 0.6 * np.sin(t[:, None] * rng.uniform(1, 6, 3)) + rng.normal(0, np.radians(1.0), (frames, 3))
+        q = g.mat_to_quat(g.axis_angle(np.broadcast_to(axes, (frames, 3, 3)), ang))
+        q[2::5] *= -1.0                                                       # sign flips: same rotations
+        cases.append({"name": f"trackers{i}", "dt": dt, "min_cutoff_hz": INPUT.min_cutoff_hz, "beta": INPUT.beta,
+                      "derivative_cutoff_hz": INPUT.derivative_cutoff_hz,
+                      "positions": p.tolist(), "rotations": q.tolist(),
+                      "filtered_positions": filter_positions(p, dt, INPUT).tolist(),
+                      "filtered_rotations": filter_rotations(q, dt, INPUT).tolist()})
     return cases

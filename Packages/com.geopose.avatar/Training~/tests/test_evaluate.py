@@ -63,6 +63,20 @@ def test_noisy_trackers_are_the_lagged_trackers_plus_seeded_white_noise(small_da
     # the runtime's frame comes from the noisy trackers: without noise it is the stored frame
     x2, o2, m2 = noisy_inputs(x, o, m, 0, False, Noise(m=0.0, deg=0.0, lag_frames=0))
     assert np.allclose(x2, x, atol=1e-4) and np.allclose(o2, o, atol=1e-5) and np.allclose(m2, m, atol=1e-5)
+    # through the input filter the network and its frame read the filtered trackers: the inputs the
+    # runtime computes from smooth_trackers' output, steadier than the noisy ones
+    from geopose.evaluate import tracker_inputs
+    from geopose.smoothing import INPUT, smooth_trackers
+    xs, os_, ms = noisy_inputs(x, o, m, 0, False, Noise(), presmooth=INPUT)
+    from geopose.constants import RATE_HZ
+    fp, fr = smooth_trackers(*noisy_trackers(x, o, m, 0, Noise()), 1.0 / RATE_HZ, INPUT)
+    origin, frame = F.avatar_frame(fp, fr)
+    assert np.allclose(os_, origin) and np.allclose(ms, frame)
+    assert np.allclose(xs, F.encode_x(fp, fr, origin, frame), atol=1e-6)
+    xn = noisy_inputs(x, o, m, 0, False, Noise())[0]
+    jerk = lambda v: np.abs(np.diff(v, 3, axis=0)).mean()
+    assert jerk(xs) < 0.5 * jerk(xn)
+    assert np.allclose(tracker_inputs(tp, tr, False)[0], x, atol=1e-4)
 
 
 def test_ablation_table_rows_match_the_evaluation_of_each_checkpoint(small_dataset, tiny_model, tmp_path):
@@ -85,14 +99,16 @@ def test_smoothing_sweep_scores_each_setting_clean_and_noisy(small_dataset, tiny
     cfg.write_text(json.dumps({"split": "heldout", "val_fraction": 0.5}))
     out = tmp_path / "sweep.md"
     rc = main(["smoothing-sweep", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--config", str(cfg),
-               "--min-cutoff", "4", "1", "--out", str(out)])
+               "--min-cutoff", "4", "1", "--input-min-cutoff", "2", "--input-beta", "3", "--out", str(out)])
     assert rc == 0
-    rows = [r.split("|") for r in out.read_text().splitlines() if r.startswith("| raw") or r.startswith("| 4") or r.startswith("| 1 ")]
-    assert len(rows) == 6                       # (raw, 4 Hz, 1 Hz) x (clean, noisy)
-    jitter = {(r[1].strip(), r[4].strip()): float(r[9]) for r in rows}
-    # a lower minimum cutoff smooths more; noise raises the raw jerk
-    assert jitter[("1", "yes")] < jitter[("4", "yes")] < jitter[("raw", "yes")]
-    assert jitter[("raw", "yes")] > jitter[("raw", "no")]
+    rows = [[c.strip() for c in r.split("|")] for r in out.read_text().splitlines()
+            if r.startswith("| raw") or r.startswith("| 2 / 3 / 1")]
+    assert len(rows) == 12                      # input (raw, 2/3/1) x (clean, noisy) x output (raw, 4 Hz, 1 Hz)
+    jitter = {(r[1], r[2].split(" ")[0], r[3]): float(r[8]) for r in rows}
+    # a lower minimum cutoff smooths more; noise raises the raw jerk; so does filtering the input
+    assert jitter[("raw", "1", "yes")] < jitter[("raw", "4", "yes")] < jitter[("raw", "raw", "yes")]
+    assert jitter[("raw", "raw", "yes")] > jitter[("raw", "raw", "no")]
+    assert jitter[("2 / 3 / 1", "raw", "yes")] < jitter[("raw", "raw", "yes")]
 
 
 @pytest.mark.parametrize("flag,value", [("--min-cutoff", "0"), ("--beta", "-1"), ("--derivative-cutoff", "nan")])
