@@ -35,7 +35,7 @@ namespace GeoPose.Replay
             "options (defaults: the GeoPoseAvatar component's):\n" +
             "  --rig RIG.bvh          the avatar: that BVH's hierarchy and rest pose (T-pose; default the canonical skeleton)\n" +
             "  --rig-unit METRES      metres per unit of the rig BVH (default: recognised from its height)\n" +
-            "  --no-smoothing         turn the output smoothing off\n" +
+            "  --no-smoothing         turn the input and output smoothing off\n" +
             "  --no-calibration       no automatic height calibration (the training eye height is assumed)\n" +
             "  --eye-height M         set the eye height explicitly (the calibration API), metres\n" +
             "  --no-ik                no arm IK       --no-feet   no ground contact, foot lock or floor clamp\n" +

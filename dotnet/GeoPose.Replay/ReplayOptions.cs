@@ -24,7 +24,7 @@ namespace GeoPose.Replay
         public string RigPath;
         /// <summary>Metres per unit of the rig BVH (0: recognised from its height).</summary>
         public double RigUnit;
-        /// <summary>Output smoothing as the component ships it (on).</summary>
+        /// <summary>Input and output smoothing as the component ships them (on).</summary>
         public bool Smoothing = true;
         /// <summary>Automatic height calibration as the component ships it (on).</summary>
         public bool Calibration = true;

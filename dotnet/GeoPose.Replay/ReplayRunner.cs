@@ -47,7 +47,7 @@ namespace GeoPose.Replay
         /// Pipeline settings that pass the model's output straight through (no smoothing filter), as the
         /// Python metrics assume.
         /// </summary>
-        public static PipelineSettings PassThrough() => new PipelineSettings { Smoothing = false };
+        public static PipelineSettings PassThrough() => new PipelineSettings { Smoothing = false, InputSmoothing = false };
 
         /// <summary>Reads a tracker CSV; bad rows become lost-tracking frames and are listed in errors.</summary>
         public static List<TrackerFrame> ReadCsv(string path, List<TrackerCsvError> errors = null)

@@ -102,8 +102,8 @@ namespace GeoPose.Avatar
         [Tooltip("Solve the rig every display frame between the last two 60 Hz model ticks (the body one tick late, head and hands current): no 60 Hz cadence on 72-120 Hz displays.")]
         public bool interpolateTicks = true;
 
-        /// <summary>The input guard and the output smoothing.</summary>
-        [Tooltip("The input guard (teleports, lost and frozen trackers, broken clocks) and the output smoothing.")]
+        /// <summary>The input guard and the input and output smoothing.</summary>
+        [Tooltip("The input guard (teleports, lost and frozen trackers, broken clocks), the smoothing of the trackers the model reads and of its output.")]
         public PipelineOptions pipeline = new PipelineOptions();
 
         /// <summary>How the rig follows the trackers: scale, IK, ground contact, foot lock, floor.</summary>

@@ -5,8 +5,8 @@ using UnityEngine;
 namespace GeoPose.Avatar
 {
     /// <summary>
-    /// The Inspector's face of <see cref="PipelineSettings"/>: the input guard and the output
-    /// smoothing. Defaults and slider ranges are Core's (its fields and their Min/Max constants).
+    /// The Inspector's face of <see cref="PipelineSettings"/>: the input guard and the input and
+    /// output smoothing. Defaults and slider ranges are Core's (its fields and their Min/Max constants).
     /// </summary>
     [Serializable]
     public sealed class PipelineOptions
@@ -61,6 +61,22 @@ namespace GeoPose.Avatar
         [Tooltip("One-euro derivative cutoff, Hz.")]
         [Range(PipelineSettings.SmoothingDerivativeCutoffHzMin, PipelineSettings.SmoothingDerivativeCutoffHzMax)] public float smoothingDerivativeCutoff = Defaults.SmoothingDerivativeCutoffHz;
 
+        /// <summary>One-euro smoothing of the trackers the model reads (not those the head and hands follow).</summary>
+        [Tooltip("One-euro smoothing of the trackers the model reads: a steadier body under tracker noise. The head and hands still follow the raw trackers.")]
+        public bool inputSmoothing = Defaults.InputSmoothing;
+
+        /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>
+        [Tooltip("Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.")]
+        [Range(PipelineSettings.InputSmoothingMinCutoffHzMin, PipelineSettings.InputSmoothingMinCutoffHzMax)] public float inputSmoothingMinCutoff = Defaults.InputSmoothingMinCutoffHz;
+
+        /// <summary>Input filter's speed coefficient: higher = less lag in fast motion.</summary>
+        [Tooltip("Input filter's speed coefficient: higher = less lag in fast motion.")]
+        [Range(PipelineSettings.InputSmoothingBetaMin, PipelineSettings.InputSmoothingBetaMax)] public float inputSmoothingBeta = Defaults.InputSmoothingBeta;
+
+        /// <summary>Input filter's derivative cutoff, Hz.</summary>
+        [Tooltip("Input filter's derivative cutoff, Hz.")]
+        [Range(PipelineSettings.InputSmoothingDerivativeCutoffHzMin, PipelineSettings.InputSmoothingDerivativeCutoffHzMax)] public float inputSmoothingDerivativeCutoff = Defaults.InputSmoothingDerivativeCutoffHz;
+
         /// <summary>Copies the values into the driver's settings (validate them with <see cref="PipelineSettings.Validate"/>).</summary>
         public void CopyTo(PipelineSettings s)
         {
@@ -69,6 +85,8 @@ namespace GeoPose.Avatar
             s.NominalFrameSeconds = nominalFrameSeconds; s.MaxGapSeconds = maxGapSeconds;
             s.Smoothing = smoothing; s.SmoothingMinCutoffHz = smoothingMinCutoff; s.SmoothingBeta = smoothingBeta;
             s.SmoothingDerivativeCutoffHz = smoothingDerivativeCutoff;
+            s.InputSmoothing = inputSmoothing; s.InputSmoothingMinCutoffHz = inputSmoothingMinCutoff;
+            s.InputSmoothingBeta = inputSmoothingBeta; s.InputSmoothingDerivativeCutoffHz = inputSmoothingDerivativeCutoff;
         }
     }
 }

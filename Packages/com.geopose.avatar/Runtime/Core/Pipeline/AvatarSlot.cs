@@ -18,6 +18,7 @@ namespace GeoPose.Core
         public readonly AvatarPose Pose;
         public OneEuroVec3 PelvisFilter;
         public readonly OneEuroQuat[] RotationFilters;       // 0: pelvis world rotation, j: local rotation of joint j
+        public OneEuroTrackers InputFilter;                  // the trackers the model reads (input smoothing)
 
         public AvatarSlot(PipelineSettings settings, Skeleton skeleton, bool windowed)
         {

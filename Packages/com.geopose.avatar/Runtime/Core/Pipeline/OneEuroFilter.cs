@@ -67,4 +67,34 @@ namespace GeoPose.Core
             return _value;
         }
     }
+
+    /// <summary>
+    /// One-euro states of a frame's three trackers (the pipeline's input smoothing): each position
+    /// and each rotation filtered on its own, time and tracking flags passed through.
+    /// </summary>
+    internal struct OneEuroTrackers
+    {
+        OneEuroVec3 _headP, _leftP, _rightP;
+        OneEuroQuat _headQ, _leftQ, _rightQ;
+
+        /// <summary>Forgets the history: the next frame passes through unchanged.</summary>
+        public void Reset()
+        {
+            _headP.Reset(); _leftP.Reset(); _rightP.Reset();
+            _headQ.Reset(); _leftQ.Reset(); _rightQ.Reset();
+        }
+
+        /// <summary>Filters frame f taken dt seconds after the previous one.</summary>
+        public TrackerFrame Filter(in TrackerFrame f, float dt, float minCutoffHz, float beta, float derivativeCutoffHz)
+        {
+            TrackerFrame o = f;
+            o.Head = Sample(ref _headP, ref _headQ, f.Head, dt, minCutoffHz, beta, derivativeCutoffHz);
+            o.Left = Sample(ref _leftP, ref _leftQ, f.Left, dt, minCutoffHz, beta, derivativeCutoffHz);
+            o.Right = Sample(ref _rightP, ref _rightQ, f.Right, dt, minCutoffHz, beta, derivativeCutoffHz);
+            return o;
+        }
+
+        static TrackerSample Sample(ref OneEuroVec3 p, ref OneEuroQuat q, in TrackerSample s, float dt, float mc, float beta, float dc) =>
+            new TrackerSample(p.Filter(s.Position, dt, mc, beta, dc), q.Filter(s.Rotation, dt, mc, beta, dc), s.Tracked);
+    }
 }

@@ -43,20 +43,39 @@ namespace GeoPose.Core
         public double MaxGapSeconds = 0.5;
         /// <summary>Range of <see cref="MaxGapSeconds"/>, seconds (from one 60 Hz model tick).</summary>
         public const double MaxGapSecondsMin = 1.0 / 60.0, MaxGapSecondsMax = 60.0;
-        /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations). Mild by default.</summary>
+        /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations), after the input smoothing: its higher beta keeps fast motion from lagging.</summary>
         public bool Smoothing = true;
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
-        public float SmoothingMinCutoffHz = 4f;
+        public float SmoothingMinCutoffHz = 2f;
         /// <summary>Range of <see cref="SmoothingMinCutoffHz"/>, Hz.</summary>
         public const float SmoothingMinCutoffHzMin = 0.01f, SmoothingMinCutoffHzMax = 100f;
         /// <summary>One-euro speed coefficient: higher = less lag in fast motion.</summary>
-        public float SmoothingBeta = 0.7f;
+        public float SmoothingBeta = 3f;
         /// <summary>Range of <see cref="SmoothingBeta"/>.</summary>
         public const float SmoothingBetaMin = 0f, SmoothingBetaMax = 100f;
         /// <summary>One-euro derivative cutoff, Hz.</summary>
         public float SmoothingDerivativeCutoffHz = 1f;
         /// <summary>Range of <see cref="SmoothingDerivativeCutoffHz"/>, Hz.</summary>
         public const float SmoothingDerivativeCutoffHzMin = 0.01f, SmoothingDerivativeCutoffHzMax = 100f;
+        /// <summary>
+        /// Input smoothing: the same one-euro filter on each tracker's position and rotation before the
+        /// avatar frame and the model's features. Tracker noise reaches the model's output amplified, so
+        /// it is taken out here, on three smooth paths, rather than only on the body. The rig's IK still
+        /// places the head and hands on the raw trackers.
+        /// </summary>
+        public bool InputSmoothing = true;
+        /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>
+        public float InputSmoothingMinCutoffHz = 2f;
+        /// <summary>Range of <see cref="InputSmoothingMinCutoffHz"/>: the output filter's.</summary>
+        public const float InputSmoothingMinCutoffHzMin = SmoothingMinCutoffHzMin, InputSmoothingMinCutoffHzMax = SmoothingMinCutoffHzMax;
+        /// <summary>Input filter's speed coefficient (per m/s and per rad/s): higher = less lag in fast motion.</summary>
+        public float InputSmoothingBeta = 5f;
+        /// <summary>Range of <see cref="InputSmoothingBeta"/>: the output filter's.</summary>
+        public const float InputSmoothingBetaMin = SmoothingBetaMin, InputSmoothingBetaMax = SmoothingBetaMax;
+        /// <summary>Input filter's derivative cutoff, Hz.</summary>
+        public float InputSmoothingDerivativeCutoffHz = 1f;
+        /// <summary>Range of <see cref="InputSmoothingDerivativeCutoffHz"/>: the output filter's.</summary>
+        public const float InputSmoothingDerivativeCutoffHzMin = SmoothingDerivativeCutoffHzMin, InputSmoothingDerivativeCutoffHzMax = SmoothingDerivativeCutoffHzMax;
 
         /// <summary>
         /// Null when every value is usable, else a message naming the first bad field. Out-of-range
@@ -76,6 +95,9 @@ namespace GeoPose.Core
             if (!(SmoothingMinCutoffHz >= SmoothingMinCutoffHzMin && SmoothingMinCutoffHz <= SmoothingMinCutoffHzMax)) return OutOfRange(nameof(SmoothingMinCutoffHz), SmoothingMinCutoffHz, SmoothingMinCutoffHzMin, SmoothingMinCutoffHzMax, " Hz");
             if (!(SmoothingBeta >= SmoothingBetaMin && SmoothingBeta <= SmoothingBetaMax)) return OutOfRange(nameof(SmoothingBeta), SmoothingBeta, SmoothingBetaMin, SmoothingBetaMax, "");
             if (!(SmoothingDerivativeCutoffHz >= SmoothingDerivativeCutoffHzMin && SmoothingDerivativeCutoffHz <= SmoothingDerivativeCutoffHzMax)) return OutOfRange(nameof(SmoothingDerivativeCutoffHz), SmoothingDerivativeCutoffHz, SmoothingDerivativeCutoffHzMin, SmoothingDerivativeCutoffHzMax, " Hz");
+            if (!(InputSmoothingMinCutoffHz >= InputSmoothingMinCutoffHzMin && InputSmoothingMinCutoffHz <= InputSmoothingMinCutoffHzMax)) return OutOfRange(nameof(InputSmoothingMinCutoffHz), InputSmoothingMinCutoffHz, InputSmoothingMinCutoffHzMin, InputSmoothingMinCutoffHzMax, " Hz");
+            if (!(InputSmoothingBeta >= InputSmoothingBetaMin && InputSmoothingBeta <= InputSmoothingBetaMax)) return OutOfRange(nameof(InputSmoothingBeta), InputSmoothingBeta, InputSmoothingBetaMin, InputSmoothingBetaMax, "");
+            if (!(InputSmoothingDerivativeCutoffHz >= InputSmoothingDerivativeCutoffHzMin && InputSmoothingDerivativeCutoffHz <= InputSmoothingDerivativeCutoffHzMax)) return OutOfRange(nameof(InputSmoothingDerivativeCutoffHz), InputSmoothingDerivativeCutoffHz, InputSmoothingDerivativeCutoffHzMin, InputSmoothingDerivativeCutoffHzMax, " Hz");
             return null;
         }
 

@@ -189,8 +189,9 @@ namespace GeoPose.Core
                 {
                     AvatarSlot slot = _slots[b];
                     if (r >= slot.TickCount) continue;   // padding row: output ignored, state not committed
-                    if (slot.Restart) { _state.Reset(b); slot.Restart = false; }
-                    FeaturesOf(slot, r, new Span<float>(_x, b * fs, fs));
+                    if (slot.Restart) _state.Reset(b);
+                    FeaturesOf(slot, r, new Span<float>(_x, b * fs, fs));   // reads Restart: filters restart too
+                    slot.Restart = false;
                 }
                 bool ok = true;
                 try { _model.RunStreaming(_slots.Length, _x, _state.H, _state.C, _y, _state.HOut, _state.COut); }
@@ -224,8 +225,16 @@ namespace GeoPose.Core
 
         void FeaturesOf(AvatarSlot slot, int k, Span<float> dst)
         {
-            if (slot.Restart) slot.ResetFiltersPending = true;
+            if (slot.Restart) { slot.ResetFiltersPending = true; slot.InputFilter.Reset(); }
             TrackerFrame tick = slot.Ticks[k];
+            if (_settings.InputSmoothing)
+            {
+                // The model and its avatar frame read the filtered trackers; the caller's rig keeps the raw ones.
+                // Ticks are 60 Hz apart; the first after a reset passes unchanged whatever dt says.
+                tick = slot.InputFilter.Filter(tick, (float)(tick.Time - slot.LastTickTime),
+                    _settings.InputSmoothingMinCutoffHz, _settings.InputSmoothingBeta, _settings.InputSmoothingDerivativeCutoffHz);
+            }
+            else slot.InputFilter.Reset();   // switched on later, it starts from the live trackers
             AvatarFrame frame = AvatarFrame.Solve(tick, slot.Forward);
             slot.Forward = frame.Forward;
             slot.LastFrame = frame;

@@ -215,6 +215,55 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void InputSmoothing_MatchesPython()
+        {
+            // The pipeline's input filter (OneEuroTrackers, as PosePipeline runs it on each tick) against
+            // smoothing.py's filter of the trackers, with the input defaults the evaluation claims.
+            int n = 0;
+            foreach (object o in Cases("input_smoothing_cases"))
+            {
+                var c = MiniJson.Obj(o, "input_smoothing_cases");
+                string name = (string)MiniJson.Get(c, "name");
+                float dt = (float)Num(c, "dt");
+                float mc = (float)Num(c, "min_cutoff_hz");
+                float beta = (float)Num(c, "beta");
+                float dc = (float)Num(c, "derivative_cutoff_hz");
+                var defaults = new PipelineSettings();
+                Assert.That(defaults.InputSmoothing, Is.True, "input smoothing on by default");
+                Assert.That(mc, Is.EqualTo(defaults.InputSmoothingMinCutoffHz), "min cutoff default");
+                Assert.That(beta, Is.EqualTo(defaults.InputSmoothingBeta), "beta default");
+                Assert.That(dc, Is.EqualTo(defaults.InputSmoothingDerivativeCutoffHz), "derivative cutoff default");
+                List<object> ps = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
+                List<object> qs = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
+                List<object> eps = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
+                List<object> eqs = MiniJson.Arr(MiniJson.Get(c, "filtered_rotations"), "filtered_rotations");
+                var filter = new OneEuroTrackers();
+                for (int t = 0; t < ps.Count; t++)
+                {
+                    List<object> prow = MiniJson.Arr(ps[t], "positions"), qrow = MiniJson.Arr(qs[t], "rotations");
+                    List<object> eprow = MiniJson.Arr(eps[t], "filtered_positions"), eqrow = MiniJson.Arr(eqs[t], "filtered_rotations");
+                    var f = new TrackerFrame(t * dt, Sample(prow[0], qrow[0]), Sample(prow[1], qrow[1]), Sample(prow[2], qrow[2]));
+                    TrackerFrame g = filter.Filter(f, t == 0 ? 0f : dt, mc, beta, dc);
+                    for (int s = 0; s < TrackerIndex.Count; s++)
+                    {
+                        TrackerSample e = Sample(eprow[s], eqrow[s]);
+                        Assert.That(TestMath.MaxAbsDiff(g[s].Position, e.Position), Is.LessThanOrEqualTo(1e-4), name + " frame " + t + " tracker " + s);
+                        Assert.That(Quat.AngleDeg(g[s].Rotation, e.Rotation), Is.LessThanOrEqualTo(0.01), name + " frame " + t + " tracker " + s + " rotation");
+                        Assert.That(g[s].Tracked, Is.True);
+                    }
+                }
+                n++;
+            }
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
+        static TrackerSample Sample(object p, object q)
+        {
+            double[] r = MiniJson.Numbers(q, "rotations");
+            return new TrackerSample(V(p, "positions"), new Quat((float)r[0], (float)r[1], (float)r[2], (float)r[3]));
+        }
+
+        [Test]
         public void TestData_IsFoundFromTheTestDirectory()
         {
             string p = TestData.Find("golden-frame.json");

@@ -5,7 +5,7 @@ namespace GeoPose.Core.Tests
 {
     public class PosePipelineTests
     {
-        static PipelineSettings NoSmoothing() => new PipelineSettings { Smoothing = false };
+        static PipelineSettings NoSmoothing() => new PipelineSettings { Smoothing = false, InputSmoothing = false };
 
         static void AssertFinite(AvatarPose p)
         {
@@ -107,6 +107,64 @@ namespace GeoPose.Core.Tests
                     PoseDecoder.Decode(y, a, sk, locals, g, pos);
                     for (int j = 0; j < 22; j++) Assert.That(TestMath.MaxAbsDiff(pose.Positions[j], pos[j]), Is.LessThan(1e-5f), "frame " + i + " point " + j);
                 }
+            }
+        }
+
+        [Test]
+        public void InputSmoothing_FeedsTheModelAndItsFrameFilteredTrackers()
+        {
+            // The hand-run recurrence again, on trackers through the input filter (held to Python by
+            // GoldenFrameTests.InputSmoothing_MatchesPython): the features and the avatar frame that
+            // decodes the output both come from the filtered ticks (60 Hz input: one tick a frame).
+            var settings = new PipelineSettings { Smoothing = false };
+            Skeleton sk = Skeleton.Canonical();
+            using (var p = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, settings))
+            using (var raw = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, NoSmoothing()))
+            {
+                int n = ModelShape.StateSize(1);
+                float[] h = new float[n], c = new float[n], ho = new float[n], co = new float[n], y = new float[111], x = new float[27];
+                var locals = new Mat3[18]; var g = new Mat3[18]; var pos = new Vec3[22];
+                Vec3 fwd = Vec3.UnitZ;
+                var reference = new FakePoseModel(PoseModelKind.Streaming);
+                var filter = new OneEuroTrackers();
+                float moved = 0f;
+                for (int i = 0; i < 60; i++)
+                {
+                    TrackerFrame f = TestMotion.At(1.0 + i / 60.0);
+                    AvatarPose pose = p.Push(f);
+                    TrackerFrame fs = filter.Filter(f, i == 0 ? 0f : 1f / 60f, settings.InputSmoothingMinCutoffHz, settings.InputSmoothingBeta, settings.InputSmoothingDerivativeCutoffHz);
+                    AvatarFrame a = AvatarFrame.Solve(fs, fwd); fwd = a.Forward;
+                    Features.Compute(fs, a, x);
+                    reference.RunStreaming(1, x, h, c, y, ho, co);
+                    Array.Copy(ho, h, n); Array.Copy(co, c, n);
+                    PoseDecoder.Decode(y, a, sk, locals, g, pos);
+                    for (int j = 0; j < 22; j++) Assert.That(TestMath.MaxAbsDiff(pose.Positions[j], pos[j]), Is.LessThan(1e-5f), "frame " + i + " point " + j);
+                    moved = Math.Max(moved, TestMath.MaxAbsDiff(raw.Push(f).Positions[0], pose.Positions[0]));
+                }
+                Assert.That(moved, Is.GreaterThan(1e-3f), "the filter changes what the model sees");
+            }
+        }
+
+        [TestCase(PoseModelKind.Windowed)]
+        [TestCase(PoseModelKind.Streaming)]
+        public void InputSmoothing_RestartsWithTheModelsHistory(PoseModelKind kind)
+        {
+            // After a teleport the model starts over from its first tick, and so does the input filter:
+            // that tick passes unfiltered, so the pose equals a pipeline's without input smoothing.
+            Skeleton sk = Skeleton.Canonical();
+            using (var p = new PosePipeline(new FakePoseModel(kind), sk, 1, new PipelineSettings { Smoothing = false }))
+            using (var raw = new PosePipeline(new FakePoseModel(kind), sk, 1, NoSmoothing()))
+            {
+                var jump = new Vec3(3f, 0f, -2f);
+                for (int i = 0; i < 40; i++)
+                {
+                    TrackerFrame f = TestMotion.At(1.0 + i / 60.0);
+                    if (i >= 30) { f.Head.Position += jump; f.Left.Position += jump; f.Right.Position += jump; }
+                    AvatarPose a = p.Push(f), b = raw.Push(f);
+                    if (i == 30)
+                        for (int j = 0; j < 22; j++) Assert.That(TestMath.MaxAbsDiff(a.Positions[j], b.Positions[j]), Is.LessThan(1e-5f), "point " + j);
+                }
+                Assert.That(p.Stats.Discontinuities, Is.EqualTo(1));
             }
         }
 
