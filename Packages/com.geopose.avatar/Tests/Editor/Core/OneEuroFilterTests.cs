@@ -4,8 +4,8 @@ using NUnit.Framework;
 namespace GeoPose.Core.Tests
 {
     /// <summary>
-    /// The output smoothing (one-euro filter, on by default in the pipeline at the model's 60 Hz with
-    /// min cutoff 4 Hz, beta 0.7, derivative cutoff 1 Hz) against values derived by hand:
+    /// The one-euro filter of the pipeline's input and output smoothing (at the model's 60 Hz; here
+    /// with min cutoff 4 Hz, beta 0.7, derivative cutoff 1 Hz) against values derived by hand:
     /// <list type="bullet">
     /// <item>alpha(f) = 1 / (1 + tau / dt), tau = 1 / (2 pi f). At 4 Hz and dt = 1/60: tau = 39.789 ms,
     /// alpha = 0.295218.</item>
