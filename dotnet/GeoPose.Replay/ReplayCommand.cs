@@ -36,6 +36,7 @@ namespace GeoPose.Replay
             "  --rig RIG.bvh          the avatar: that BVH's hierarchy and rest pose (T-pose; default the canonical skeleton)\n" +
             "  --rig-unit METRES      metres per unit of the rig BVH (default: recognised from its height)\n" +
             "  --no-smoothing         turn the input and output smoothing off\n" +
+            "  --input-smoothing      turn the input smoothing on (the trackers the model reads; off by default)\n" +
             "  --no-calibration       no automatic height calibration (the training eye height is assumed)\n" +
             "  --eye-height M         set the eye height explicitly (the calibration API), metres\n" +
             "  --no-ik                no arm IK       --no-feet   no ground contact, foot lock or floor clamp\n" +
@@ -118,6 +119,7 @@ namespace GeoPose.Replay
                     case "--rig-unit": o.RigUnit = Number(1e-4, 100); break;
                     case "--smoothing": o.Smoothing = true; break;
                     case "--no-smoothing": o.Smoothing = false; break;
+                    case "--input-smoothing": o.InputSmoothing = true; break;
                     case "--no-calibration": o.Calibration = false; break;
                     case "--eye-height": o.EyeHeight = (float)Number(HeightCalibration.MinEyeHeight, HeightCalibration.MaxEyeHeight); break;
                     case "--no-ik": o.ArmIK = false; break;
@@ -306,7 +308,7 @@ namespace GeoPose.Replay
             stdout.WriteLine("GeoPose replay: " + name + " (" + scan.Rows + " rows, " + scan.Duration.ToString("F2") + " s, " +
                 (double.IsNaN(scan.Rate) ? "rate unknown" : scan.Rate.ToString("F1") + (scan.RowClockSeconds > 0 ? " Hz row clock" : " Hz median")) + ")" +
                 (truth != null ? ", ground truth " + SafeText.Of(truth.Source ?? o.TruthPath) : ", no ground truth"));
-            stdout.WriteLine("avatar: " + rigName + "; smoothing " + OnOff(o.Smoothing) + ", height calibration " +
+            stdout.WriteLine("avatar: " + rigName + "; smoothing " + OnOff(o.Smoothing) + ", input smoothing " + OnOff(o.Smoothing && o.InputSmoothing) + ", height calibration " +
                 (!float.IsNaN(o.EyeHeight) ? "set to " + o.EyeHeight + " m" : OnOff(o.Calibration)) + ", arm IK " + OnOff(o.ArmIK) +
                 ", feet " + OnOff(o.Feet) + ", controllers " + ControllerConventions.Name(o.Controllers.Value) + "; files from " + o.Backend + (o.Compare ? " (the other backend timed alongside)" : ""));
             stdout.WriteLine();
@@ -434,6 +436,7 @@ namespace GeoPose.Replay
                 j.WriteString("backend", o.Backend);
                 j.WriteString("rig", rigName);
                 j.WriteBoolean("smoothing", o.Smoothing);
+                j.WriteBoolean("input_smoothing", o.Smoothing && o.InputSmoothing);
                 j.WriteBoolean("calibration", o.Calibration && float.IsNaN(o.EyeHeight));
                 if (!float.IsNaN(o.EyeHeight)) Num(j, "explicit_eye_height_m", o.EyeHeight, 4);
                 j.WriteBoolean("arm_ik", o.ArmIK);

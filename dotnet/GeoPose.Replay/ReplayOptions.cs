@@ -24,8 +24,10 @@ namespace GeoPose.Replay
         public string RigPath;
         /// <summary>Metres per unit of the rig BVH (0: recognised from its height).</summary>
         public double RigUnit;
-        /// <summary>Input and output smoothing as the component ships them (on).</summary>
+        /// <summary>Output smoothing as the component ships it (on); off turns the input smoothing off too.</summary>
         public bool Smoothing = true;
+        /// <summary>Input smoothing (the component's default: off).</summary>
+        public bool InputSmoothing = new PipelineSettings().InputSmoothing;
         /// <summary>Automatic height calibration as the component ships it (on).</summary>
         public bool Calibration = true;
         /// <summary>An explicit eye height, metres (the API call); NaN: none.</summary>

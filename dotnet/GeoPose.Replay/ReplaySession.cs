@@ -68,7 +68,7 @@ namespace GeoPose.Replay
             s.ControllerPrior = o.ControllerPrior;
             s.AutoCalibrateHeight = o.Calibration && float.IsNaN(o.EyeHeight);
             s.Pipeline.Smoothing = o.Smoothing;
-            s.Pipeline.InputSmoothing = o.Smoothing;
+            s.Pipeline.InputSmoothing = o.Smoothing && o.InputSmoothing;
             s.Rig.ArmIK = o.ArmIK;
             s.Rig.GroundContact = o.Feet;
             s.Rig.FootLock = o.Feet;

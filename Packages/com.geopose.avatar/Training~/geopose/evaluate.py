@@ -8,8 +8,9 @@ Methods scored on the same frames:
                      facing the avatar frame's heading, every joint in the rest pose
   ...-noisy          the streaming networks fed trackers with white noise and a lag (NOISE), the
                      frame computed from those trackers as the runtime does; scored against the truth
-  ...-smoothed       the streaming networks through the runtime's smoothing with its defaults: the
-                     input filter on the trackers they read, the output filter on the decoded pose
+  ...-smoothed       the streaming networks through the runtime's output smoothing with its defaults
+  ...-input-smoothed the streaming network with the runtime's input smoothing on: the input filter on
+                     the trackers it reads (INPUT), the output filter at the setting chosen with it
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ from .dataset import Dataset, prepare
 from .constants import RATE_HZ
 from .inference import run_streaming, run_windowed
 from .outputs import check_folder, plain_name
-from .smoothing import INPUT, Smoothing, smooth_pose, smooth_trackers
+from .smoothing import INPUT, INPUT_OUTPUT, Smoothing, smooth_pose, smooth_trackers
 
 PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
@@ -105,12 +106,14 @@ def baseline_hung(x, ratio):
 
 
 # The streaming networks once more as the runtime shows them: the pipeline's one-euro smoothing with
-# its defaults (smoothing.py), on the input trackers and on the decoded pose, before the rig solve
-# (which these metrics leave out). The output filter runs on the predictions of these rows.
-SMOOTHED = ("geopose-streaming-smoothed", "baseline-head-world-streaming-smoothed",
-            "geopose-streaming-noisy-smoothed", "baseline-head-world-streaming-noisy-smoothed")
-ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-noisy",
-         "geopose-streaming-noisy-smoothed", "baseline-head-world-streaming", "baseline-head-world-windowed",
+# its defaults (smoothing.py), on the decoded pose, before the rig solve (which these metrics leave
+# out); the -input-smoothed rows with the input smoothing on as well. Row -> its output filter.
+SMOOTHED = {"geopose-streaming-smoothed": Smoothing(), "baseline-head-world-streaming-smoothed": Smoothing(),
+            "geopose-streaming-noisy-smoothed": Smoothing(), "baseline-head-world-streaming-noisy-smoothed": Smoothing(),
+            "geopose-streaming-input-smoothed": INPUT_OUTPUT, "geopose-streaming-noisy-input-smoothed": INPUT_OUTPUT}
+ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-input-smoothed",
+         "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed", "geopose-streaming-noisy-input-smoothed",
+         "baseline-head-world-streaming", "baseline-head-world-windowed",
          "baseline-head-world-streaming-smoothed", "baseline-head-world-streaming-noisy",
          "baseline-head-world-streaming-noisy-smoothed", "baseline-hung-pelvis")
 
@@ -201,13 +204,9 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
             mb.append(m2)
         stream_b = run_streaming(net_b, xb)
         require_finite_predictions(str(head_world), stream_b, clips, ds)
-        smb = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], True, INPUT) for sl in sl_of]
-        stream_bs = run(net_b, str(head_world), smb)
         if noisy:
             nzb = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True) for c, sl in zip(clips, sl_of)]
             stream_bn = run(net_b, str(head_world), nzb)
-            nzbs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True, presmooth=INPUT) for c, sl in zip(clips, sl_of)]
-            stream_bns = run(net_b, str(head_world), nzbs)
     series = {k: [] for k in ORDER}
     meta = {"dataset": [], "category": [], "clip": [], "posture": []}
     standing = ds.standing_hmd_height()
@@ -220,28 +219,29 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         def at(y, inputs):
             return y[i][frames], inputs[i][1][frames], inputs[i][2][frames]
         preds = {"geopose-streaming": (stream[i][frames], o, mm),
-                 "geopose-streaming-smoothed": at(stream_s, sm),
+                 "geopose-streaming-input-smoothed": at(stream_s, sm),
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
+        preds["geopose-streaming-smoothed"] = preds["geopose-streaming"]
         if windowed:
             preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
         if noisy:
-            preds["geopose-streaming-noisy"] = at(stream_n, nz)
-            preds["geopose-streaming-noisy-smoothed"] = at(stream_ns, nzs)
+            preds["geopose-streaming-noisy"] = preds["geopose-streaming-noisy-smoothed"] = at(stream_n, nz)
+            preds["geopose-streaming-noisy-input-smoothed"] = at(stream_ns, nzs)
         if net_b is not None:
             preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
-            preds["baseline-head-world-streaming-smoothed"] = at(stream_bs, smb)
+            preds["baseline-head-world-streaming-smoothed"] = preds["baseline-head-world-streaming"]
             if windowed:
                 preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
             if noisy:
                 preds["baseline-head-world-streaming-noisy"] = at(stream_bn, nzb)
-                preds["baseline-head-world-streaming-noisy-smoothed"] = at(stream_bns, nzbs)
+                preds["baseline-head-world-streaming-noisy-smoothed"] = preds["baseline-head-world-streaming-noisy"]
         # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
         # separated by training frames, and velocity, jerk and sliding must not difference across them.
         bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
         for k, (yp, oo, mmm) in preds.items():
             pp, pr = F.decode_y(yp, oo, mmm, off)
             for a, b in zip(bounds[:-1], bounds[1:]):
-                sp, sr = (smooth_pose(pp[a:b], pr[a:b], off, 1.0 / RATE_HZ) if k in SMOOTHED
+                sp, sr = (smooth_pose(pp[a:b], pr[a:b], off, 1.0 / RATE_HZ, SMOOTHED[k]) if k in SMOOTHED
                           else (pp[a:b], pr[a:b]))
                 series[k].append(MX.per_frame(sp, sr, true_p[a:b], true_r[a:b]))
         info = ds.clips[c]
@@ -362,7 +362,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
                 ("Better than both baselines, raw network output (lower is better; `jitter_truth` is not a "
                  "method's property):", main, ("baseline-head-world-streaming", "baseline-hung-pelvis")),
                 ("The same as the runtime shows it: both networks through the pipeline's one-euro smoothing "
-                 "of their input trackers and their output (its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
+                 "(its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
                  ("baseline-head-world-streaming-smoothed", "baseline-hung-pelvis"))]:
             if mine not in result["methods"]:
                 continue

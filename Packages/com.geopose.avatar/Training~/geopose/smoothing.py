@@ -1,12 +1,13 @@
 """The runtime's smoothing, for evaluating the body a user sees: the one-euro filter (Casiez et al.
-2012) that Runtime/Core's pose pipeline runs on the trackers the network reads (INPUT) and on the
-decoded pose (Smoothing()), with its defaults.
+2012) that Runtime/Core's pose pipeline runs on the decoded pose (Smoothing(), on by default) and,
+when its input smoothing is on, on the trackers the network reads (INPUT).
 
 Tracker noise reaches the network's output amplified (its jerk rises about fivefold under 5 mm /
-1 deg of white noise), so it is cheaper to take out before the network than after: the input filter
-works on three smooth tracker paths instead of a body of 22 joints, and the output filter can then
-stay mild. Only the network's copy of the trackers is filtered; the rig's IK keeps the raw poses so
-that the eyes and hands stay on the devices.
+1 deg of white noise), so on noisy trackers it is cheaper to take out before the network than after:
+the input filter works on three smooth tracker paths instead of a body of 22 joints. Only the
+network's copy of the trackers is filtered; the rig's IK keeps the raw poses so that the eyes and
+hands stay on the devices. The runtime leaves it off by default: on clean tracking its lag costs
+foot contact, which these metrics do not see (the rig's stance does).
 
 Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
 the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
@@ -28,15 +29,17 @@ from .constants import RATE_HZ
 @dataclass(frozen=True)
 class Smoothing:
     """PipelineSettings' defaults (SmoothingMinCutoffHz, SmoothingBeta, SmoothingDerivativeCutoffHz)."""
-    min_cutoff_hz: float = 2.0
-    beta: float = 3.0
+    min_cutoff_hz: float = 4.0
+    beta: float = 0.7
     derivative_cutoff_hz: float = 1.0
 
 
 # PipelineSettings' InputSmoothing defaults (InputSmoothingMinCutoffHz, InputSmoothingBeta,
 # InputSmoothingDerivativeCutoffHz): the filter on each tracker before the avatar frame and the
-# features, chosen on the validation runs (`make smoothing-sweep`).
+# features, and the output setting it was chosen with on the validation runs under tracker noise
+# (`make smoothing-sweep`: the least root error among the pairs whose jitter stays within the truth's).
 INPUT = Smoothing(min_cutoff_hz=2.0, beta=5.0, derivative_cutoff_hz=1.0)
+INPUT_OUTPUT = Smoothing(min_cutoff_hz=2.0, beta=3.0, derivative_cutoff_hz=1.0)
 
 
 def alpha(cutoff_hz, dt: float):

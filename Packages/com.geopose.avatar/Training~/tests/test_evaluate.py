@@ -26,7 +26,8 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
                                  "baseline-head-world-streaming", "baseline-head-world-windowed",
                                  "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis",
                                  "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed",
-                                 "baseline-head-world-streaming-noisy", "baseline-head-world-streaming-noisy-smoothed"}
+                                 "baseline-head-world-streaming-noisy", "baseline-head-world-streaming-noisy-smoothed",
+                                 "geopose-streaming-input-smoothed", "geopose-streaming-noisy-input-smoothed"}
     for m in r["methods"].values():
         assert set(m["per_dataset"]) == {"CMU", "HDM05"}
         assert "walk" in m["per_category"]
@@ -42,6 +43,8 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
     # white tracker noise raises the jerk of the raw output; the truth it is scored against is the same
     assert m["geopose-streaming-noisy"]["all"]["jitter"] > m["geopose-streaming"]["all"]["jitter"]
     assert m["geopose-streaming-noisy"]["all"]["jitter_truth"] == m["geopose-streaming"]["all"]["jitter_truth"]
+    # filtering the noisy trackers as well takes out more of the jerk than the output filter alone
+    assert m["geopose-streaming-noisy-input-smoothed"]["all"]["jitter"] < m["geopose-streaming-noisy-smoothed"]["all"]["jitter"]
 
 
 def test_noisy_trackers_are_the_lagged_trackers_plus_seeded_white_noise(small_dataset):

@@ -47,7 +47,7 @@ def test_noise_loses_most_of_its_jerk_and_a_walk_stays_on_its_path():
     noisy = path + rng.normal(0.0, 0.005, path.shape)
     out = S.filter_positions(noisy, DT)
     jerk = lambda p: np.linalg.norm(np.diff(p, 3, axis=0), axis=-1).mean() / DT ** 3
-    assert jerk(out) < 0.4 * jerk(noisy)        # mild by default: about a third is left at walking speed
+    assert jerk(out) < 0.4 * jerk(noisy)        # mild by default: about a quarter is left at walking speed
     # lag of a first-order low-pass at constant speed: about v * tau at the adapted cutoff, a few cm at most
     assert np.abs(out[120:, 0] - path[120:, 0]).mean() < 0.04
 

@@ -43,14 +43,14 @@ namespace GeoPose.Core
         public double MaxGapSeconds = 0.5;
         /// <summary>Range of <see cref="MaxGapSeconds"/>, seconds (from one 60 Hz model tick).</summary>
         public const double MaxGapSecondsMin = 1.0 / 60.0, MaxGapSecondsMax = 60.0;
-        /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations), after the input smoothing: its higher beta keeps fast motion from lagging.</summary>
+        /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations). Mild by default.</summary>
         public bool Smoothing = true;
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
-        public float SmoothingMinCutoffHz = 2f;
+        public float SmoothingMinCutoffHz = 4f;
         /// <summary>Range of <see cref="SmoothingMinCutoffHz"/>, Hz.</summary>
         public const float SmoothingMinCutoffHzMin = 0.01f, SmoothingMinCutoffHzMax = 100f;
         /// <summary>One-euro speed coefficient: higher = less lag in fast motion.</summary>
-        public float SmoothingBeta = 3f;
+        public float SmoothingBeta = 0.7f;
         /// <summary>Range of <see cref="SmoothingBeta"/>.</summary>
         public const float SmoothingBetaMin = 0f, SmoothingBetaMax = 100f;
         /// <summary>One-euro derivative cutoff, Hz.</summary>
@@ -60,10 +60,12 @@ namespace GeoPose.Core
         /// <summary>
         /// Input smoothing: the same one-euro filter on each tracker's position and rotation before the
         /// avatar frame and the model's features. Tracker noise reaches the model's output amplified, so
-        /// it is taken out here, on three smooth paths, rather than only on the body. The rig's IK still
-        /// places the head and hands on the raw trackers.
+        /// on noisy trackers it is taken out here, on three smooth paths, rather than only on the body
+        /// (with it, the output filter at 2 Hz and beta 3 is the pair validated under noise). Off by
+        /// default: on clean tracking its lag costs foot contact. The rig's IK always places the head
+        /// and hands on the raw trackers.
         /// </summary>
-        public bool InputSmoothing = true;
+        public bool InputSmoothing;
         /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>
         public float InputSmoothingMinCutoffHz = 2f;
         /// <summary>Range of <see cref="InputSmoothingMinCutoffHz"/>: the output filter's.</summary>

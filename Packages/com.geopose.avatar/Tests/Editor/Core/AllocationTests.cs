@@ -11,17 +11,19 @@ namespace GeoPose.Core.Tests
     /// </summary>
     public class AllocationTests
     {
-        [TestCase(PoseModelKind.Windowed, 1)]
-        [TestCase(PoseModelKind.Streaming, 1)]
-        [TestCase(PoseModelKind.Windowed, 8)]
-        [TestCase(PoseModelKind.Streaming, 8)]
-        public void SteadyState10000Frames_ZeroBytes_FakeBackendInside_RealBackendOutside(PoseModelKind kind, int avatars)
+        [TestCase(PoseModelKind.Windowed, 1, false)]
+        [TestCase(PoseModelKind.Streaming, 1, false)]
+        [TestCase(PoseModelKind.Windowed, 8, false)]
+        [TestCase(PoseModelKind.Streaming, 8, false)]
+        [TestCase(PoseModelKind.Windowed, 1, true)]
+        [TestCase(PoseModelKind.Streaming, 8, true)]
+        public void SteadyState10000Frames_ZeroBytes_FakeBackendInside_RealBackendOutside(PoseModelKind kind, int avatars, bool inputSmoothing)
         {
             const int warmup = 500, frames = 10000;
             double[] stamps = TestMotion.Stamps(warmup + 3 * frames, 90, 0.002, 0.05, 31);
             var input = new TrackerFrame[stamps.Length];
             for (int i = 0; i < stamps.Length; i++) input[i] = TestMotion.At(stamps[i]);
-            using (var p = new PosePipeline(new FakePoseModel(kind), Skeleton.Canonical(), avatars))
+            using (var p = new PosePipeline(new FakePoseModel(kind), Skeleton.Canonical(), avatars, new PipelineSettings { InputSmoothing = inputSmoothing }))
             {
                 Run(p, input, 0, warmup, avatars);
                 // The runtime itself (JIT tiering, test host) can put a few bytes on this thread once;
@@ -36,7 +38,7 @@ namespace GeoPose.Core.Tests
                     best = Math.Min(best, bytes);
                     all += (all.Length > 0 ? ", " : "") + bytes;
                 }
-                TestContext.WriteLine(kind + ", " + avatars + " avatar(s): " + best + " bytes allocated over " + frames + " frames (windows: " + all + "; " + p.Stats.ModelCalls + " model calls in all)");
+                TestContext.WriteLine(kind + ", " + avatars + " avatar(s), input smoothing " + inputSmoothing + ": " + best + " bytes allocated over " + frames + " frames (windows: " + all + "; " + p.Stats.ModelCalls + " model calls in all)");
                 Assert.That(best, Is.EqualTo(0));
             }
         }

@@ -229,7 +229,6 @@ namespace GeoPose.Core.Tests
                 float beta = (float)Num(c, "beta");
                 float dc = (float)Num(c, "derivative_cutoff_hz");
                 var defaults = new PipelineSettings();
-                Assert.That(defaults.InputSmoothing, Is.True, "input smoothing on by default");
                 Assert.That(mc, Is.EqualTo(defaults.InputSmoothingMinCutoffHz), "min cutoff default");
                 Assert.That(beta, Is.EqualTo(defaults.InputSmoothingBeta), "beta default");
                 Assert.That(dc, Is.EqualTo(defaults.InputSmoothingDerivativeCutoffHz), "derivative cutoff default");

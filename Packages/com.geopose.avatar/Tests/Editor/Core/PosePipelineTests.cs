@@ -116,7 +116,7 @@ namespace GeoPose.Core.Tests
             // The hand-run recurrence again, on trackers through the input filter (held to Python by
             // GoldenFrameTests.InputSmoothing_MatchesPython): the features and the avatar frame that
             // decodes the output both come from the filtered ticks (60 Hz input: one tick a frame).
-            var settings = new PipelineSettings { Smoothing = false };
+            var settings = new PipelineSettings { Smoothing = false, InputSmoothing = true };
             Skeleton sk = Skeleton.Canonical();
             using (var p = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, settings))
             using (var raw = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, NoSmoothing()))
@@ -152,7 +152,7 @@ namespace GeoPose.Core.Tests
             // After a teleport the model starts over from its first tick, and so does the input filter:
             // that tick passes unfiltered, so the pose equals a pipeline's without input smoothing.
             Skeleton sk = Skeleton.Canonical();
-            using (var p = new PosePipeline(new FakePoseModel(kind), sk, 1, new PipelineSettings { Smoothing = false }))
+            using (var p = new PosePipeline(new FakePoseModel(kind), sk, 1, new PipelineSettings { Smoothing = false, InputSmoothing = true }))
             using (var raw = new PosePipeline(new FakePoseModel(kind), sk, 1, NoSmoothing()))
             {
                 var jump = new Vec3(3f, 0f, -2f);
