@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep
+.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -88,36 +88,46 @@ test-viewer: setup-dotnet setup-viewer
 # The page of a 10-minute 90 Hz replay (the real recording played twice over, cut at 600 s) and its size
 prepare: setup-python
 	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(ABS_BUILD)/dataset"
+	$(GEOPOSE) prepare --data "$(ABS_DATA)" --out "$(DATASET_ALL)" --automap
 
 # .NET only: the replay runs the shipped models in C#, no Python or torch needed.
 demo: setup-dotnet setup-npm
 	dotnet run --project dotnet/GeoPose.Demo -c Release -- --out "$(ABS_BUILD)/demo"
 
-# The shipped network: configs/geopose.json on the held-out-trial split (no trial of its test side is
-# trained on), the checkpoint chosen on validation (best.pt); then export both graphs, the weights
-# and the golden pairs, and the replay recording of a test-side trial. Resumes from
-# build/train/geopose/checkpoint.pt after a stop. About an hour on one core of this 2-core machine.
+# Two prepared datasets: build/dataset reads the three hand-written namings (CMU, HDM05: the
+# held-out-trial and paper splits of the earlier networks are prepare's draws over it), and
+# build/dataset-all reads ReActIdle too (--automap), for the committed protocol lists.
+DATASET_ALL = $(ABS_BUILD)/dataset-all
+
+# The shipped network: configs/geopose.json on the `shipped` split of all three datasets (no trial
+# of held-out people or of strict held-out trials is trained on), the checkpoint chosen on
+# validation (best.pt); then export both graphs, the weights and the golden pairs, and the replay
+# recording of a test-side trial. Resumes from build/train/geopose/checkpoint.pt after a stop.
+# About two hours on one core of this 2-core machine. Its baseline (b): head-world-shipped.
 TRAINED = $(ABS_BUILD)/train
 SHIP_CKPT = $(abspath checkpoints)
 DEMO_CLIP = cmu/bvh-cgspeed/09/09_12.bvh.gz
 train: setup-python prepare
-	$(GEOPOSE) train --dataset "$(ABS_BUILD)/dataset" --out "$(TRAINED)/geopose" --config configs/geopose.json
+	$(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/geopose" --config configs/geopose.json
+	$(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/head-world-shipped" --config configs/head-world-shipped.json
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/head-world-shipped/best.pt" --out "$(SHIP_CKPT)/head-world-shipped.pt" --dataset "$(DATASET_ALL)"
 	$(MAKE) ship
 
 ship: setup-python
-	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose/best.pt" --out "$(SHIP_CKPT)/geopose.pt"
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose/best.pt" --out "$(SHIP_CKPT)/geopose.pt" --dataset "$(DATASET_ALL)"
 	$(GEOPOSE) export --checkpoint "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Runtime/Models" --golden "$(abspath $(PKG))/Tests/Data~"
 	$(GEOPOSE) recording --file "$(ABS_DATA)/$(DEMO_CLIP)" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --out "$(abspath $(PKG))/Tests/Data~"
 	$(GEOPOSE) recording --file "$(ABS_DATA)/cmu/bvh-cgspeed-3dsmax/131_01.bvh.gz" --seconds 8.2 --model "$(SHIP_CKPT)/geopose.pt" --name train-clip --out "$(abspath $(PKG))/Tests/Data~"
 
 # The comparison networks of the evaluation, each resumable like `make train`:
-# - at the shipped budget (3100 x 256) on the held-out split: the recipe with all five augmentations
+# - the previous shipped network (heldout: grip offsets and tracker noise on CMU + HDM05's held-out
+#   trial split, configs/heldout.json), and at its budget (3100 x 256) on that split: the recipe with all five augmentations
 #   (augmented), the one without any (no-augmentation), and no-augmentation on head-relative world
 #   inputs (head-world: baseline b);
 # - the paper protocol: the augmented recipe on the paper's random split (paper-protocol);
 # - the equal-budget ladder of configs/ablation/ (600 x 128): each numbered step adds one change to
 #   the one before; the 1-<name> rows add a single augmentation to row 1.
-RECIPES = augmented no-augmentation head-world paper-protocol
+RECIPES = heldout augmented no-augmentation head-world paper-protocol
 ABLATIONS = 0-first-recipe 1-sampler-and-loss 1-mirror 1-scale 1-warp 1-grip 1-noise 1-weight-decay 2-augmentation 2-augmentation-head-world
 train-baselines: setup-python prepare
 	for n in $(RECIPES); do \
@@ -129,20 +139,36 @@ train-baselines: setup-python prepare
 
 # The evaluation reports in Documentation~/evaluation (uses the committed checkpoints).
 REPORT = $(abspath $(PKG))/Documentation~/evaluation
-NOTE_HELDOUT = The shipped network (checkpoints/geopose.pt, configs/geopose.json: trained for 3100 iterations of 256 sequences with grip offsets and tracker noise; the checkpoint of step 1600 had the best validation score among the candidates that keep the runtime's bounds, see recipes-heldout.md) on held-out trials: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network and budget on head-relative world inputs, trained without augmentation (checkpoints/head-world.pt, configs/head-world.json, checkpoint of step 3000 chosen on validation). The -smoothed rows are the streaming networks through the runtime's one-euro smoothing with its defaults. The -noisy rows feed the streaming networks trackers with 5 mm / 1 deg white noise per frame, 2 frames late, the avatar frame taken from those trackers as the runtime does, scored against the un-noised truth (evaluate.Noise).
+NOTE_PEOPLE = The shipped network (checkpoints/geopose.pt, configs/geopose.json) on held-out people: whole CMU subjects, HDM05 actors and ReActIdle persons that appear in no training or validation trial (splits/people.tsv; the shipped split, splits/shipped.tsv, also leaves out the strict held-out trials). It trained on CMU, HDM05 and ReActIdle (ReActIdle on the reference proportions) with grip offsets 2 cm / 5 deg, tracker noise 3 mm / 1 deg and the arm composition (a quarter of the sequences carry the arms of another clip over a standing body), batches of 256; its checkpoint was chosen on validation (5 percent of the train-side trials). Baseline (b): the same network on head-relative world inputs without augmentation, the same data and budget (checkpoints/head-world-shipped.pt). The -smoothed rows are the streaming networks through the runtime's one-euro smoothing with its defaults; -noisy: trackers with 5 mm / 1 deg white noise per frame, 2 frames late (evaluate.Noise); -input-smoothed: the runtime's optional tracker filter before the network.
+NOTE_TRIALS = The shipped network and its baseline as in report-people.md, on strict held-out trials: CMU trials as the held-out split draws them and every repetition of an HDM05 actor x motion on one side (splits/trials-strict.tsv); none of them was trained on. People on this side are also seen in training (the trials of held-out people are in report-people.md).
+NOTE_PROTOCOLS = The shipped network (checkpoints/geopose.pt) and its two baselines on each test protocol, streaming; the same network is scored on every protocol, and no test trial of either was trained on (evaluate refuses one that was). The cross-dataset protocol (trained without HDM05) needs its own networks (make cross-dataset).
+NOTE_HELDOUT = The previous shipped network (checkpoints/heldout.pt, configs/heldout.json: trained for 3100 iterations of 256 sequences with grip offsets and tracker noise; the checkpoint of step 1600 had the best validation score among the candidates that keep the runtime's bounds, see recipes-heldout.md) on held-out trials of CMU and HDM05: 90/10 by trial within each dataset (seed 0), so no test trial was seen in training or in checkpoint selection (validation uses 5 percent of the train-side trials). Baseline (b): the same network and budget on head-relative world inputs, trained without augmentation (checkpoints/head-world.pt, configs/head-world.json, checkpoint of step 3000 chosen on validation). The -smoothed rows are the streaming networks through the runtime's one-euro smoothing with its defaults. The -noisy rows feed the streaming networks trackers with 5 mm / 1 deg white noise per frame, 2 frames late, the avatar frame taken from those trackers as the runtime does, scored against the un-noised truth (evaluate.Noise).
 NOTE_PAPER = The paper protocol: configs/paper-protocol.json, the augmented recipe (configs/augmented.json: all five augmentations, which the shipped recipe narrows to grip offsets and tracker noise), trained for 3100 iterations of 256 on the train side of a random 90/10 split of 2-second chunks (seed 0), so test chunks have neighbours from the same take in training; the checkpoint of step 3100 was chosen on validation. Baseline (b): checkpoints/paper-head-world.pt (the first recipe, 600 iterations of 128, so about a tenth of the budget).
-NOTE_RECIPES = The candidate recipes at the shipped budget (3100 iterations of 256 on the held-out split), each checkpoint chosen on validation; all sample every training frame and use the balanced loss. geopose (shipped): grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg, the two augmentations that helped alone at the ablation budget. augmented: all five (plus mirroring, body scale 0.85-1.2, time warp 0.8-1.25). no-augmentation: none. head-world: no-augmentation on head-relative world inputs (baseline b; the runtime has no such input path). The shipped network is the avatar-frame candidate with the best validation score among those that keep the runtime's bounds on the headset-like replays (headset-acceptance.md: no-augmentation, better on validation than augmented, leaves the eyes more than 1 cm from the HMD in 5 of 16 replays). The test columns played no part in the choice.
+NOTE_RECIPES = The candidate recipes at the shipped budget (3100 iterations of 256 on the held-out split), each checkpoint chosen on validation; all sample every training frame and use the balanced loss. heldout (the network shipped before the all-data one): grip offsets 2 cm / 5 deg and tracker noise 3 mm / 1 deg, the two augmentations that helped alone at the ablation budget. augmented: all five (plus mirroring, body scale 0.85-1.2, time warp 0.8-1.25). no-augmentation: none. head-world: no-augmentation on head-relative world inputs (baseline b; the runtime has no such input path). It was chosen as the avatar-frame candidate with the best validation score among those that keep the runtime's bounds on the headset-like replays (headset-acceptance.md: no-augmentation, better on validation than augmented, leaves the eyes more than 1 cm from the HMD in 5 of 16 replays). The test columns played no part in the choice.
 NOTE_ABLATION = Each numbered row adds changes to the row above, all at 600 iterations of batch 128 on the held-out split, checkpoint chosen on validation. 0: the first recipe (sequences only from runs of 4 x 35 frames, the paper's lambdas l4 = 0.01). 1: sequences from any window to the end of their run, and the balanced loss (l4 = 0.15). 1-mirror, 1-scale, 1-warp, 1-grip, 1-noise: row 1 plus that one augmentation (mirroring; body scale 0.85-1.2; time warp 0.8-1.25; grip offsets 2 cm / 5 deg; tracker noise 3 mm / 1 deg). 1-weight-decay: row 1 with Adam weight decay 1e-4 (the only regulariser tried). 2: row 1 plus all five augmentations (the augmented recipe). 2-head-world: row 2 on head-relative world inputs.
 # The runtime's one-euro settings, of the input filter (on the trackers the network reads) and of
 # the output filter, on the shipped network's validation runs, clean and under tracker noise.
 smoothing-sweep: setup-python prepare
-	$(GEOPOSE) smoothing-sweep --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --config configs/geopose.json --min-cutoff 4 2 --beta 0.7 3 5 --derivative-cutoff 1 --input-min-cutoff 1 2 4 --input-beta 3 5 10 --input-derivative-cutoff 1 --out "$(REPORT)/smoothing-validation.md" --command "make smoothing-sweep"
+	$(GEOPOSE) smoothing-sweep --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --config configs/heldout.json --min-cutoff 4 2 --beta 0.7 3 5 --derivative-cutoff 1 --input-min-cutoff 1 2 4 --input-beta 3 5 10 --input-derivative-cutoff 1 --out "$(REPORT)/smoothing-validation.md" --command "make smoothing-sweep"
 
 evaluate: setup-python prepare
-	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
+	$(GEOPOSE) evaluate --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world-shipped.pt" --split people --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PEOPLE)"
+	$(GEOPOSE) evaluate --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world-shipped.pt" --split trials-strict --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_TRIALS)"
+	$(GEOPOSE) protocols --report "$(REPORT)" --splits people trials-strict --command "make evaluate" --note "$(NOTE_PROTOCOLS)"
+	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/heldout.pt" --head-world "$(SHIP_CKPT)/head-world.pt" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_HELDOUT)"
 	$(GEOPOSE) evaluate --dataset "$(ABS_BUILD)/dataset" --model "$(SHIP_CKPT)/paper-protocol.pt" --head-world "$(SHIP_CKPT)/paper-head-world.pt" --split paper --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PAPER)"
-	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name recipes-heldout --command "make evaluate" --note "$(NOTE_RECIPES)" --models $(foreach n,geopose $(filter-out paper-protocol,$(RECIPES)),"$(SHIP_CKPT)/$(n).pt")
+	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --name recipes-heldout --command "make evaluate" --note "$(NOTE_RECIPES)" --models $(foreach n,$(filter-out paper-protocol,$(RECIPES)),"$(SHIP_CKPT)/$(n).pt")
 	$(GEOPOSE) ablation --dataset "$(ABS_BUILD)/dataset" --split heldout --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_ABLATION)" --models $(foreach n,$(ABLATIONS),"$(SHIP_CKPT)/ablation/$(n).pt")
+
+# The cross-dataset protocol: the shipped recipe and its baseline (b) trained on everything but
+# HDM05 (splits/cross-dataset.tsv), scored on HDM05 (report-cross-dataset.md). About four hours.
+CROSS = geopose-cross-dataset head-world-cross-dataset
+cross-dataset: setup-python prepare
+	for n in $(CROSS); do \
+	  $(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/$$n" --config configs/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/best.pt" --out "$(SHIP_CKPT)/$$n.pt" --dataset "$(DATASET_ALL)" || exit 1; done
+	$(GEOPOSE) evaluate --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose-cross-dataset.pt" --head-world "$(SHIP_CKPT)/head-world-cross-dataset.pt" --split cross-dataset --report "$(REPORT)" --command "make cross-dataset"
+	$(GEOPOSE) protocols --report "$(REPORT)" --splits people trials-strict cross-dataset --command "make evaluate cross-dataset" --note "$(NOTE_PROTOCOLS)"
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.
@@ -158,7 +184,7 @@ arms-composition: setup-python prepare
 # (Documentation~/evaluation/headset-acceptance.md): every candidate exported to build/acceptance and
 # replayed through the avatar driver (C#) with the component's defaults.
 ACCEPT = $(ABS_BUILD)/acceptance
-ACCEPT_CANDIDATES = geopose $(filter-out head-world paper-protocol,$(RECIPES))
+ACCEPT_CANDIDATES = $(filter-out head-world paper-protocol,$(RECIPES))
 headset-acceptance: setup-python setup-dotnet
 	dotnet build dotnet/GeoPose.Demo -c Release -v q --no-restore
 	for n in $(ACCEPT_CANDIDATES); do \

@@ -29,6 +29,8 @@ LEDGER = ROOT / "tools" / "docs-ledger.txt"
 
 # JSON files commands write and commit, by the short name spans use.
 ALIASES = {
+    "people": (DOCS / "evaluation" / "report-people.json", "make evaluate"),
+    "trials": (DOCS / "evaluation" / "report-trials-strict.json", "make evaluate"),
     "heldout": (DOCS / "evaluation" / "report-heldout.json", "make evaluate"),
     "paper": (DOCS / "evaluation" / "report-paper.json", "make evaluate"),
     "replay": (PKG / "Tests" / "Data~" / "replay-truth.json", "make ship"),

@@ -18,6 +18,8 @@ namespace GeoPose.Core
         public const float SupportDistance = 0.4f;
         /// <summary>A plant further from its hip joint than this times the leg's length (and not under it) starts a step.</summary>
         public const float ReachFactor = 1.0f;
+        /// <summary>How far beyond <see cref="ReachFactor"/> times the leg a plant may lie (from the hip lowered by the body's largest drop) before its foot steps, metres at the training eye height: closer, the foot stays and its ankle may stop that much short of the plant, since a step for a few cm is a lift the player never made.</summary>
+        public const float ReachSlack = 0.03f;
         /// <summary>The body's heading turned this far from a plant's heading starts a step of that foot, degrees (VRIK's default angle threshold).</summary>
         public const float TurnDegrees = 60f;
         /// <summary>Time constant of the body's heading that <see cref="TurnDegrees"/> is measured on (the network's pelvis turns back and forth faster than a player turns), seconds.</summary>
@@ -169,7 +171,7 @@ namespace GeoPose.Core
         static float Need(in Foot f, Vec3 hip, float leg, Quat pelvis, float s)
         {
             float away = Horizontal(f.Plant - hip);
-            if (Vec3.Distance(f.Plant, hip) > ReachFactor * leg && away > 0.15f / s) return 2f + away;
+            if (Vec3.Distance(f.Plant, hip) > ReachFactor * leg + ReachSlack / s && away > 0.15f / s) return 2f + away;
             if (Quat.AngleDeg(Yaw(pelvis), f.Heading) > TurnDegrees) return 1f;
             return 0f;
         }
