@@ -72,11 +72,11 @@ namespace GeoPose.Integration.Tests
         public void WhileStillTheSolesAreInContact(string mode) =>
             Assert.That(Num(Mode(mode), "foot_contact_fraction_while_still"), Is.GreaterThanOrEqualTo(0.95));
 
-        // Not met yet: the target is at most 1 lift a minute. Most of what is counted are steps the
-        // stance takes when its plants go out of the legs' reach; bounded at what the driver reaches.
+        // The target is at most 1 lift a minute: streaming meets it, windowed not quite (one step
+        // too many in five minutes); bounded at what the driver reaches.
         [TestCaseSource(nameof(Modes))]
         public void WhileStillTheFeetRarelyLift_NotYetTheTarget(string mode) =>
-            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(4.5));
+            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(1.1));
 
         [TestCaseSource(nameof(Modes))]
         public void TheEyesAndHandsStayOnTheirTrackers(string mode)

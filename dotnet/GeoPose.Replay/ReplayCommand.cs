@@ -40,6 +40,7 @@ namespace GeoPose.Replay
             "  --no-calibration       no automatic height calibration (the training eye height is assumed)\n" +
             "  --eye-height M         set the eye height explicitly (the calibration API), metres\n" +
             "  --no-ik                no arm IK       --no-feet   no ground contact, foot lock or floor clamp\n" +
+            "  --no-stance            the network's feet with ground contact and foot lock, no still feet while standing\n" +
             "  --no-rig-scaling       the rig keeps its size instead of matching the user's eye height\n" +
             "  --floor M              the floor's height in tracking space (default 0)\n" +
             "  --controllers tracker|openxr-grip|openxr-aim|auto   what the hand rotations are (default: the recording's\n" +
@@ -124,6 +125,7 @@ namespace GeoPose.Replay
                     case "--eye-height": o.EyeHeight = (float)Number(HeightCalibration.MinEyeHeight, HeightCalibration.MaxEyeHeight); break;
                     case "--no-ik": o.ArmIK = false; break;
                     case "--no-feet": o.Feet = false; break;
+                    case "--no-stance": o.Stance = false; break;
                     case "--no-rig-scaling": o.ScaleRigToUser = false; break;
                     case "--floor": o.FloorHeight = (float)Number(-10, 10); break;
                     case "--controllers":
@@ -441,6 +443,7 @@ namespace GeoPose.Replay
                 if (!float.IsNaN(o.EyeHeight)) Num(j, "explicit_eye_height_m", o.EyeHeight, 4);
                 j.WriteBoolean("arm_ik", o.ArmIK);
                 j.WriteBoolean("feet", o.Feet);
+                j.WriteBoolean("stance", o.Feet && o.Stance);
                 j.WriteBoolean("rig_scaled_to_user", o.ScaleRigToUser);
                 Num(j, "floor_height_m", o.FloorHeight, 4);
                 j.WriteString("controllers", ControllerConventions.Name(o.Controllers ?? ControllerConvention.Tracker));

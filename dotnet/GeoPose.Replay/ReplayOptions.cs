@@ -36,6 +36,8 @@ namespace GeoPose.Replay
         public bool ArmIK = true;
         /// <summary>Ground contact, foot lock and floor clamp (on).</summary>
         public bool Feet = true;
+        /// <summary>The stance's still feet (on; off with <see cref="Feet"/>).</summary>
+        public bool Stance = true;
         /// <summary>Scale the rig to the user (on, the component's default).</summary>
         public bool ScaleRigToUser = true;
         /// <summary>The controller convention of the recording's hand rotations (--controllers); null: the one its
