@@ -44,7 +44,7 @@ namespace GeoPose.Integration.Tests
         public void TheFeetStayNearTheTruthsPlantedFeetAndStill(string mode)
         {
             Assert.That(Num(mode, "foot_error_while_truth_planted_m"), Is.LessThanOrEqualTo(0.10));
-            // 1.7 / 2.7 cm/s with the all-data network and the reach slack (1.0 / 1.9 before them)
+            // 1.7 / 2.7 cm/s with the all-data network and the reach slack (0.8 / 1.9 before them)
             Assert.That(Num(mode, "foot_speed_while_truth_planted_m_per_s"), Is.LessThanOrEqualTo(0.03));
         }
 
