@@ -443,7 +443,7 @@ namespace GeoPose.Replay
                 if (!float.IsNaN(o.EyeHeight)) Num(j, "explicit_eye_height_m", o.EyeHeight, 4);
                 j.WriteBoolean("arm_ik", o.ArmIK);
                 j.WriteBoolean("feet", o.Feet);
-                j.WriteBoolean("stance", o.Feet && o.Stance);
+                j.WriteBoolean("stance", o.StanceOn);
                 j.WriteBoolean("rig_scaled_to_user", o.ScaleRigToUser);
                 Num(j, "floor_height_m", o.FloorHeight, 4);
                 j.WriteString("controllers", ControllerConventions.Name(o.Controllers ?? ControllerConvention.Tracker));

@@ -36,8 +36,10 @@ namespace GeoPose.Replay
         public bool ArmIK = true;
         /// <summary>Ground contact, foot lock and floor clamp (on).</summary>
         public bool Feet = true;
-        /// <summary>The stance's still feet (on; off with <see cref="Feet"/>).</summary>
+        /// <summary>The stance's still feet asked for (on; <see cref="StanceOn"/> says whether they run).</summary>
         public bool Stance = true;
+        /// <summary>Whether the stance runs: asked for, and the feet on.</summary>
+        public bool StanceOn => Feet && Stance;
         /// <summary>Scale the rig to the user (on, the component's default).</summary>
         public bool ScaleRigToUser = true;
         /// <summary>The controller convention of the recording's hand rotations (--controllers); null: the one its

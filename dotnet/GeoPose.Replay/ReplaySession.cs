@@ -72,7 +72,7 @@ namespace GeoPose.Replay
             s.Rig.ArmIK = o.ArmIK;
             s.Rig.GroundContact = o.Feet;
             s.Rig.FootLock = o.Feet;
-            s.Rig.Stance = o.Feet && o.Stance;
+            s.Rig.Stance = o.StanceOn;
             s.Rig.FloorClamp = o.Feet;
             s.Rig.ScaleToUser = o.ScaleRigToUser;
             s.Rig.FloorHeight = o.FloorHeight;

@@ -109,11 +109,7 @@ def golden_cases(rng: np.random.Generator, frames: int = 90, dt: float = 1.0 / 7
         ang = 0.8 * np.sin(t[:, None] * rng.uniform(1, 6, sk.N_ROT)) + rng.normal(0, 0.03, (frames, sk.N_ROT))
         q = g.mat_to_quat(g.axis_angle(np.broadcast_to(axes, (frames, sk.N_ROT, 3)), ang))
         q[1::7] *= -1.0                                                       # sign flips: same rotations
-        cases.append({"name": f"smooth{i}", "dt": dt, "min_cutoff_hz": s.min_cutoff_hz, "beta": s.beta,
-                      "derivative_cutoff_hz": s.derivative_cutoff_hz,
-                      "positions": p.tolist(), "rotations": q.tolist(),
-                      "filtered_positions": filter_positions(p, dt, s).tolist(),
-                      "filtered_rotations": filter_rotations(q, dt, s).tolist()})
+        cases.append(_case(f"smooth{i}", dt, s, p, q))
     return cases
 
 
@@ -131,9 +127,13 @@ def input_golden_cases(rng: np.random.Generator, frames: int = 90, dt: float = 1
         ang = 0.6 * np.sin(t[:, None] * rng.uniform(1, 6, 3)) + rng.normal(0, np.radians(1.0), (frames, 3))
         q = g.mat_to_quat(g.axis_angle(np.broadcast_to(axes, (frames, 3, 3)), ang))
         q[2::5] *= -1.0                                                       # sign flips: same rotations
-        cases.append({"name": f"trackers{i}", "dt": dt, "min_cutoff_hz": INPUT.min_cutoff_hz, "beta": INPUT.beta,
-                      "derivative_cutoff_hz": INPUT.derivative_cutoff_hz,
-                      "positions": p.tolist(), "rotations": q.tolist(),
-                      "filtered_positions": filter_positions(p, dt, INPUT).tolist(),
-                      "filtered_rotations": filter_rotations(q, dt, INPUT).tolist()})
+        cases.append(_case(f"trackers{i}", dt, INPUT, p, q))
     return cases
+
+
+def _case(name: str, dt: float, s: Smoothing, p: np.ndarray, q: np.ndarray) -> dict:
+    """One golden case: the filter's settings, its input and what it makes of it."""
+    return {"name": name, "dt": dt, "min_cutoff_hz": s.min_cutoff_hz, "beta": s.beta,
+            "derivative_cutoff_hz": s.derivative_cutoff_hz, "positions": p.tolist(), "rotations": q.tolist(),
+            "filtered_positions": filter_positions(p, dt, s).tolist(),
+            "filtered_rotations": filter_rotations(q, dt, s).tolist()}

@@ -186,21 +186,12 @@ namespace GeoPose.Core.Tests
             int n = 0;
             foreach (object o in Cases("smoothing_cases"))
             {
-                var c = MiniJson.Obj(o, "smoothing_cases");
-                string name = (string)MiniJson.Get(c, "name");
-                float dt = (float)Num(c, "dt");
-                float mc = (float)Num(c, "min_cutoff_hz");
-                float beta = (float)Num(c, "beta");
-                float dc = (float)Num(c, "derivative_cutoff_hz");
+                var c = new FilterCase(o, "smoothing_cases");
+                string name = c.Name; float dt = c.Dt, mc = c.MinCutoff, beta = c.Beta, dc = c.DerivativeCutoff;
                 // the evaluation's "-smoothed" rows claim the runtime's defaults
                 var defaults = new PipelineSettings();
-                Assert.That(mc, Is.EqualTo(defaults.SmoothingMinCutoffHz), "min cutoff default");
-                Assert.That(beta, Is.EqualTo(defaults.SmoothingBeta), "beta default");
-                Assert.That(dc, Is.EqualTo(defaults.SmoothingDerivativeCutoffHz), "derivative cutoff default");
-                List<object> ps = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
-                List<object> qs = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
-                List<object> eps = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
-                List<object> eqs = MiniJson.Arr(MiniJson.Get(c, "filtered_rotations"), "filtered_rotations");
+                c.AssertSettings(defaults.SmoothingMinCutoffHz, defaults.SmoothingBeta, defaults.SmoothingDerivativeCutoffHz);
+                List<object> ps = c.Positions, qs = c.Rotations, eps = c.FilteredPositions, eqs = c.FilteredRotations;
                 var pf = new OneEuroVec3();
                 OneEuroQuat[] rf = null;
                 for (int t = 0; t < ps.Count; t++)
@@ -232,20 +223,11 @@ namespace GeoPose.Core.Tests
             int n = 0;
             foreach (object o in Cases("input_smoothing_cases"))
             {
-                var c = MiniJson.Obj(o, "input_smoothing_cases");
-                string name = (string)MiniJson.Get(c, "name");
-                float dt = (float)Num(c, "dt");
-                float mc = (float)Num(c, "min_cutoff_hz");
-                float beta = (float)Num(c, "beta");
-                float dc = (float)Num(c, "derivative_cutoff_hz");
+                var c = new FilterCase(o, "input_smoothing_cases");
+                string name = c.Name; float dt = c.Dt, mc = c.MinCutoff, beta = c.Beta, dc = c.DerivativeCutoff;
                 var defaults = new PipelineSettings();
-                Assert.That(mc, Is.EqualTo(defaults.InputSmoothingMinCutoffHz), "min cutoff default");
-                Assert.That(beta, Is.EqualTo(defaults.InputSmoothingBeta), "beta default");
-                Assert.That(dc, Is.EqualTo(defaults.InputSmoothingDerivativeCutoffHz), "derivative cutoff default");
-                List<object> ps = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
-                List<object> qs = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
-                List<object> eps = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
-                List<object> eqs = MiniJson.Arr(MiniJson.Get(c, "filtered_rotations"), "filtered_rotations");
+                c.AssertSettings(defaults.InputSmoothingMinCutoffHz, defaults.InputSmoothingBeta, defaults.InputSmoothingDerivativeCutoffHz);
+                List<object> ps = c.Positions, qs = c.Rotations, eps = c.FilteredPositions, eqs = c.FilteredRotations;
                 var filter = new OneEuroTrackers();
                 for (int t = 0; t < ps.Count; t++)
                 {
@@ -264,6 +246,36 @@ namespace GeoPose.Core.Tests
                 n++;
             }
             Assert.That(n, Is.GreaterThan(0));
+        }
+
+        // One golden case of smoothing.py's one-euro filter: its settings, input and filtered output.
+        sealed class FilterCase
+        {
+            public readonly string Name;
+            public readonly float Dt, MinCutoff, Beta, DerivativeCutoff;
+            public readonly List<object> Positions, Rotations, FilteredPositions, FilteredRotations;
+
+            public FilterCase(object o, string what)
+            {
+                var c = MiniJson.Obj(o, what);
+                Name = (string)MiniJson.Get(c, "name");
+                Dt = (float)Num(c, "dt");
+                MinCutoff = (float)Num(c, "min_cutoff_hz");
+                Beta = (float)Num(c, "beta");
+                DerivativeCutoff = (float)Num(c, "derivative_cutoff_hz");
+                Positions = MiniJson.Arr(MiniJson.Get(c, "positions"), "positions");
+                Rotations = MiniJson.Arr(MiniJson.Get(c, "rotations"), "rotations");
+                FilteredPositions = MiniJson.Arr(MiniJson.Get(c, "filtered_positions"), "filtered_positions");
+                FilteredRotations = MiniJson.Arr(MiniJson.Get(c, "filtered_rotations"), "filtered_rotations");
+            }
+
+            // the rows that use these cases claim the runtime's settings
+            public void AssertSettings(float minCutoff, float beta, float derivativeCutoff)
+            {
+                Assert.That(MinCutoff, Is.EqualTo(minCutoff), "min cutoff default");
+                Assert.That(Beta, Is.EqualTo(beta), "beta default");
+                Assert.That(DerivativeCutoff, Is.EqualTo(derivativeCutoff), "derivative cutoff default");
+            }
         }
 
         static TrackerSample Sample(object p, object q)
