@@ -20,7 +20,7 @@ namespace GeoPose.Core
         public const float ReachFactor = 1.0f;
         /// <summary>How far beyond <see cref="ReachFactor"/> times the leg a plant may lie (from the hip lowered by the body's largest drop) before its foot steps, metres at the training eye height: closer, the foot stays and its ankle may stop that much short of the plant, since a step for a few cm is a lift the player never made.</summary>
         public const float ReachSlack = 0.03f;
-        /// <summary>The body's heading turned this far from a plant's heading starts a step of that foot, degrees (VRIK's default angle threshold).</summary>
+        /// <summary>The body's heading turned this far since a foot landed starts a step of that foot, degrees (VRIK's default angle threshold). Measured against the body's heading at the landing, not the foot's own: a foot stands turned out from the body (each by its own amount), so a foot's heading would take the outer foot's splay for a turn.</summary>
         public const float TurnDegrees = 60f;
         /// <summary>Time constant of the body's heading that <see cref="TurnDegrees"/> is measured on (the network's pelvis turns back and forth faster than a player turns), seconds.</summary>
         public const float HeadingSeconds = 0.5f;
@@ -46,6 +46,8 @@ namespace GeoPose.Core
             public Vec3 Plant;
             /// <summary>The foot's heading on its plant (a rotation about the vertical, canonical frame).</summary>
             public Quat Heading;
+            /// <summary>The body's heading when the foot landed (what <see cref="TurnDegrees"/> is measured from).</summary>
+            public Quat BodyHeading;
             /// <summary>Stepping: where the step left from, and its progress 0-1.</summary>
             public Vec3 From; /** <summary>See <see cref="From"/>.</summary> */ public Quat FromHeading;
             /// <summary>See <see cref="From"/>.</summary>
@@ -133,8 +135,8 @@ namespace GeoPose.Core
             if (!_planted || !hold)
             {
                 // the network leads: the plants wait where its feet are, ready for the stance
-                Plant(ref _left, Place(x.LeftHip, x.LeftAnkle, s), x.LeftFoot, x.AnkleY);
-                Plant(ref _right, Place(x.RightHip, x.RightAnkle, s), x.RightFoot, x.AnkleY);
+                Plant(ref _left, Place(x.LeftHip, x.LeftAnkle, s), x.LeftFoot, x.AnkleY, _heading);
+                Plant(ref _right, Place(x.RightHip, x.RightAnkle, s), x.RightFoot, x.AnkleY, _heading);
                 _planted = true;
             }
             float rate = dt > 0f ? dt / BlendSeconds : 0f;
@@ -168,11 +170,11 @@ namespace GeoPose.Core
         }
 
         // > 0: this foot must step (how urgently)
-        static float Need(in Foot f, Vec3 hip, float leg, Quat pelvis, float s)
+        static float Need(in Foot f, Vec3 hip, float leg, Quat heading, float s)
         {
             float away = Horizontal(f.Plant - hip);
             if (Vec3.Distance(f.Plant, hip) > ReachFactor * leg + ReachSlack / s && away > 0.15f / s) return 2f + away;
-            if (Quat.AngleDeg(Yaw(pelvis), f.Heading) > TurnDegrees) return 1f;
+            if (Quat.AngleDeg(heading, f.BodyHeading) > TurnDegrees) return 1f;
             return 0f;
         }
 
@@ -192,7 +194,7 @@ namespace GeoPose.Core
             float u = f.Progress * f.Progress * (3f - 2f * f.Progress);
             f.Plant = new Vec3(f.From.X + (to.X - f.From.X) * u, ankleY, f.From.Z + (to.Z - f.From.Z) * u);
             f.Heading = Quat.Slerp(f.FromHeading, Yaw(foot), u);
-            if (f.Progress >= 1f) f.Stepping = false;
+            if (f.Progress >= 1f) { f.Stepping = false; f.BodyHeading = _heading; }
         }
 
         static Vec3 Target(in Foot f, float ankleY, float s)
@@ -201,11 +203,12 @@ namespace GeoPose.Core
             return new Vec3(f.Plant.X, ankleY + lift, f.Plant.Z);
         }
 
-        static void Plant(ref Foot f, Vec3 ankle, Quat foot, float ankleY)
+        static void Plant(ref Foot f, Vec3 ankle, Quat foot, float ankleY, Quat body)
         {
             if (!ankle.IsFinite || !foot.IsFinite) return;
             f.Plant = new Vec3(ankle.X, ankleY, ankle.Z);
             f.Heading = Yaw(foot);
+            f.BodyHeading = body;
             f.Stepping = false;
         }
 

@@ -89,6 +89,45 @@ namespace GeoPose.Core.Tests.Avatar
             Assert.That(Math.Abs(midX - o.HipsPosition.X), Is.LessThan(FootStance.SupportDistance), "the feet came back under the body");
         }
 
+        [Test]
+        public void TurnedOutFeetStayWhileTheBodyTurnsLessThanTheThresholdAndStepAfterMore()
+        {
+            // the network's feet stand turned out by 30 degrees each; the body turns 40 degrees (one
+            // foot then points 70 degrees from it, the other 10, and neither foot has to move), then
+            // 80 degrees from where the feet landed (past FootStance.TurnDegrees: both feet follow)
+            var stance = new FootStance();
+            Quat leftOut = Quat.AngleAxis(30f, Vec3.UnitY), rightOut = Quat.AngleAxis(-30f, Vec3.UnitY);
+            bool leftStepped = false, rightStepped = false;
+            int frame = 0;
+            void Run(float fromDeg, float toDeg, int frames)
+            {
+                for (int i = 0; i < frames; i++, frame++)
+                {
+                    float yaw = fromDeg + (toDeg - fromDeg) * Math.Min(1f, i / 90f);
+                    Quat body = Quat.AngleAxis(yaw, Vec3.UnitY);
+                    var x = new FootStance.Input
+                    {
+                        Hips = new Vec3(0f, 0.9f, 0f), Pelvis = body,
+                        LeftHip = body * new Vec3(0.09f, 0f, 0f) + new Vec3(0f, 0.9f, 0f), RightHip = body * new Vec3(-0.09f, 0f, 0f) + new Vec3(0f, 0.9f, 0f),
+                        LeftAnkle = new Vec3(0.09f, 0.085f, 0f), RightAnkle = new Vec3(-0.09f, 0.085f, 0f),
+                        LeftFoot = body * leftOut, RightFoot = body * rightOut, LeftLeg = 0.85f, RightLeg = 0.85f,
+                        Head = new Vec3(0f, 1.6f, 0f), HeadTracked = true, UprightHeight = 0.96f,
+                        AnkleY = 0.085f, Floor = 0f, MaxDrop = 0.03f, Scale = 1f, DeltaTime = 1f / 90f,
+                    };
+                    stance.Update(in x, out _, out _, out _, out _);
+                    leftStepped |= stance.Left.Stepping; rightStepped |= stance.Right.Stepping;
+                }
+            }
+            Run(0f, 0f, 90);
+            Assert.That(stance.Weight, Is.EqualTo(1f), "the stance holds a still player");
+            Run(0f, 40f, 270);
+            Assert.That(leftStepped || rightStepped, Is.False, "a 40 degree turn of the body over turned-out feet is no step");
+            Run(40f, 80f, 270);
+            Assert.That(leftStepped && rightStepped, Is.True, "both feet follow an 80 degree turn");
+            Assert.That(Quat.AngleDeg(stance.Left.Heading, Quat.AngleAxis(110f, Vec3.UnitY)), Is.LessThan(1f), "the left foot lands turned out from the new heading");
+            Assert.That(Quat.AngleDeg(stance.Right.Heading, Quat.AngleAxis(50f, Vec3.UnitY)), Is.LessThan(1f), "the right foot lands turned out from the new heading");
+        }
+
         static float Horizontal(Vec3 d) => (float)Math.Sqrt(d.X * d.X + d.Z * d.Z);
 
         [Test]
