@@ -9,8 +9,10 @@ namespace GeoPose.Integration.Tests
     /// Tests/Data~/arms-over-standing (a mocap player standing still, CMU 29_07, with the boxing arms
     /// of 17_10 composed onto it, 90 Hz, with ground truth) replayed with the component's defaults,
     /// both modes: the stance's feet against the truth's while the truth's feet are planted (where
-    /// they stand and whether they move) and on the floor. The bounds are what the driver reaches;
-    /// the contact bound fails on the driver before the hips were held over the plants (93.3 / 95.3 %).
+    /// they stand and whether they move, after the height calibration) and on the floor. The bounds
+    /// are what the driver reaches; the contact bound fails on the driver before the hips were held
+    /// over the plants (93.3 / 95.3 %), the distance bound on the rig sized by its rest pose and
+    /// planted where the stance began (8.7 / 9.8 cm).
     /// </summary>
     [TestFixture]
     public class ArmsOverStandingTests
@@ -43,9 +45,10 @@ namespace GeoPose.Integration.Tests
         [TestCaseSource(nameof(Modes))]
         public void TheFeetStayNearTheTruthsPlantedFeetAndStill(string mode)
         {
-            Assert.That(Num(mode, "foot_error_while_truth_planted_m"), Is.LessThanOrEqualTo(0.10));
-            // 1.7 / 2.7 cm/s with the all-data network and the reach slack (0.8 / 1.9 before them)
-            Assert.That(Num(mode, "foot_speed_while_truth_planted_m_per_s"), Is.LessThanOrEqualTo(0.03));
+            // 5.7 / 6.2 cm: the rig standing as tall as the player, planted where the network's feet
+            // were when the stance took over
+            Assert.That(Num(mode, "foot_error_while_truth_planted_m"), Is.LessThanOrEqualTo(0.07));
+            Assert.That(Num(mode, "foot_speed_while_truth_planted_m_per_s"), Is.LessThanOrEqualTo(0.01));
         }
 
         [TestCaseSource(nameof(Modes))]

@@ -8,7 +8,8 @@ namespace GeoPose.Replay
     /// made from mocap): the mean horizontal distance of each rig ankle from the truth's, and the
     /// rig ankle's mean horizontal speed, over the frames where the truth's ankle moves slower than
     /// <see cref="PlantedSpeed"/>. A still player's feet should stay where the player's are and not
-    /// move. Canonical-layout rigs only (the ankles are joints 16 and 17 of both).
+    /// move. Canonical-layout rigs only (the ankles are joints 16 and 17 of both). The replay adds
+    /// the frames after the height calibration (all of them when the height is not calibrated automatically).
     /// </summary>
     public sealed class PlantedFeet
     {

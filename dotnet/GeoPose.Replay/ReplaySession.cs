@@ -159,7 +159,9 @@ namespace GeoPose.Replay
                         if (rigIsCanonical)
                         {
                             rmp += PoseMetrics.MpjpeCm(pose.Positions, truthNow); rrp += PoseMetrics.RootPeCm(pose.Positions, truthNow);
-                            r.Planted.Add(truthNow, canonical.Time, pose.Positions, clock.Now);
+                            // after the height calibration, as the targets are: before it the rig
+                            // is sized by a guess, and the model's first frames are its warm-up
+                            if (h.IsCalibrated || !settings.AutoCalibrateHeight) r.Planted.Add(truthNow, canonical.Time, pose.Positions, clock.Now);
                         }
                         r.TruthFrames++;
                     }

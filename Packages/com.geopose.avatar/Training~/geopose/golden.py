@@ -94,7 +94,8 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
     rng = np.random.default_rng(seed)
     doc = {"schema": SCHEMA, "version": 1,
            "skeleton": {"points": list(sk.POINTS), "parents": sk.PARENTS.tolist(),
-                        "offsets": sk.REFERENCE_OFFSETS.tolist(), "ankle_height": sk.REFERENCE_ANKLE_HEIGHT},
+                        "offsets": sk.REFERENCE_OFFSETS.tolist(), "ankle_height": sk.REFERENCE_ANKLE_HEIGHT,
+                        "standing_eye_share": sk.STANDING_EYE_SHARE},
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
            "smoothing_cases": smoothing.golden_cases(rng), "input_smoothing_cases": smoothing.input_golden_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)

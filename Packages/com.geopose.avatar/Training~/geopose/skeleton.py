@@ -100,3 +100,9 @@ REFERENCE_PELVIS_HEIGHT = 0.98   # metres, mean over the prepared clips
 # ankle over the upright frames of the prepared CMU + HDM05 clips (a mocap ankle is a joint centre,
 # its toe point the ball of the foot: the sole lies below both). A runtime stands its default rig on it.
 REFERENCE_ANKLE_HEIGHT = 0.085
+# A standing player's HMD height over the HMD height of their own rest pose stood on
+# REFERENCE_ANKLE_HEIGHT (scaled by the legs): the median over clips of the 90th percentile of the HMD
+# height while it moves slower than 0.2 m/s, over the prepared CMU + HDM05 + ReActIdle clips (0.964,
+# 0.964 and 0.968 per dataset). People stand a few percent below their rest pose, so a runtime matches
+# a user's measured standing eye height to this share of its rig's rest eye height.
+STANDING_EYE_SHARE = 0.967

@@ -214,3 +214,26 @@ def test_the_reference_ankle_height_is_where_standing_mocap_ankles_are(small_dat
         up = tp[:, 0, 1] > 0.9 * ds.standing_hmd_height()
         heights.append(np.minimum(p[:, sk.INDEX["left_ankle"], 1], p[:, sk.INDEX["right_ankle"], 1])[up])
     assert np.median(np.concatenate(heights)) == pytest.approx(sk.REFERENCE_ANKLE_HEIGHT, abs=0.015)
+
+
+def test_the_standing_eye_share_is_how_tall_mocap_people_stand_against_their_rest_pose(small_dataset):
+    # the runtime matches a user's measured standing eye height to this share of its rig's rest eye
+    # height; a rig matched at its rest pose is a few percent smaller than the user, legs included
+    from geopose.dataset import Dataset
+    from geopose.recording import standing_eye_height
+    ds = Dataset.load(small_dataset[0])
+    ref_legs = sum(np.linalg.norm(sk.REFERENCE_OFFSETS[j]) for j in (13, 15, 16, 17))
+    shares = []
+    for c in range(len(ds.clips)):
+        sl = slice(ds.starts[c], ds.starts[c + 1])
+        off = ds.offsets[c]
+        rest = np.zeros((sk.N_POINTS, 3))
+        for j in range(1, sk.N_POINTS):
+            rest[j] = rest[sk.PARENTS[j]] + off[j]
+        ankle = sk.REFERENCE_ANKLE_HEIGHT * sum(np.linalg.norm(off[j]) for j in (13, 15, 16, 17)) / ref_legs
+        rest_hmd = rest[sk.INDEX["head"], 1] + sk.HMD_OFFSET[1] + ankle - rest[[sk.INDEX["left_ankle"], sk.INDEX["right_ankle"]], 1].mean()
+        tp, tr = F.decode_trackers(ds.x[sl], ds.origin[sl], ds.m[sl])
+        eye, _ = standing_eye_height(tp, tr, 60)
+        shares.append(eye / rest_hmd)
+    assert np.median(shares) == pytest.approx(sk.STANDING_EYE_SHARE, abs=0.015)
+    assert sk.STANDING_EYE_SHARE < 0.985      # and it is not 1: people stand below their rest pose

@@ -132,9 +132,12 @@ namespace GeoPose.Core
             if (_walking ? _speed < 0.5f * walk : _speed > walk) _walking = !_walking;
             bool upright = x.HeadTracked && x.Head.Y - x.Floor > x.UprightHeight;
             bool hold = !_walking && upright;
-            if (!_planted || !hold)
+            if (!_planted || !hold || _weight < 1f)
             {
-                // the network leads: the plants wait where its feet are, ready for the stance
+                // the network leads, or the stance is still taking over: the plants wait where its
+                // feet are, so the feet freeze where the network last put them instead of sliding
+                // to where they stood when the player stopped (a model's first frames, a walk's
+                // last step, are not where the feet come to rest)
                 Plant(ref _left, Place(x.LeftHip, x.LeftAnkle, s), x.LeftFoot, x.AnkleY, _heading);
                 Plant(ref _right, Place(x.RightHip, x.RightAnkle, s), x.RightFoot, x.AnkleY, _heading);
                 _planted = true;

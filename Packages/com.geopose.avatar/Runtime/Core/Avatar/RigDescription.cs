@@ -50,8 +50,10 @@ namespace GeoPose.Core
         public int Hips => _slotBones[0];
         /// <summary>The eye point relative to the head bone, in the head's T-pose frame, metres at the rig's size.</summary>
         public Vec3 EyeOffset { get; }
-        /// <summary>The rig's standing eye height above its floor, metres.</summary>
+        /// <summary>The rig's eye height above its floor in its rest pose (upright, legs straight), metres.</summary>
         public float EyeHeight { get; }
+        /// <summary>Where the rig's eye stands when it stands as people do (<see cref="CanonicalSkeleton.StandingEyeShare"/> of <see cref="EyeHeight"/>), metres: the height a user's measured standing eye height is matched to.</summary>
+        public float StandingEyeHeight => EyeHeight * CanonicalSkeleton.StandingEyeShare;
         /// <summary>The ankles' mean height above the floor at rest (the sole lies this far below the ankle bone), metres.</summary>
         public float AnkleHeight { get; }
 

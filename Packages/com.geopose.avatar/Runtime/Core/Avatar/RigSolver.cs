@@ -173,10 +173,12 @@ namespace GeoPose.Core
             Vec3[] p = output.Positions;
             float floor = MathUtil.IsFinite(set.FloorHeight) ? set.FloorHeight : 0f;
             float s = Positive(input.InputScale, 1f);
-            float user = Positive(input.UserEyeHeight, _rig.EyeHeight);
+            float user = Positive(input.UserEyeHeight, _rig.StandingEyeHeight);
             float train = Positive(input.TrainingEyeHeight, s * user);   // the model's (InputScale = train / user)
-            float f = set.ScaleToUser ? user / _rig.EyeHeight : 1f;
-            float heightMap = _rig.EyeHeight * f / user;      // tracking heights -> rig heights (1 when scaled to the user)
+            // the rig standing as people do is as tall as the user (its rest pose is taller)
+            float f = set.ScaleToUser ? user / _rig.StandingEyeHeight : 1f;
+            float standingEye = _rig.StandingEyeHeight * f;
+            float heightMap = standingEye / user;      // tracking heights -> rig heights (1 when scaled to the user)
             float ankle = _rig.AnkleHeight * f;
             TrackerFrame t = input.Trackers;
 
@@ -204,7 +206,7 @@ namespace GeoPose.Core
 
             // 2. Hips: horizontal back to the user's scale, height at the rig's.
             Vec3 mp = pose.PelvisPosition;
-            Vec3 hips = new Vec3(mp.X / s, floor + mp.Y * (_rig.EyeHeight * f / train), mp.Z / s);
+            Vec3 hips = new Vec3(mp.X / s, floor + mp.Y * (standingEye / train), mp.Z / s);
             ForwardKinematics(g, p, hips, f);
 
             // 3. Head: the eyes onto the HMD by a bounded shift of the whole body.
@@ -300,7 +302,7 @@ namespace GeoPose.Core
                     LeftFoot = pose.GlobalRotations[16], RightFoot = pose.GlobalRotations[17],
                     LeftLeg = LegLength(p, _lHip, _lKnee, _lAnkle), RightLeg = LegLength(p, _rHip, _rKnee, _rAnkle),
                     Head = output.HeadTarget, HeadTracked = headOk,
-                    UprightHeight = FootStance.UprightFraction * _rig.EyeHeight * f,
+                    UprightHeight = FootStance.UprightFraction * standingEye,
                     AnkleY = floor + ankle, Floor = floor, MaxDrop = MaxContactDrop * f + HeelRise / s, Scale = s, DeltaTime = dt,
                 };
                 _stance.Update(in st, out Vec3 lPlant, out Quat lHeading, out Vec3 rPlant, out Quat rHeading);

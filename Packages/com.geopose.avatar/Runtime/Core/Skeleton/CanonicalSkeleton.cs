@@ -69,5 +69,16 @@ namespace GeoPose.Core
         /// network's legs reach; <see cref="RigDescription.FromSkeleton"/> stands its rigs on this.
         /// </summary>
         public const float DefaultAnkleHeight = 0.085f;
+
+        /// <summary>
+        /// A standing player's eye (HMD) height over the eye height of their own rest pose stood on
+        /// <see cref="DefaultAnkleHeight"/> (Training~'s skeleton.STANDING_EYE_SHARE, which
+        /// golden-frame.json carries): the median over the still, upright stretches of the training
+        /// clips, 0.96-0.97 in each of CMU, HDM05 and ReActIdle. People stand a few percent below
+        /// their rest pose (head forward, spine curved, knees not locked), so a rig whose rest eye
+        /// is put at the user's standing eye is that much smaller than the user, and its legs are
+        /// short of the network's pelvis; <see cref="RigDescription.StandingEyeHeight"/> applies it.
+        /// </summary>
+        public const float StandingEyeShare = 0.967f;
     }
 }

@@ -97,6 +97,18 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void Skeleton_StandingEyeShareIsThePythonReference()
+        {
+            var s = MiniJson.Obj(MiniJson.Get(Root(), "skeleton"), "skeleton");
+            Near(CanonicalSkeleton.StandingEyeShare, (double)MiniJson.Get(s, "standing_eye_share"), "standing_eye_share");
+            // the default rig: rest eye at the toes + ankle + legs + hip + spine + neck + head + the HMD point (by hand from the offsets)
+            RigDescription rig = RigDescription.Canonical();
+            double rest = 0.085 + 0.434 + 0.405 + 0.1 + 0.123 + 0.132 + 0.112 + 0.093 + 0.091 + 0.08;
+            Assert.That(rig.EyeHeight, Is.EqualTo(rest).Within(1e-4));
+            Assert.That(rig.StandingEyeHeight, Is.EqualTo(rest * (double)MiniJson.Get(s, "standing_eye_share")).Within(1e-4));
+        }
+
+        [Test]
         public void FrameCases_OriginRotationAndX()
         {
             int n = 0;

@@ -36,7 +36,7 @@ namespace GeoPose.Tests.Unity
         {
             var solver = new RigSolver(r.Rig, settings);
             var output = new RigPose(r.Rig);
-            float eye = r.Rig.EyeHeight; // user = training = rig: positions pass through unscaled
+            float eye = r.Rig.StandingEyeHeight; // user = training = the rig standing: positions pass through unscaled
             var input = new RigSolveInput { Pose = pose, Trackers = trackers, InputScale = 1f, UserEyeHeight = eye, TrainingEyeHeight = eye, DeltaTime = 1f / 60f };
             solver.Solve(in input, output);
             r.Apply(output, null);

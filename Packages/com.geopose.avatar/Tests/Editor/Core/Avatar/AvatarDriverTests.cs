@@ -99,9 +99,10 @@ namespace GeoPose.Core.Tests.Avatar
                 Assert.That(d.CalibrateHeight(3.5f), Is.False);
                 Assert.That(d.CalibrateHeight(float.NaN), Is.False);
                 Assert.That(d.Height().UserEyeHeight, Is.EqualTo(1.9f));
-                // the rig follows the calibration: scaled to the user, its eye at the HMD
+                // the rig follows the calibration: scaled so that it stands as tall as the user (its
+                // rest pose 1 / StandingEyeShare taller), its eye at the HMD
                 RigPose p = d.Step(Standing(2.0, 1.9f, Vec3.Zero));
-                Assert.That(p.Scale, Is.EqualTo(1.9f / d.Rig(0).EyeHeight).Within(1e-4f));
+                Assert.That(p.Scale, Is.EqualTo(1.9f / (d.Rig(0).EyeHeight * 0.967f)).Within(1e-4f));
             }
         }
 

@@ -20,7 +20,7 @@ namespace GeoPose.Core.Tests.Avatar
         {
             solver = solver ?? new RigSolver(rig, settings);
             output = output ?? new RigPose(rig);
-            float eye = rig.EyeHeight;
+            float eye = rig.StandingEyeHeight; // user = training = the rig standing: heights pass through unscaled
             var input = new RigSolveInput { Pose = pose, Trackers = trackers, InputScale = 1f, UserEyeHeight = eye, TrainingEyeHeight = eye, DeltaTime = 1f / 60f };
             solver.Solve(in input, output);
             return output;

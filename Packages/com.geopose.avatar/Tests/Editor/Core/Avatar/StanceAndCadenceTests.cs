@@ -38,7 +38,7 @@ namespace GeoPose.Core.Tests.Avatar
         }
 
         // the user and the training subjects as tall as the canonical rig: heights map one to one
-        static readonly float Eye = RigDescription.Canonical().EyeHeight;
+        static readonly float Eye = RigDescription.Canonical().StandingEyeHeight;
 
         static RigSolveInput Input(AvatarPose pose, TrackerFrame t, double time) => new RigSolveInput
         {
