@@ -38,6 +38,8 @@ ROWS = [
     ("foot_speed_while_still_m_per_s", "feet, mean horizontal speed while still", 1, "m/s", 3),
     ("foot_lifts_per_min_while_still", "sole lifts over 5 cm per minute while still", 1, "", 1),
     ("foot_contact_fraction_while_still", "lower sole within 2 cm while still", 100, "%", 1),
+    ("knee_bend_while_still_deg", "knees, bend from straight while still", 1, "deg", 0),
+    ("truth_knee_bend_while_still_deg", "... the truth's knees, the same frames", 1, "deg", 0),
     ("hmd_jitter_m_per_s3", "HMD jitter", 1, "m/s^3", 0),
     ("lower_body_jitter_m_per_s3", "lower-body jitter", 1, "m/s^3", 0),
     ("foot_error_while_truth_planted_m", "feet to the truth's planted feet (horizontal)", 100, "cm", 1),

@@ -5,7 +5,7 @@ import json
 import sys
 
 KEYS = ["still_fraction", "hmd_jitter_m_per_s3", "lower_body_jitter_m_per_s3", "foot_speed_while_still_m_per_s",
-        "foot_lifts_per_min_while_still", "foot_contact_fraction_while_still", "head_to_hmd_error_mean_m",
+        "foot_lifts_per_min_while_still", "foot_contact_fraction_while_still", "knee_bend_while_still_deg", "head_to_hmd_error_mean_m",
         "head_to_hmd_error_flicker_m", "hand_to_controller_error_mean_m", "nan_frames"]
 
 

@@ -113,10 +113,11 @@ namespace GeoPose.Replay
         /// <summary>
         /// Adds one output frame. time: the replay clock (seconds); advanced: whether it moved since
         /// the last frame (derivatives skip frames that did not); trackers: the driver's tracker frame
-        /// (tracking space, user scale); userEyeHeight / inputScale: the calibration now.
+        /// (tracking space, user scale); userEyeHeight / inputScale: the calibration now; truth: the
+        /// ground truth's 22 canonical points at this frame (null: none).
         /// </summary>
         public void Add(RigPose o, AvatarPose canonical, in TrackerFrame trackers, float userEyeHeight, float inputScale,
-                        double time, bool advanced, double frameSeconds, bool calibrated = false)
+                        double time, bool advanced, double frameSeconds, bool calibrated = false, Vec3[] truth = null)
         {
             Frames++;
             Last = FrameValues.None;
@@ -209,7 +210,7 @@ namespace GeoPose.Replay
                 _jerk.Add(time, _bodyNow);
             }
             bool hmdOk = trackers.Head.Tracked && trackers.Head.Position.IsFinite;
-            Still.Add(o, hmdOk ? trackers.Head.Position : (Vec3?)null, headError, lSole, rSole, time, advanced);
+            Still.Add(o, hmdOk ? trackers.Head.Position : (Vec3?)null, headError, lSole, rSole, time, advanced, truth);
         }
 
         void Hand(bool tracked, TrackerSample c, float signedToWrist, Vec3 hand, float floor, float heightMap, ref double error, ref Vec3 target)

@@ -63,7 +63,7 @@ namespace GeoPose.Replay
         public const double LiftHeight = 0.05;
 
         readonly int[] _lower;
-        readonly int _lAnkle, _rAnkle;
+        readonly int _lAnkle, _rAnkle, _lHip, _lKnee, _rHip, _rKnee;
         readonly Vec3[] _lowerNow;
         readonly Vec3[] _hmdNow = new Vec3[1];
         readonly JerkMeter _hmdJerk = new JerkMeter(1), _lowerJerk;
@@ -72,7 +72,8 @@ namespace GeoPose.Replay
         bool _has; double _prevTime, _prevClock; Vec3 _prevHmd, _prevL, _prevR; double _prevHeadError = double.NaN;
         double _plantedL, _plantedR; bool _liftedL, _liftedR;
         long _frames, _still, _stillContact, _lifts, _footN, _flickerN;
-        double _stillSeconds, _footSum, _flickerSum;
+        double _stillSeconds, _footSum, _flickerSum, _kneeSum, _truthKneeSum;
+        long _kneeN, _truthKneeN;
 
         readonly double _period;
         double _clock;
@@ -87,6 +88,7 @@ namespace GeoPose.Replay
         {
             _period = framePeriod > 0 ? framePeriod : double.NaN;
             _lAnkle = rig.BoneOf(16); _rAnkle = rig.BoneOf(17);
+            _lHip = rig.BoneOf(12); _lKnee = rig.BoneOf(13); _rHip = rig.BoneOf(14); _rKnee = rig.BoneOf(15);
             var lower = new List<int> { rig.Hips };
             for (int slot = 12; slot <= 17; slot++) lower.Add(rig.BoneOf(slot));
             for (int b = 0; b < rig.BoneCount; b++)
@@ -100,9 +102,10 @@ namespace GeoPose.Replay
         /// <summary>
         /// Adds one output frame. time: the replay clock, seconds; advanced: whether it moved since the
         /// last frame (frames that did not are not measured); hmd: the HMD in tracking space (null: not
-        /// tracked); headError: the eye point's distance to the HMD, metres (NaN: not measured).
+        /// tracked); headError: the eye point's distance to the HMD, metres (NaN: not measured);
+        /// truth: the ground truth's 22 canonical points at this frame (null: none).
         /// </summary>
-        public void Add(RigPose o, Vec3? hmd, double headError, double leftSole, double rightSole, double time, bool advanced)
+        public void Add(RigPose o, Vec3? hmd, double headError, double leftSole, double rightSole, double time, bool advanced, Vec3[] truth = null)
         {
             if (_has && !advanced) return;
             if (!_has) _clock = time;
@@ -135,6 +138,11 @@ namespace GeoPose.Replay
                 _stillSeconds += dt;
                 if (Math.Abs(Math.Min(leftSole, rightSole)) <= AvatarMetrics.ContactDistance) _stillContact++;
                 _footSum += (Horizontal(p[_lAnkle] - _prevL) + Horizontal(p[_rAnkle] - _prevR)) / dt; _footN += 2;
+                _kneeSum += KneeBend(p[_lHip], p[_lKnee], p[_lAnkle]) + KneeBend(p[_rHip], p[_rKnee], p[_rAnkle]); _kneeN += 2;
+                if (truth != null && truth.Length == CanonicalSkeleton.PointCount)
+                {
+                    _truthKneeSum += KneeBend(truth[12], truth[13], truth[16]) + KneeBend(truth[14], truth[15], truth[17]); _truthKneeN += 2;
+                }
             }
             Lift(leftSole, ref _plantedL, ref _liftedL, still);
             Lift(rightSole, ref _plantedR, ref _liftedR, still);
@@ -171,6 +179,16 @@ namespace GeoPose.Replay
             }
         }
 
+        /// <summary>How far a knee is from straight: 180 degrees minus the angle at the knee between the thigh and the shin (0: straight).</summary>
+        public static double KneeBend(Vec3 hip, Vec3 knee, Vec3 ankle)
+        {
+            Vec3 a = hip - knee, b = ankle - knee;
+            double la = a.Length, lb = b.Length;
+            if (la < 1e-6 || lb < 1e-6) return 0;
+            double c = Math.Max(-1.0, Math.Min(1.0, ((double)a.X * b.X + (double)a.Y * b.Y + (double)a.Z * b.Z) / (la * lb)));
+            return 180.0 - Math.Acos(c) * (180.0 / Math.PI);
+        }
+
         static double Horizontal(Vec3 d) => Math.Sqrt((double)d.X * d.X + (double)d.Z * d.Z);
 
         /// <summary>Fraction of measured frames with the HMD still (horizontal speed over <see cref="AvatarMetrics.StandingWindow"/> below <see cref="AvatarMetrics.StandingSpeed"/>).</summary>
@@ -185,6 +203,10 @@ namespace GeoPose.Replay
         public double? FootLiftsPerMinuteWhileStill => _stillSeconds > 0 ? _lifts / (_stillSeconds / 60.0) : (double?)null;
         /// <summary>Still frames with the lower sole within <see cref="AvatarMetrics.ContactDistance"/> of the floor.</summary>
         public double? FootContactFractionWhileStill => _still > 0 ? _stillContact / (double)_still : (double?)null;
+        /// <summary>Mean <see cref="KneeBend"/> of both knees over still frames, degrees.</summary>
+        public double? KneeBendWhileStill => _kneeN > 0 ? _kneeSum / _kneeN : (double?)null;
+        /// <summary>The same of the ground truth's knees (canonical points) over the still frames that had one, degrees.</summary>
+        public double? TruthKneeBendWhileStill => _truthKneeN > 0 ? _truthKneeSum / _truthKneeN : (double?)null;
         /// <summary>Mean frame-to-frame change of the eye-to-HMD distance, metres.</summary>
         public double? HeadErrorFlicker => _flickerN > 0 ? _flickerSum / _flickerN : (double?)null;
     }

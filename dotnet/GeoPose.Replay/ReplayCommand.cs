@@ -482,6 +482,8 @@ namespace GeoPose.Replay
                     Num(j, "foot_speed_while_still_m_per_s", still.FootSpeedWhileStill, 4);
                     Num(j, "foot_lifts_per_min_while_still", still.FootLiftsPerMinuteWhileStill, 3);
                     Num(j, "foot_contact_fraction_while_still", still.FootContactFractionWhileStill, 4);
+                    Num(j, "knee_bend_while_still_deg", still.KneeBendWhileStill, 1);
+                    if (still.TruthKneeBendWhileStill.HasValue) Num(j, "truth_knee_bend_while_still_deg", still.TruthKneeBendWhileStill, 1);
                     Num(j, "head_to_hmd_error_flicker_m", still.HeadErrorFlicker, 6);
                     Num(j, "ms_per_frame_mean", m.MsMean, 5);
                     Num(j, "ms_per_frame_p50", m.MsPercentile(50), 5);

@@ -138,11 +138,11 @@ namespace GeoPose.Replay
                     TrackerFrame trackers = driver.Trackers();
                     HeightCalibration h = driver.Height();
                     if (driver.Pipeline.Stats.FramesWithLostTrackers != lost0 || h.IsClamped) r.RejectedFrames++;
+                    bool haveTruth = truthSkeleton != null && truth.At(canonical.Time, truthNow);
                     r.Metrics.Add(pose, canonical, in trackers, h.UserEyeHeight, h.InputScale, clock.Now, advanced,
-                                  (t1 - t0) / (double)Stopwatch.Frequency, h.IsCalibrated);
+                                  (t1 - t0) / (double)Stopwatch.Frequency, h.IsCalibrated, haveTruth ? truthNow : null);
                     bvh.Sample(clock.Now, pose);
 
-                    bool haveTruth = truthSkeleton != null && truth.At(canonical.Time, truthNow);
                     if (haveTruth)
                     {
                         // the model's pose on the truth's skeleton (forward kinematics here, whatever skeleton
