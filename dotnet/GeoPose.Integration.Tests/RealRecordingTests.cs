@@ -72,11 +72,11 @@ namespace GeoPose.Integration.Tests
         public void WhileStillTheSolesAreInContact(string mode) =>
             Assert.That(Num(Mode(mode), "foot_contact_fraction_while_still"), Is.GreaterThanOrEqualTo(0.95));
 
-        // The target is at most 1 lift a minute: streaming meets it, windowed not quite (one step
-        // too many in five minutes); bounded at what the driver reaches.
+        // The target: at most 1 lift a minute (windowed made 1.05 before a turn was counted from
+        // the heading the body had when the foot landed)
         [TestCaseSource(nameof(Modes))]
-        public void WhileStillTheFeetRarelyLift_NotYetTheTarget(string mode) =>
-            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(1.1));
+        public void WhileStillTheFeetRarelyLift(string mode) =>
+            Assert.That(Num(Mode(mode), "foot_lifts_per_min_while_still"), Is.LessThanOrEqualTo(1.0));
 
         [TestCaseSource(nameof(Modes))]
         public void TheEyesAndHandsStayOnTheirTrackers(string mode)
