@@ -12,7 +12,7 @@ namespace GeoPose.Core
     [Serializable]
     public sealed class RigSettings
     {
-        /// <summary>Scale the rig uniformly so its eye height is the user's (default): head, hands and feet can then all meet their targets. Off: the rig keeps its size and heights follow it.</summary>
+        /// <summary>Scale the rig uniformly so that it stands as tall as the user (its <see cref="RigDescription.StandingEyeHeight"/> at the user's eye height; default): head, hands and feet can then all meet their targets. Off: the rig keeps its size and heights follow it.</summary>
         public bool ScaleToUser = true;
         /// <summary>Two-bone arm IK so the hands sit on the controllers.</summary>
         public bool ArmIK = true;
