@@ -14,8 +14,8 @@ namespace GeoPose.Avatar
     {
         static readonly RigSettings Defaults = new RigSettings();
 
-        /// <summary>Scale the rig uniformly so its eye height is the user's (the Animator's transform is scaled).</summary>
-        [Tooltip("Scale the rig so its eye height is the user's: head, hands and feet can all meet their targets. Off: the rig keeps its size and follows at its own heights.")]
+        /// <summary>Scale the rig uniformly so that it stands as tall as the user (the Animator's transform is scaled).</summary>
+        [Tooltip("Scale the rig so that it stands as tall as the user: head, hands and feet can all meet their targets. Off: the rig keeps its size and follows at its own heights.")]
         public bool scaleToUser = Defaults.ScaleToUser;
 
         /// <summary>Two-bone arm IK so the hands sit on the controllers.</summary>
