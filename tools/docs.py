@@ -31,6 +31,7 @@ LEDGER = ROOT / "tools" / "docs-ledger.txt"
 ALIASES = {
     "people": (DOCS / "evaluation" / "report-people.json", "make evaluate"),
     "trials": (DOCS / "evaluation" / "report-trials-strict.json", "make evaluate"),
+    "cross": (DOCS / "evaluation" / "report-cross-dataset.json", "make cross-dataset"),
     "heldout": (DOCS / "evaluation" / "report-heldout.json", "make evaluate"),
     "paper": (DOCS / "evaluation" / "report-paper.json", "make evaluate"),
     "replay": (PKG / "Tests" / "Data~" / "replay-truth.json", "make ship"),
