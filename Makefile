@@ -210,7 +210,7 @@ bench: setup-dotnet
 
 # The avatar driver alone (one avatar, 32 in one batched call, the solve): Documentation~/benchmarks-driver.md.
 bench-driver: setup-dotnet
-	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --driver-only --summary "$(PKG)/Documentation~/benchmarks-driver.md" --artifacts "$(ABS_BUILD)/bench-driver"
+	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --driver-only --summary "$(PKG)/Documentation~/benchmarks-driver.md" --artifacts "$(BUILD)/bench-driver"
 
 bench-quick: setup-dotnet
 	dotnet run --project dotnet/GeoPose.Benchmarks -c Release -- --quick --artifacts "$(ABS_BUILD)/bench"
