@@ -88,6 +88,13 @@ namespace GeoPose.Integration.Tests
             Assert.That(Num(m, "hand_to_controller_error_mean_m"), Is.LessThanOrEqualTo(0.01));
         }
 
+        // No target: the legs show the network's standing posture on a rig as tall as the player
+        // (36 / 37 deg); bounded at what the driver shows so that a change that bends them further
+        // is seen (a rig sized by its rest pose stood them at about 10-20 deg, its eyes below the HMD)
+        [TestCaseSource(nameof(Modes))]
+        public void WhileStillTheKneesBendNoFurther(string mode) =>
+            Assert.That(Num(Mode(mode), "knee_bend_while_still_deg"), Is.LessThanOrEqualTo(40));
+
         // The outside tool on the replay's BVH and the recording: as it is for the still fraction and
         // the HMD's jitter (from the recording alone); its rot('Y', a) turns by -a, so the lower
         // body's numbers come from a copy with that one sign fixed (in a temporary folder).
