@@ -62,7 +62,7 @@ namespace GeoPose.Avatar
         [Range(PipelineSettings.SmoothingDerivativeCutoffHzMin, PipelineSettings.SmoothingDerivativeCutoffHzMax)] public float smoothingDerivativeCutoff = Defaults.SmoothingDerivativeCutoffHz;
 
         /// <summary>One-euro smoothing of the trackers the model reads (not those the head and hands follow).</summary>
-        [Tooltip("One-euro smoothing of the trackers the model reads: a steadier body under noisy tracking (with the output filter at 2 Hz, beta 3). Off by default: on clean tracking it costs foot contact. The head and hands always follow the raw trackers.")]
+        [Tooltip("One-euro smoothing of the trackers the model reads: a steadier body under noisy tracking (with the output filter at 2 Hz, beta 3). Off by default: it adds its lag to the body, which clean tracking does not need. The head and hands always follow the raw trackers.")]
         public bool inputSmoothing = Defaults.InputSmoothing;
 
         /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>

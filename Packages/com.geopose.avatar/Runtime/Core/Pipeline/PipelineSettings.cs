@@ -62,7 +62,7 @@ namespace GeoPose.Core
         /// avatar frame and the model's features. Tracker noise reaches the model's output amplified, so
         /// on noisy trackers it is taken out here, on three smooth paths, rather than only on the body
         /// (with it, the output filter at 2 Hz and beta 3 is the pair validated under noise). Off by
-        /// default: on clean tracking its lag costs foot contact. The rig's IK always places the head
+        /// default: it adds its lag to the body, which clean tracking does not need. The rig's IK always places the head
         /// and hands on the raw trackers.
         /// </summary>
         public bool InputSmoothing;
