@@ -133,7 +133,7 @@ namespace GeoPose.Replay
             }
             float f = o.Scale;
             float floor = _settings.FloorHeight;
-            float heightMap = _rig.StandingEyeHeight * f / userEyeHeight;   // 1 when the rig is scaled to the user
+            float heightMap = o.HeightMap;   // the solve's (1 when the rig is scaled to the user)
             Vec3[] p = o.Positions;
 
             // head: the rig's eye point (head bone plus its eye offset at the rig's scale) vs the HMD

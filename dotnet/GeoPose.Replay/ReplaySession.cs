@@ -211,7 +211,7 @@ namespace GeoPose.Replay
         static void Hand(RigPose o, RigDescription rig, in TrackerFrame t, RigSettings set, HeightCalibration h, out double left, out double right, out double head)
         {
             left = right = head = double.NaN;
-            float map = rig.EyeHeight * o.Scale / h.UserEyeHeight, floor = set.FloorHeight;
+            float map = o.HeightMap, floor = set.FloorHeight;
             Vec3 Map(Vec3 v) => new Vec3(v.X, floor + (v.Y - floor) * map, v.Z);
             float w = set.ControllerToWrist / h.InputScale;
             if (o.LeftTracked && Quat.TryNormalize(t.Left.Rotation, out Quat lq))

@@ -19,6 +19,8 @@ namespace GeoPose.Core
         public Vec3 HipsPosition;
         /// <summary>Uniform scale of the rig relative to its description (1 unless <see cref="RigSettings.ScaleToUser"/>).</summary>
         public float Scale = 1f;
+        /// <summary>Tracking heights to the rig's heights above the floor this frame (1 when the rig is scaled to the user): the map the head and wrist targets went through, for a measure of them.</summary>
+        public float HeightMap = 1f;
         /// <summary>The rig's eye point (head bone plus the eye offset).</summary>
         public Vec3 EyePoint;
         /// <summary>Where the eye point was aimed: the HMD (mapped to the rig's heights when it keeps its size). Valid when <see cref="HeadTracked"/>.</summary>

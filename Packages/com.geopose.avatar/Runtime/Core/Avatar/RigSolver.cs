@@ -385,6 +385,7 @@ namespace GeoPose.Core
 
             output.HipsPosition = p[_hips];
             output.Scale = f;
+            output.HeightMap = heightMap;
             output.EyePoint = Eye(g, p, f);
             output.LeftSoleHeight = p[_lAnkle].Y - ankle - floor;
             output.RightSoleHeight = p[_rAnkle].Y - ankle - floor;

@@ -103,6 +103,7 @@ namespace GeoPose.Core.Tests.Avatar
                 // rest pose 1 / StandingEyeShare taller), its eye at the HMD
                 RigPose p = d.Step(Standing(2.0, 1.9f, Vec3.Zero));
                 Assert.That(p.Scale, Is.EqualTo(1.9f / (d.Rig(0).EyeHeight * 0.967f)).Within(1e-4f));
+                Assert.That(p.HeightMap, Is.EqualTo(1f).Within(1e-5f), "scaled to the user, tracking heights are the rig's");
             }
         }
 

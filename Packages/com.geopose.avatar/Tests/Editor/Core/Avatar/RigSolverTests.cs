@@ -111,6 +111,23 @@ namespace GeoPose.Core.Tests.Avatar
         }
 
         [Test]
+        public void ARigThatKeepsItsSizeMapsTheUsersHeightsOntoIt()
+        {
+            // scaling off, a user standing twice as tall as the rig: every tracked height is halved
+            RigDescription rig = TestRigs.Procedural();
+            var pose = new AvatarPose(Skeleton.Canonical());
+            pose.PelvisPosition = new Vec3(0f, 0.95f, 0f);
+            var hmd = new TrackerFrame(0, new TrackerSample(new Vec3(0f, 3.0f, 0.10f), Quat.Identity), default, default);
+            var solver = new RigSolver(rig, Plain());
+            var o = new RigPose(rig);
+            float user = 2f * rig.StandingEyeHeight;
+            var input = new RigSolveInput { Pose = pose, Trackers = hmd, InputScale = 0.5f, UserEyeHeight = user, TrainingEyeHeight = rig.StandingEyeHeight, DeltaTime = 1f / 60f };
+            solver.Solve(in input, o);
+            Assert.That(o.HeightMap, Is.EqualTo(0.5f).Within(1e-6f));
+            Assert.That(o.HeadTarget.Y, Is.EqualTo(1.5f).Within(1e-5f));
+        }
+
+        [Test]
         public void TheHeadShiftPutsTheEyesOnTheHmdWithinItsBound()
         {
             RigDescription rig = TestRigs.Procedural();
