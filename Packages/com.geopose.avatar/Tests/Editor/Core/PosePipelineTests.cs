@@ -91,22 +91,43 @@ namespace GeoPose.Core.Tests
             Skeleton sk = Skeleton.Canonical();
             using (var p = new PosePipeline(model, sk, 1, NoSmoothing()))
             {
-                int n = ModelShape.StateSize(1);
-                float[] h = new float[n], c = new float[n], ho = new float[n], co = new float[n], y = new float[111], x = new float[27];
-                var locals = new Mat3[18]; var g = new Mat3[18]; var pos = new Vec3[22];
-                Vec3 fwd = Vec3.UnitZ;
-                var reference = new FakePoseModel(PoseModelKind.Streaming);
+                var reference = new HandRunRecurrence(sk);
                 for (int i = 0; i < 60; i++)
                 {
                     TrackerFrame f = TestMotion.At(1.0 + i / 60.0);
                     AvatarPose pose = p.Push(f);
-                    AvatarFrame a = AvatarFrame.Solve(f, fwd); fwd = a.Forward;
-                    Features.Compute(f, a, x);
-                    reference.RunStreaming(1, x, h, c, y, ho, co);
-                    Array.Copy(ho, h, n); Array.Copy(co, c, n);
-                    PoseDecoder.Decode(y, a, sk, locals, g, pos);
+                    Vec3[] pos = reference.Step(f);
                     for (int j = 0; j < 22; j++) Assert.That(TestMath.MaxAbsDiff(pose.Positions[j], pos[j]), Is.LessThan(1e-5f), "frame " + i + " point " + j);
                 }
+            }
+        }
+
+        // The streaming model run by hand, one tick a call: the avatar frame, the features, the
+        // state carried to the next tick and the decode, as the pipeline is meant to do them.
+        sealed class HandRunRecurrence
+        {
+            readonly Skeleton _sk;
+            readonly FakePoseModel _model = new FakePoseModel(PoseModelKind.Streaming);
+            readonly float[] _h, _c, _ho, _co, _y = new float[111], _x = new float[27];
+            readonly Mat3[] _locals = new Mat3[18], _g = new Mat3[18];
+            readonly Vec3[] _pos = new Vec3[22];
+            Vec3 _fwd = Vec3.UnitZ;
+
+            public HandRunRecurrence(Skeleton sk)
+            {
+                _sk = sk;
+                int n = ModelShape.StateSize(1);
+                _h = new float[n]; _c = new float[n]; _ho = new float[n]; _co = new float[n];
+            }
+
+            public Vec3[] Step(in TrackerFrame f)
+            {
+                AvatarFrame a = AvatarFrame.Solve(f, _fwd); _fwd = a.Forward;
+                Features.Compute(f, a, _x);
+                _model.RunStreaming(1, _x, _h, _c, _y, _ho, _co);
+                Array.Copy(_ho, _h, _h.Length); Array.Copy(_co, _c, _c.Length);
+                PoseDecoder.Decode(_y, a, _sk, _locals, _g, _pos);
+                return _pos;
             }
         }
 
@@ -121,11 +142,7 @@ namespace GeoPose.Core.Tests
             using (var p = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, settings))
             using (var raw = new PosePipeline(new FakePoseModel(PoseModelKind.Streaming), sk, 1, NoSmoothing()))
             {
-                int n = ModelShape.StateSize(1);
-                float[] h = new float[n], c = new float[n], ho = new float[n], co = new float[n], y = new float[111], x = new float[27];
-                var locals = new Mat3[18]; var g = new Mat3[18]; var pos = new Vec3[22];
-                Vec3 fwd = Vec3.UnitZ;
-                var reference = new FakePoseModel(PoseModelKind.Streaming);
+                var reference = new HandRunRecurrence(sk);
                 var filter = new OneEuroTrackers();
                 float moved = 0f;
                 for (int i = 0; i < 60; i++)
@@ -133,11 +150,7 @@ namespace GeoPose.Core.Tests
                     TrackerFrame f = TestMotion.At(1.0 + i / 60.0);
                     AvatarPose pose = p.Push(f);
                     TrackerFrame fs = filter.Filter(f, i == 0 ? 0f : 1f / 60f, settings.InputSmoothingMinCutoffHz, settings.InputSmoothingBeta, settings.InputSmoothingDerivativeCutoffHz);
-                    AvatarFrame a = AvatarFrame.Solve(fs, fwd); fwd = a.Forward;
-                    Features.Compute(fs, a, x);
-                    reference.RunStreaming(1, x, h, c, y, ho, co);
-                    Array.Copy(ho, h, n); Array.Copy(co, c, n);
-                    PoseDecoder.Decode(y, a, sk, locals, g, pos);
+                    Vec3[] pos = reference.Step(fs);
                     for (int j = 0; j < 22; j++) Assert.That(TestMath.MaxAbsDiff(pose.Positions[j], pos[j]), Is.LessThan(1e-5f), "frame " + i + " point " + j);
                     moved = Math.Max(moved, TestMath.MaxAbsDiff(raw.Push(f).Positions[0], pose.Positions[0]));
                 }
