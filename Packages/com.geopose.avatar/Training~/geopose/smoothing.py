@@ -6,8 +6,8 @@ Tracker noise reaches the network's output amplified (its jerk rises about fivef
 1 deg of white noise), so on noisy trackers it is cheaper to take out before the network than after:
 the input filter works on three smooth tracker paths instead of a body of 22 joints. Only the
 network's copy of the trackers is filtered; the rig's IK keeps the raw poses so that the eyes and
-hands stay on the devices. The runtime leaves it off by default: on clean tracking its lag costs
-foot contact, which these metrics do not see (the rig's stance does).
+hands stay on the devices. The runtime leaves it off by default: it adds its lag to the body, which
+clean tracking does not need.
 
 Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
 the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
