@@ -22,8 +22,12 @@ def window_starts_of(a: int, b: int, window: int, min_length: int = 0) -> np.nda
 
 class SequenceSampler:
     def __init__(self, runs, window: int, chunks: int, batch: int, rng: np.random.Generator,
-                 warp: tuple[float, float] = (1.0, 1.0), min_length: int = 0):
-        runs = [(int(a), int(b)) for a, b in runs if b > a]
+                 warp: tuple[float, float] = (1.0, 1.0), min_length: int = 0, groups=None, shares=None):
+        """groups (one label per run) and shares ({label: share}) draw that share of the sequences
+        from the runs of each named group, uniformly over its starts; the groups not named share
+        what is left in proportion to their starts. Without them every start is equally likely."""
+        keep = [i for i, (a, b) in enumerate(runs) if b > a]
+        runs = [(int(runs[i][0]), int(runs[i][1])) for i in keep]
         if not runs:
             raise ValueError("SequenceSampler: no training frames")
         self.window, self.chunks, self.batch, self.rng = window, chunks, batch, rng
@@ -37,6 +41,8 @@ class SequenceSampler:
         if len(self.starts) == 0:
             raise ValueError(f"SequenceSampler: no run holds {max(window, min_length)} frames")
         self.run_of = np.concatenate(run_of)
+        self.p = None if not shares else start_probabilities(
+            np.asarray([groups[i] for i in keep])[self.run_of], shares)
         self.run_start = np.array([a for a, _ in runs])
         self.run_end = np.array([b for _, b in runs])
         self.pos = np.zeros(batch)
@@ -50,7 +56,8 @@ class SequenceSampler:
 
     def _restart(self, rows: np.ndarray) -> None:
         n = int(rows.sum())
-        k = self.rng.integers(0, len(self.starts), n)
+        k = (self.rng.integers(0, len(self.starts), n) if self.p is None
+             else self.rng.choice(len(self.starts), n, p=self.p))
         start, run = self.starts[k].astype(np.float64), self.run_of[k]
         lo, hi = self.run_start[run], self.run_end[run]
         lw, hw = np.log(self.warp[0]), np.log(self.warp[1])
@@ -80,6 +87,27 @@ class SequenceSampler:
         over = self.pos + (self.window - 1) * self.rate > self.hi - 1
         self.left[over] = 0
         return fresh, i0, i1, u
+
+
+def start_probabilities(group_of_start: np.ndarray, shares: dict) -> np.ndarray:
+    """Probability of each start: shares[g] spread evenly over group g's starts, and the rest over
+    the starts of the groups not named, evenly."""
+    present = set(group_of_start.tolist())
+    missing = sorted(set(shares) - present)
+    if missing:
+        raise ValueError(f"SequenceSampler: shares name {missing}, which hold no training start "
+                         f"(the groups present: {sorted(present)})")
+    p = np.zeros(len(group_of_start))
+    named = np.isin(group_of_start, list(shares))
+    for g, share in shares.items():
+        mine = group_of_start == g
+        p[mine] = share / mine.sum()
+    rest = 1.0 - sum(shares.values())
+    if (~named).any():
+        p[~named] = rest / (~named).sum()
+    elif rest > 1e-9:
+        raise ValueError(f"SequenceSampler: shares {shares} name every group but sum to {1 - rest:g}, not 1")
+    return p / p.sum()
 
 
 def window_coverage(runs, window: int) -> float:

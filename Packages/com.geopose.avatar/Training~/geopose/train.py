@@ -72,6 +72,8 @@ class TrainConfig:
     noise_deg: float = 0.0        # ... and rotation (deg)
     weight_decay: float = 0.0     # Adam weight decay (L2)
     arms: dict = field(default_factory=dict)   # arm composition (augment.ArmConfig): {"p", "still_m_per_s"}
+    dataset_shares: dict = field(default_factory=dict)   # {dataset: share of the training sequences}; the
+                                  # datasets not named share the rest in proportion to their frames
 
     def __post_init__(self):
         if self.mode not in ("windowed", "streaming"):
@@ -107,6 +109,12 @@ class TrainConfig:
         if not all(isinstance(k, int) and not isinstance(k, bool) and k > 0 for k in self.snapshots):
             raise ValueError(f"TrainConfig.snapshots must be a list of positive steps, got {self.snapshots}")
         ArmConfig.from_dict(self.arms)
+        sh = self.dataset_shares
+        if not (all(isinstance(k, str) for k in sh) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                            and 0 < v <= 1 for v in sh.values())
+                and sum(sh.values()) <= 1 + 1e-9):
+            raise ValueError(f"TrainConfig.dataset_shares must map dataset names to shares in (0, 1] "
+                             f"that sum to at most 1, got {sh}")
 
     @property
     def loss_weights(self) -> LossWeights:
@@ -243,11 +251,11 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                          f"trains {ModelConfig().to_dict()}")
     x_all, y_all, frame_o, frame_m = load_arrays(ds, cfg)
     train_r, val_r = train_runs(ds, cfg, with_clip=True)
-    train_r2 = [(a, b) for a, b, _ in train_r]
     seq = cfg.window * (cfg.chunks if cfg.mode == "streaming" else 1)
     chunks = cfg.chunks if cfg.mode == "streaming" else 1
+    sampled = [r for r in train_r if cfg.sampler != "full" or r[1] - r[0] >= seq]
+    train_r2 = [(a, b) for a, b, _ in sampled]
     if cfg.sampler == "full":
-        train_r2 = [(a, b) for a, b in train_r2 if b - a >= seq]
         if not train_r2:
             raise SystemExit(f"train: no training sequence of {seq} frames in split '{cfg.split}'")
     if not train_r2:
@@ -309,8 +317,12 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     # carrying its LSTM state from one iteration to the next, then restarts with a zero state.
     # chunks=1 is the windowed mode (always a zero state); with chunks>1 a share of the windows
     # still starts from zero, so the one network serves both the windowed and the streaming export.
-    sampler = SequenceSampler(train_r2, cfg.window, chunks, local_batch, rng, tuple(cfg.warp),
-                              min_length=seq if cfg.sampler == "full" else 0)
+    try:
+        sampler = SequenceSampler(train_r2, cfg.window, chunks, local_batch, rng, tuple(cfg.warp),
+                                  min_length=seq if cfg.sampler == "full" else 0,
+                                  groups=[ds.clips[c]["dataset"] for *_, c in sampled], shares=cfg.dataset_shares)
+    except ValueError as e:
+        raise SystemExit(f"train: TrainConfig.dataset_shares of {dataset}: {e}") from None
     augment = SequenceAugmenter(cfg.augment, local_batch, gen)
     clip_of_frame = np.searchsorted(ds.starts, np.arange(len(x_all)), side="right") - 1
     # Its own generator, so that composing leaves the sampler's sequences as they are without it.

@@ -147,3 +147,28 @@ def test_every_frame_of_real_clips_is_covered(small_dataset):
         seen[i1.ravel()] = True
     train_frames = np.concatenate([np.arange(a, b) for a, b in runs])
     assert seen[train_frames].mean() > 0.99
+
+
+def test_dataset_shares_set_how_many_sequences_each_dataset_starts():
+    runs = [(0, 2000), (2000, 2300), (2300, 2600)]
+    groups = ["CMU", "ReActIdle", "ReActIdle"]
+    def share_of_reactidle(shares):
+        s = SequenceSampler(runs, 35, 1, 512, np.random.default_rng(2), groups=groups, shares=shares)
+        firsts = np.concatenate([s.next()[1][:, 0] for _ in range(40)])
+        return np.mean(firsts >= 2000)
+    # by frames ReActIdle holds about a quarter of the starts; asked for, it gets the share it is given
+    assert share_of_reactidle(None) == pytest.approx((2 * 266) / (1966 + 2 * 266), abs=0.02)
+    assert share_of_reactidle({"ReActIdle": 0.6}) == pytest.approx(0.6, abs=0.02)
+    assert share_of_reactidle({"ReActIdle": 0.6, "CMU": 0.4}) == pytest.approx(0.6, abs=0.02)
+    with pytest.raises(ValueError, match="'HDM05'"):
+        SequenceSampler(runs, 35, 1, 8, np.random.default_rng(0), groups=groups, shares={"HDM05": 0.2})
+    with pytest.raises(ValueError, match="sum to 0.5"):
+        SequenceSampler(runs, 35, 1, 8, np.random.default_rng(0), groups=groups, shares={"ReActIdle": 0.3, "CMU": 0.2})
+
+
+def test_a_config_refuses_dataset_shares_that_are_not_shares():
+    from geopose.train import TrainConfig
+    TrainConfig(dataset_shares={"ReActIdle": 0.2})
+    for bad in ({"ReActIdle": 0.0}, {"ReActIdle": 1.5}, {"ReActIdle": 0.7, "CMU": 0.6}, {"ReActIdle": True}):
+        with pytest.raises(ValueError, match="dataset_shares"):
+            TrainConfig(dataset_shares=bad)
