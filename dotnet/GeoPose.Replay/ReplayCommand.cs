@@ -36,7 +36,7 @@ namespace GeoPose.Replay
             "  --rig RIG.bvh          the avatar: that BVH's hierarchy and rest pose (T-pose; default the canonical skeleton)\n" +
             "  --rig-unit METRES      metres per unit of the rig BVH (default: recognised from its height)\n" +
             "  --no-smoothing         turn the input and output smoothing off\n" +
-            "  --input-smoothing      turn the input smoothing on (the trackers the model reads; off by default)\n" +
+            "  --no-input-smoothing   turn the input smoothing off (the trackers the model reads; on by default)\n" +
             "  --no-calibration       no automatic height calibration (the training eye height is assumed)\n" +
             "  --eye-height M         set the eye height explicitly (the calibration API), metres\n" +
             "  --no-ik                no arm IK       --no-feet   no ground contact, foot lock or floor clamp\n" +
@@ -120,7 +120,7 @@ namespace GeoPose.Replay
                     case "--rig-unit": o.RigUnit = Number(1e-4, 100); break;
                     case "--smoothing": o.Smoothing = true; break;
                     case "--no-smoothing": o.Smoothing = false; break;
-                    case "--input-smoothing": o.InputSmoothing = true; break;
+                    case "--no-input-smoothing": o.InputSmoothing = false; break;
                     case "--no-calibration": o.Calibration = false; break;
                     case "--eye-height": o.EyeHeight = (float)Number(HeightCalibration.MinEyeHeight, HeightCalibration.MaxEyeHeight); break;
                     case "--no-ik": o.ArmIK = false; break;

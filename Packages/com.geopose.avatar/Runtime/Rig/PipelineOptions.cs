@@ -46,7 +46,7 @@ namespace GeoPose.Avatar
         [Range((float)PipelineSettings.MaxGapSecondsMin, (float)PipelineSettings.MaxGapSecondsMax)] public float maxGapSeconds = (float)Defaults.MaxGapSeconds;
 
         /// <summary>One-euro smoothing of the pelvis and the joint rotations.</summary>
-        [Tooltip("One-euro smoothing of the pelvis and the joint rotations (mild by default).")]
+        [Tooltip("One-euro smoothing of the pelvis and the joint rotations. Its defaults are chosen together with the input smoothing's.")]
         public bool smoothing = Defaults.Smoothing;
 
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
@@ -62,7 +62,7 @@ namespace GeoPose.Avatar
         [Range(PipelineSettings.SmoothingDerivativeCutoffHzMin, PipelineSettings.SmoothingDerivativeCutoffHzMax)] public float smoothingDerivativeCutoff = Defaults.SmoothingDerivativeCutoffHz;
 
         /// <summary>One-euro smoothing of the trackers the model reads (not those the head and hands follow).</summary>
-        [Tooltip("One-euro smoothing of the trackers the model reads: a steadier body under noisy tracking (with the output filter at 2 Hz, beta 3). Off by default: it adds its lag to the body, which clean tracking does not need. The head and hands always follow the raw trackers.")]
+        [Tooltip("One-euro smoothing of the trackers the model reads: a steadier body under noisy tracking. On by default, its settings and the output filter's chosen as one pair under tracker noise. The head and hands always follow the raw trackers.")]
         public bool inputSmoothing = Defaults.InputSmoothing;
 
         /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>

@@ -176,7 +176,8 @@ namespace GeoPose.Tests.Unity
             var avatar = AddAvatar(source, PoseBackend.Managed, a =>
             {
                 a.rig.headPositionMaxShift = 0f; a.rig.groundContact = false; a.rig.floorClamp = false; a.rig.footLock = false;
-                a.interpolateTicks = false;   // the interpolated pose is one tick late against the truth
+                a.interpolateTicks = false;   // the interpolated pose is one tick late against the truth,
+                a.pipeline.smoothing = false; a.pipeline.inputSmoothing = false;   // the smoothed one lags it
             });
             Transform hips = _rig.GetBoneTransform(HumanBodyBones.Hips);
             int counted = 0;

@@ -8,9 +8,10 @@ Methods scored on the same frames:
                      facing the avatar frame's heading, every joint in the rest pose
   ...-noisy          the streaming networks fed trackers with white noise and a lag (NOISE), the
                      frame computed from those trackers as the runtime does; scored against the truth
-  ...-smoothed       the streaming networks through the runtime's output smoothing with its defaults
-  ...-input-smoothed the streaming network with the runtime's input smoothing on: the input filter on
-                     the trackers it reads (INPUT), the output filter at the setting chosen with it
+  ...-smoothed       the streaming networks as the runtime's defaults smooth them: the input filter on
+                     the trackers they read (INPUT), the output filter on the decoded pose (Smoothing())
+  ...-output-smoothed the output filter alone (input smoothing off)
+  ...-turned         each clip in a tracking space turned about the vertical (world_turn)
 """
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ from .dataset import Dataset, prepare
 from .constants import RATE_HZ
 from .inference import run_streaming, run_windowed
 from .outputs import check_folder, plain_name
-from .smoothing import INPUT, INPUT_OUTPUT, Smoothing, smooth_pose, smooth_trackers
+from .smoothing import INPUT, INPUT_ON, Smoothing, smooth_pose, smooth_trackers
 
 PAPER = {  # the GeoPose paper's results table (GeoPose, AvatarPoser; CMU and HDM05 test sets)
     "GeoPose (paper)": {"CMU": [7.20, 5.44, 2.47, 3.71], "HDM05": [8.16, 6.92, 2.36, 6.38]},
@@ -105,17 +106,20 @@ def baseline_hung(x, ratio):
     return y
 
 
-# The streaming networks once more as the runtime shows them: the pipeline's one-euro smoothing with
-# its defaults (smoothing.py), on the decoded pose, before the rig solve (which these metrics leave
-# out); the -input-smoothed rows with the input smoothing on as well. Row -> its output filter.
-SMOOTHED = {"geopose-streaming-smoothed": Smoothing(), "baseline-head-world-streaming-smoothed": Smoothing(),
-            "geopose-streaming-noisy-smoothed": Smoothing(), "baseline-head-world-streaming-noisy-smoothed": Smoothing(),
-            "geopose-streaming-input-smoothed": INPUT_OUTPUT, "geopose-streaming-noisy-input-smoothed": INPUT_OUTPUT}
-ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-input-smoothed",
-         "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed", "geopose-streaming-noisy-input-smoothed",
+# The streaming networks once more as the runtime shows them (the -smoothed rows): with the
+# pipeline's defaults, its input filter on the trackers the network reads (INPUT, when INPUT_ON) and
+# its output filter on the decoded pose, before the rig solve (which these metrics leave out); the
+# -output-smoothed rows with the output filter alone. Row -> its output filter.
+SMOOTHED = {k: Smoothing() for k in (
+    "geopose-streaming-smoothed", "geopose-streaming-output-smoothed", "baseline-head-world-streaming-smoothed",
+    "geopose-streaming-noisy-smoothed", "geopose-streaming-noisy-output-smoothed",
+    "baseline-head-world-streaming-noisy-smoothed")}
+ORDER = ("geopose-streaming", "geopose-windowed", "geopose-streaming-smoothed", "geopose-streaming-output-smoothed",
+         "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed", "geopose-streaming-noisy-output-smoothed",
          "baseline-head-world-streaming", "baseline-head-world-windowed",
          "baseline-head-world-streaming-smoothed", "baseline-head-world-streaming-noisy",
-         "baseline-head-world-streaming-noisy-smoothed", "baseline-hung-pelvis")
+         "baseline-head-world-streaming-noisy-smoothed", "geopose-streaming-turned",
+         "baseline-head-world-streaming-turned", "baseline-hung-pelvis")
 
 
 @dataclass(frozen=True)
@@ -162,6 +166,23 @@ def clean_inputs(x, origin, m, head_world: bool, presmooth: Smoothing | None = N
     return tracker_inputs(*F.decode_trackers(x, origin, m), head_world, presmooth)
 
 
+def world_turn(clip: int, seed: int = 0) -> np.ndarray:
+    """The -turned rows' turn about the vertical (3, 3), drawn per clip. A mocap room has a front
+    (most CMU subjects face -Z, every ReActIdle person faces the camera); a headset's tracking space
+    has none: its axes face wherever the headset was started or recentred. The avatar frame cannot
+    see such a turn, head-relative world inputs can, and a network trained on them learns the room."""
+    angle = np.random.default_rng([seed, clip]).uniform(-np.pi, np.pi)
+    return g.rot_y(angle)
+
+
+def turned_inputs(x, origin, m, turn: np.ndarray, head_world: bool):
+    """(X, origin, M) of a clip's stored trackers in a world turned by turn, with origin and M
+    carried back so that decoding lands in the clip's own world: decode gives turn^T (M^T y + a)."""
+    tp, tr = F.decode_trackers(x, origin, m)
+    xt, o, mt = tracker_inputs(tp @ turn.T, turn @ tr, head_world)
+    return xt, o @ turn, mt @ turn
+
+
 def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None = None, log=print,
              windowed: bool = True, noisy: bool = True) -> dict:
     from .train import model_from_checkpoint
@@ -185,28 +206,30 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         y = run_streaming(network, [n[0] for n in inputs])
         require_finite_predictions(name, y, clips, ds)
         return y
-    sm = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], False, INPUT) for sl in sl_of]
+    # The runtime's defaults: its input filter (when on by default) on the trackers the network and
+    # its frame read, then the output filter on the decoded pose (SMOOTHED).
+    pre = INPUT if INPUT_ON else None
+    sm = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], False, pre) for sl in sl_of]
     stream_s = run(net, str(model_path), sm)
+    turned_a = [turned_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], world_turn(c), False) for c, sl in zip(clips, sl_of)]
+    stream_t = run(net, str(model_path), turned_a)
     if noisy:
         nz = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False) for c, sl in zip(clips, sl_of)]
         stream_n = run(net, str(model_path), nz)
-        nzs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False, presmooth=INPUT) for c, sl in zip(clips, sl_of)]
+        nzs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, False, presmooth=pre) for c, sl in zip(clips, sl_of)]
         stream_ns = run(net, str(model_path), nzs)
     if net_b is not None:
-        xb, ob, mb = [], [], []
-        for c in clips:
-            sl = slice(ds.starts[c], ds.starts[c + 1])
-            tp, _ = F.decode_trackers(ds.x[sl], ds.origin[sl], ds.m[sl])
-            o2, m2 = F.head_world_frame(tp)
-            x2, _ = F.reframe(ds.x[sl], ds.y[sl], ds.origin[sl], ds.m[sl], "head-world")
-            xb.append(x2)
-            ob.append(o2)
-            mb.append(m2)
-        stream_b = run_streaming(net_b, xb)
-        require_finite_predictions(str(head_world), stream_b, clips, ds)
+        xb = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], True) for sl in sl_of]
+        stream_b = run(net_b, str(head_world), xb)
+        smb = [clean_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], True, pre) for sl in sl_of]
+        stream_bs = run(net_b, str(head_world), smb)
         if noisy:
             nzb = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True) for c, sl in zip(clips, sl_of)]
             stream_bn = run(net_b, str(head_world), nzb)
+            nzbs = [noisy_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], c, True, presmooth=pre) for c, sl in zip(clips, sl_of)]
+            stream_bns = run(net_b, str(head_world), nzbs)
+        turned = [turned_inputs(ds.x[sl], ds.origin[sl], ds.m[sl], world_turn(c), True) for c, sl in zip(clips, sl_of)]
+        stream_bt = run(net_b, str(head_world), turned)
     series = {k: [] for k in ORDER}
     meta = {"dataset": [], "category": [], "clip": [], "posture": []}
     standing = ds.standing_hmd_height()
@@ -219,22 +242,25 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         def at(y, inputs):
             return y[i][frames], inputs[i][1][frames], inputs[i][2][frames]
         preds = {"geopose-streaming": (stream[i][frames], o, mm),
-                 "geopose-streaming-input-smoothed": at(stream_s, sm),
+                 "geopose-streaming-smoothed": at(stream_s, sm),
+                 "geopose-streaming-turned": at(stream_t, turned_a),
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
-        preds["geopose-streaming-smoothed"] = preds["geopose-streaming"]
+        preds["geopose-streaming-output-smoothed"] = preds["geopose-streaming"]
         if windowed:
             preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
         if noisy:
-            preds["geopose-streaming-noisy"] = preds["geopose-streaming-noisy-smoothed"] = at(stream_n, nz)
-            preds["geopose-streaming-noisy-input-smoothed"] = at(stream_ns, nzs)
+            preds["geopose-streaming-noisy"] = preds["geopose-streaming-noisy-output-smoothed"] = at(stream_n, nz)
+            preds["geopose-streaming-noisy-smoothed"] = at(stream_ns, nzs)
         if net_b is not None:
-            preds["baseline-head-world-streaming"] = (stream_b[i][frames], ob[i][frames], mb[i][frames])
-            preds["baseline-head-world-streaming-smoothed"] = preds["baseline-head-world-streaming"]
+            preds["baseline-head-world-streaming"] = at(stream_b, xb)
+            preds["baseline-head-world-streaming-smoothed"] = at(stream_bs, smb)
             if windowed:
-                preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i], frames), ob[i][frames], mb[i][frames])
+                preds["baseline-head-world-windowed"] = (run_windowed(net_b, xb[i][0], frames), xb[i][1][frames],
+                                                         xb[i][2][frames])
+            preds["baseline-head-world-streaming-turned"] = at(stream_bt, turned)
             if noisy:
                 preds["baseline-head-world-streaming-noisy"] = at(stream_bn, nzb)
-                preds["baseline-head-world-streaming-noisy-smoothed"] = preds["baseline-head-world-streaming-noisy"]
+                preds["baseline-head-world-streaming-noisy-smoothed"] = at(stream_bns, nzbs)
         # Score each contiguous test segment on its own: the paper split's test chunks of a clip are
         # separated by training frames, and velocity, jerk and sliding must not difference across them.
         bounds = np.cumsum([0] + [e - s for s, e in by_clip[c]])
@@ -369,7 +395,11 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
                  "method's property):", main, ("baseline-head-world-streaming", "baseline-hung-pelvis")),
                 ("The same as the runtime shows it: both networks through the pipeline's one-euro smoothing "
                  "(its defaults), the no-learning baseline as it is:", "geopose-streaming-smoothed",
-                 ("baseline-head-world-streaming-smoothed", "baseline-hung-pelvis"))]:
+                 ("baseline-head-world-streaming-smoothed", "baseline-hung-pelvis")),
+                ("Each clip in a tracking space turned about the vertical (`evaluate.world_turn`, the -turned "
+                 "rows): the avatar frame does not see the turn, head-relative world inputs lose the "
+                 "capture room's front:", "geopose-streaming-turned",
+                 ("baseline-head-world-streaming-turned", "baseline-hung-pelvis"))]:
             if mine not in result["methods"]:
                 continue
             ours = result["methods"][mine]["all"]
@@ -591,7 +621,7 @@ def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) ->
 
 
 PROTOCOL_METHODS = ("geopose-streaming", "geopose-streaming-smoothed", "baseline-head-world-streaming",
-                    "baseline-hung-pelvis")
+                    "baseline-head-world-streaming-turned", "baseline-hung-pelvis")
 
 
 def protocols_report(folder: Path, names: list, out: Path, command: str, note: str = "") -> Path:
@@ -621,6 +651,10 @@ def protocols_report(folder: Path, names: list, out: Path, command: str, note: s
         for m in HEADLINE:
             best = min(methods[b]["all"][m] for b in base)
             checks.append((name, f"{m} below both baselines ({best:.2f})", ours[m], ours[m] < best))
+        if "baseline-head-world-streaming-turned" in methods:
+            for m in HEADLINE:
+                b = methods["baseline-head-world-streaming-turned"]["all"][m]
+                checks.append((name, f"{m} below baseline b in a turned tracking space ({b:.2f})", ours[m], ours[m] < b))
     md += ["", "## Targets (geopose-streaming)", "", "| protocol | target | value | met |", "|---|---|---|---|"]
     md += [f"| {PROTOCOL_TITLES.get(n, n)} | {what} | {v:.2f} | {'yes' if ok else 'no'} |" for n, what, v, ok in checks]
     out = Path(out)

@@ -25,7 +25,7 @@ SCHEMA = ("skeleton: points, parents, offsets [22][3] (parent canonical frame, m
           "filtered_positions, filtered_rotations (each joint its own filter state; tolerance 1e-4). "
           "input_smoothing_cases: the same filter on the trackers the network reads, with the input defaults: "
           "positions [T][3][3] and rotations [T][3][4] xyzw of head, left, right -> filtered_positions, "
-          "filtered_rotations.")
+          "filtered_rotations. input_smoothing_on: whether the input filter is on by default.")
 
 
 def _case_trackers(rng, name, head_rot, yaw=0.0, shift=(0.0, 0.0)):
@@ -97,7 +97,8 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
                         "offsets": sk.REFERENCE_OFFSETS.tolist(), "ankle_height": sk.REFERENCE_ANKLE_HEIGHT,
                         "standing_eye_share": sk.STANDING_EYE_SHARE},
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
-           "smoothing_cases": smoothing.golden_cases(rng), "input_smoothing_cases": smoothing.input_golden_cases(rng)}
+           "smoothing_cases": smoothing.golden_cases(rng), "input_smoothing_cases": smoothing.input_golden_cases(rng),
+           "input_smoothing_on": smoothing.INPUT_ON}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-frame.json"
     path.write_text(jsonio.dumps(doc, indent=0))

@@ -1,18 +1,19 @@
 """The runtime's smoothing, for evaluating the body a user sees: the one-euro filter (Casiez et al.
-2012) that Runtime/Core's pose pipeline runs on the decoded pose (Smoothing(), on by default) and,
-when its input smoothing is on, on the trackers the network reads (INPUT).
+2012) that Runtime/Core's pose pipeline runs on the trackers the network reads (INPUT) and on the
+decoded pose (Smoothing()), both on by default.
 
 Tracker noise reaches the network's output amplified (its jerk rises about fivefold under 5 mm /
 1 deg of white noise), so on noisy trackers it is cheaper to take out before the network than after:
 the input filter works on three smooth tracker paths instead of a body of 22 joints. Only the
 network's copy of the trackers is filtered; the rig's IK keeps the raw poses so that the eyes and
-hands stay on the devices. The runtime leaves it off by default: it adds its lag to the body, which
-clean tracking does not need.
+hands stay on the devices. The two default settings are one pair, chosen together on the shipped
+network's validation runs under tracker noise (`make smoothing-sweep`): of the pairs whose jitter
+stays within the true motion's, the one with the least root error.
 
 Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
 the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
 same adaptive blend, its speed being the angular speed. The C# side (OneEuroFilter.cs) is checked
-against this file through the `smoothing_cases` of golden-frame.json.
+against this file through the `smoothing_cases` and `input_smoothing_cases` of golden-frame.json.
 """
 from __future__ import annotations
 
@@ -29,17 +30,16 @@ from .constants import RATE_HZ
 @dataclass(frozen=True)
 class Smoothing:
     """PipelineSettings' defaults (SmoothingMinCutoffHz, SmoothingBeta, SmoothingDerivativeCutoffHz)."""
-    min_cutoff_hz: float = 4.0
-    beta: float = 0.7
+    min_cutoff_hz: float = 1.5
+    beta: float = 3.0
     derivative_cutoff_hz: float = 1.0
 
 
-# PipelineSettings' InputSmoothing defaults (InputSmoothingMinCutoffHz, InputSmoothingBeta,
-# InputSmoothingDerivativeCutoffHz): the filter on each tracker before the avatar frame and the
-# features, and the output setting it was chosen with on the validation runs under tracker noise
-# (`make smoothing-sweep`: the least root error among the pairs whose jitter stays within the truth's).
-INPUT = Smoothing(min_cutoff_hz=2.0, beta=5.0, derivative_cutoff_hz=1.0)
-INPUT_OUTPUT = Smoothing(min_cutoff_hz=2.0, beta=3.0, derivative_cutoff_hz=1.0)
+# PipelineSettings' InputSmoothing defaults (InputSmoothing, InputSmoothingMinCutoffHz,
+# InputSmoothingBeta, InputSmoothingDerivativeCutoffHz): the filter on each tracker before the avatar
+# frame and the features, on by default.
+INPUT_ON = True
+INPUT = Smoothing(min_cutoff_hz=1.0, beta=5.0, derivative_cutoff_hz=1.0)
 
 
 def alpha(cutoff_hz, dt: float):

@@ -27,7 +27,8 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
                                  "baseline-head-world-streaming-smoothed", "baseline-hung-pelvis",
                                  "geopose-streaming-noisy", "geopose-streaming-noisy-smoothed",
                                  "baseline-head-world-streaming-noisy", "baseline-head-world-streaming-noisy-smoothed",
-                                 "geopose-streaming-input-smoothed", "geopose-streaming-noisy-input-smoothed"}
+                                 "geopose-streaming-output-smoothed", "geopose-streaming-noisy-output-smoothed",
+                                 "geopose-streaming-turned", "baseline-head-world-streaming-turned"}
     for m in r["methods"].values():
         assert set(m["per_dataset"]) == {"CMU", "HDM05"}
         assert "walk" in m["per_category"]
@@ -43,8 +44,14 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
     # white tracker noise raises the jerk of the raw output; the truth it is scored against is the same
     assert m["geopose-streaming-noisy"]["all"]["jitter"] > m["geopose-streaming"]["all"]["jitter"]
     assert m["geopose-streaming-noisy"]["all"]["jitter_truth"] == m["geopose-streaming"]["all"]["jitter_truth"]
-    # filtering the noisy trackers as well takes out more of the jerk than the output filter alone
-    assert m["geopose-streaming-noisy-input-smoothed"]["all"]["jitter"] < m["geopose-streaming-noisy-smoothed"]["all"]["jitter"]
+    # filtering the noisy trackers as well (the defaults) takes out more of the jerk than the output filter alone
+    assert m["geopose-streaming-noisy-smoothed"]["all"]["jitter"] < m["geopose-streaming-noisy-output-smoothed"]["all"]["jitter"]
+    assert m["baseline-head-world-streaming-noisy-smoothed"]["all"]["jitter"] < m["baseline-head-world-streaming-noisy"]["all"]["jitter"]
+    # the avatar frame cannot see a turned tracking space; head-relative world inputs can
+    for k in ("mpjpe", "mpjre", "root_pe", "root_re"):
+        assert m["geopose-streaming-turned"]["all"][k] == pytest.approx(m["geopose-streaming"]["all"][k], abs=0.02)
+    assert m["baseline-head-world-streaming-turned"]["all"]["root_re"] != pytest.approx(
+        m["baseline-head-world-streaming"]["all"]["root_re"], abs=0.02)
 
 
 def test_noisy_trackers_are_the_lagged_trackers_plus_seeded_white_noise(small_dataset):
@@ -157,6 +164,30 @@ def test_a_network_is_only_scored_on_frames_it_never_trained_on(small_mocap, sma
                  "--report", str(tmp_path), "--streaming-only"]) == 0
 
 
+def test_a_turned_tracking_space_reaches_the_network_only_through_head_world_inputs(small_dataset):
+    from geopose import features as F
+    from geopose import geometry as g
+    from geopose.dataset import Dataset
+    from geopose.evaluate import clean_inputs, turned_inputs, world_turn
+    ds = Dataset.load(small_dataset[0])
+    sl = slice(ds.starts[0], ds.starts[1])
+    x, o, m = ds.x[sl], ds.origin[sl], ds.m[sl]
+    turn = g.rot_y(np.radians(70.0))
+    # the avatar frame turns with the trackers: the features, and the frame carried back, are the stored ones
+    xa, oa, ma = turned_inputs(x, o, m, turn, False)
+    assert np.allclose(xa, x, atol=1e-4) and np.allclose(oa, o, atol=1e-6) and np.allclose(ma, m, atol=1e-6)
+    # head-relative world inputs change, and the frame carried back decodes them onto the clip's own trackers
+    xb, ob, mb = turned_inputs(x, o, m, turn, True)
+    x0 = clean_inputs(x, o, m, True)[0]
+    assert np.abs(xb - x0).max() > 0.1
+    tp, tr = F.decode_trackers(x, o, m)
+    bp, br = F.decode_trackers(xb, ob, mb)
+    assert np.allclose(bp, tp, atol=1e-5) and np.allclose(br, tr, atol=1e-5)
+    # one turn per clip, drawn the same every run, from the whole circle
+    angles = [np.degrees(np.arctan2(world_turn(c)[0, 2], world_turn(c)[0, 0])) for c in range(200)]
+    assert world_turn(3).tolist() == world_turn(3).tolist() and min(angles) < -150 and max(angles) > 150
+
+
 def test_protocols_side_by_side(small_dataset, tiny_model, tmp_path):
     rc = main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--head-world",
                str(tiny_model), "--split", "heldout", "--report", str(tmp_path), "--streaming-only"])
@@ -174,5 +205,6 @@ def test_protocols_side_by_side(small_dataset, tiny_model, tmp_path):
     assert {"protocol": "heldout", "target": "mpjpe <= 7.00", "value": round(ours, 4), "met": want_met} in t
     # the head-world baseline is the same network here: it cannot be beaten, so that check says no
     assert [x["met"] for x in t if "below both baselines" in x["target"]] == [False] * 4
+    assert len([x for x in t if "below baseline b in a turned tracking space" in x["target"]]) == 4
     with pytest.raises(SystemExit, match="report-people.json not found"):
         main(["protocols", "--report", str(tmp_path), "--splits", "people"])

@@ -43,14 +43,17 @@ namespace GeoPose.Core
         public double MaxGapSeconds = 0.5;
         /// <summary>Range of <see cref="MaxGapSeconds"/>, seconds (from one 60 Hz model tick).</summary>
         public const double MaxGapSecondsMin = 1.0 / 60.0, MaxGapSecondsMax = 60.0;
-        /// <summary>Output smoothing (one-euro filter on the pelvis and local rotations). Mild by default.</summary>
+        /// <summary>
+        /// Output smoothing (one-euro filter on the pelvis and local rotations). Its defaults and the input
+        /// filter's are one pair, validated together on the shipped network under tracker noise.
+        /// </summary>
         public bool Smoothing = true;
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
-        public float SmoothingMinCutoffHz = 4f;
+        public float SmoothingMinCutoffHz = 1.5f;
         /// <summary>Range of <see cref="SmoothingMinCutoffHz"/>, Hz.</summary>
         public const float SmoothingMinCutoffHzMin = 0.01f, SmoothingMinCutoffHzMax = 100f;
         /// <summary>One-euro speed coefficient: higher = less lag in fast motion.</summary>
-        public float SmoothingBeta = 0.7f;
+        public float SmoothingBeta = 3f;
         /// <summary>Range of <see cref="SmoothingBeta"/>.</summary>
         public const float SmoothingBetaMin = 0f, SmoothingBetaMax = 100f;
         /// <summary>One-euro derivative cutoff, Hz.</summary>
@@ -60,14 +63,15 @@ namespace GeoPose.Core
         /// <summary>
         /// Input smoothing: the same one-euro filter on each tracker's position and rotation before the
         /// avatar frame and the model's features. Tracker noise reaches the model's output amplified, so
-        /// on noisy trackers it is taken out here, on three smooth paths, rather than only on the body
-        /// (with it, the output filter at 2 Hz and beta 3 is the pair validated under noise). Off by
-        /// default: it adds its lag to the body, which clean tracking does not need. The rig's IK always places the head
+        /// on noisy trackers it is taken out here, on three smooth paths, rather than only on the body. On
+        /// by default, with the output filter's defaults the pair chosen under tracker noise: of the pairs
+        /// whose body jerks no more than the true motion, the one with the least pelvis error. Turning it
+        /// off leaves the output filter alone, tuned for this pair. The rig's IK always places the head
         /// and hands on the raw trackers.
         /// </summary>
-        public bool InputSmoothing;
+        public bool InputSmoothing = true;
         /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>
-        public float InputSmoothingMinCutoffHz = 2f;
+        public float InputSmoothingMinCutoffHz = 1f;
         /// <summary>Range of <see cref="InputSmoothingMinCutoffHz"/>: the output filter's.</summary>
         public const float InputSmoothingMinCutoffHzMin = SmoothingMinCutoffHzMin, InputSmoothingMinCutoffHzMax = SmoothingMinCutoffHzMax;
         /// <summary>Input filter's speed coefficient (per m/s and per rad/s): higher = less lag in fast motion.</summary>

@@ -232,6 +232,8 @@ namespace GeoPose.Core.Tests
         {
             // The pipeline's input filter (OneEuroTrackers, as PosePipeline runs it on each tick) against
             // smoothing.py's filter of the trackers, with the input defaults the evaluation claims.
+            Assert.That(new PipelineSettings().InputSmoothing, Is.EqualTo((bool)MiniJson.Get(Root(), "input_smoothing_on")),
+                "PipelineSettings.InputSmoothing's default is smoothing.INPUT_ON, which the evaluation's -smoothed rows assume");
             int n = 0;
             foreach (object o in Cases("input_smoothing_cases"))
             {

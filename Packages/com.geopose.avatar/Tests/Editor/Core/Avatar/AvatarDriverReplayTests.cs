@@ -72,9 +72,11 @@ namespace GeoPose.Core.Tests.Avatar
             Vec3[] truth = DriverRun.TruthPelvis();
             var s = DriverRun.RecordingSettings();
             s.Rig.HeadPositionMaxShift = 0f; s.Rig.GroundContact = false; s.Rig.FloorClamp = false; s.Rig.FootLock = false;
-            // the tick interpolation shows the model's pose one tick late, which a comparison with the
-            // truth at the same time counts as error: this test is about where the hips are put
+            // the tick interpolation shows the model's pose one tick late, and the smoothing lags it,
+            // which a comparison with the truth at the same time counts as error (Python's number is
+            // the raw network's): this test is about where the hips are put
             s.InterpolateTicks = false;
+            s.Pipeline.Smoothing = false; s.Pipeline.InputSmoothing = false;
             DriverStats st;
             using (var d = DriverRun.Driver(s)) st = DriverRun.Measure(d, frames, Settle, null, truth);
             TestContext.WriteLine("no head shift, no foot logic: " + st);
