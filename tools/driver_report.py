@@ -12,6 +12,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import recording_variants
+
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "Packages" / "com.geopose.avatar" / "Tests" / "Data~"
 
@@ -61,6 +63,20 @@ def replay(dll, recording, truth, out, *extra):
     return json.loads((Path(out) / "summary.json").read_text())
 
 
+# The real-recording targets (tracker-formats.md) as columns of the variants' table: (header, cell).
+VARIANT_COLUMNS = [
+    ("feet m/s (<= 0.05)", lambda s: f"{s['foot_speed_while_still_m_per_s']:.3f}"),
+    ("lifts / min (<= 1)", lambda s: f"{s['foot_lifts_per_min_while_still']:.1f}"),
+    ("contact % (>= 95)", lambda s: f"{100 * s['foot_contact_fraction_while_still']:.1f}"),
+    ("lower-body jitter / HMD's (<= 3)", lambda s: f"{s['lower_body_jitter_m_per_s3'] / s['hmd_jitter_m_per_s3']:.2f}"),
+    ("eyes cm (<= 1)", lambda s: f"{100 * s['head_to_hmd_error_mean_m']:.2f}"),
+    ("eye flicker mm (<= 1)", lambda s: f"{1000 * s['head_to_hmd_error_flicker_m']:.2f}"),
+    ("hands cm (<= 1)", lambda s: f"{100 * s['hand_to_controller_error_mean_m']:.2f}"),
+    ("HMD still %", lambda s: f"{100 * s['still_fraction']:.0f}"),
+    ("NaN", lambda s: f"{s['nan_frames']}"),
+]
+
+
 def cell(summary, key, scale, digits):
     v = summary.get(key)
     return "-" if v is None else f"{v * scale:.{digits}f}"
@@ -91,7 +107,7 @@ def main(dll, real_dir, out_dir):
     reals = sorted(Path(real_dir).glob("*.csv*"))
     for rec in reals:
         cases[rec.name.split(".")[0]] = (rec, None, f"a real headset session ({rec.name}), no ground truth")
-    report = {"command": "make driver-report", "cases": {}, "conventions": {}, "viewer_mib": {}}
+    report = {"command": "make driver-report", "cases": {}, "conventions": {}, "variants": {}, "viewer_mib": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for name, (rec, truth, what) in cases.items():
             viewer = name == "demo" or rec in reals
@@ -107,6 +123,10 @@ def main(dll, real_dir, out_dir):
                 s = replay(dll, rec, None, Path(tmp) / f"conv-{c}", "--no-viewer", "--controllers", c)
                 report["conventions"][c] = {m: s[m] for m in MODES}
                 print(f"driver-report: --controllers {c} done", file=sys.stderr)
+            for v, path in recording_variants.write_all(rec, Path(tmp) / "variants").items():
+                s = replay(dll, path, None, Path(tmp) / f"variant-{v}", "--no-viewer")
+                report["variants"][v] = {"what": recording_variants.VARIANTS[v][1], **{m: s[m] for m in MODES}}
+                print(f"driver-report: variant {v} done", file=sys.stderr)
             long = ten_minutes(rec, Path(tmp) / "ten-minutes.csv")
             replay(dll, long, None, Path(tmp) / "ten-minutes")
             page = Path(tmp) / "ten-minutes" / "viewer.html"
@@ -127,6 +147,17 @@ def main(dll, real_dir, out_dir):
             u = f" {unit}" if unit else ""
             md.append(f"| {label} | {cell(c['streaming'], key, scale, digits)}{u} | "
                       f"{cell(c['windowed'], key, scale, digits)}{u} |")
+        md.append("")
+    if report["variants"]:
+        md += ["## The first real recording as other setups would record it", "",
+               f"`tools/recording_variants.py` writes {reals[0].name} again as each setup below would have "
+               "recorded the same session; each cell is streaming / windowed, the first four while the HMD is "
+               "still, the targets in the header.", "",
+               "| variant | " + " | ".join(label for label, _ in VARIANT_COLUMNS) + " |",
+               "|---|" + "---|" * len(VARIANT_COLUMNS)]
+        for v, c in report["variants"].items():
+            md.append(f"| {v}: {c['what']} | " + " | ".join(
+                " / ".join(f(c[m]) for m in MODES) for _, f in VARIANT_COLUMNS) + " |")
         md.append("")
     (out_dir / "driver-report.md").write_text("\n".join(md))
 
