@@ -10,7 +10,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep
+.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -171,6 +171,15 @@ cross-dataset: setup-python prepare
 	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/best.pt" --out "$(SHIP_CKPT)/$$n.pt" --dataset "$(DATASET_ALL)" || exit 1; done
 	$(GEOPOSE) evaluate --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose-cross-dataset.pt" --head-world "$(SHIP_CKPT)/head-world-cross-dataset.pt" --split cross-dataset --report "$(REPORT)" --command "make cross-dataset" --note "$(NOTE_CROSS)"
 	$(GEOPOSE) protocols --report "$(REPORT)" --splits people trials-strict cross-dataset --command "make evaluate; make cross-dataset" --note "$(NOTE_PROTOCOLS)"
+
+# The shipped recipe with ReActIdle drawn for a fifth of the training sequences instead of its share of
+# the frames (about two fifths), against the shipped network (Documentation~/evaluation/dataset-shares-*.md).
+NOTE_SHARES = Both rows: the shipped recipe (configs/geopose.json: 3100 iterations of 256 on the shipped split, grip offsets, tracker noise and the arm composition), each checkpoint chosen on validation (the same validation runs for both). geopose: the shipped network, every training sequence drawn uniformly over the training frames, so ReActIdle's idle standing starts about two fifths of them. geopose-reactidle-fifth: configs/geopose-reactidle-fifth.json, the same with dataset_shares {ReActIdle: 0.2}. One seed each.
+dataset-shares: setup-python prepare
+	$(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/geopose-reactidle-fifth" --config configs/geopose-reactidle-fifth.json
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose-reactidle-fifth/best.pt" --out "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" --dataset "$(DATASET_ALL)"
+	for s in people trials-strict; do \
+	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name dataset-shares-$$s --command "make dataset-shares" --note "$(NOTE_SHARES)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" || exit 1; done
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.

@@ -25,10 +25,10 @@ namespace GeoPose.Integration.Tests
         static ReplayCli.Outcome _run;
         static string _dir;
 
-        static string Recording => Path.GetFullPath(Path.Combine(RepoPaths.Root, "..", "shared", "recordings", Name));
+        internal static string Recording => Path.GetFullPath(Path.Combine(RepoPaths.Root, "..", "shared", "recordings", Name));
 
-        [OneTimeSetUp]
-        public void Replay()
+        /// <summary>The recording's path; a missing one fails under CI=true and skips the fixture elsewhere.</summary>
+        internal static string RequireRecording()
         {
             if (!File.Exists(Recording))
             {
@@ -36,6 +36,13 @@ namespace GeoPose.Integration.Tests
                 if (string.Equals(Environment.GetEnvironmentVariable("CI")?.Trim(), "true", StringComparison.OrdinalIgnoreCase)) Assert.Fail(why);
                 Assert.Ignore(why);
             }
+            return Recording;
+        }
+
+        [OneTimeSetUp]
+        public void Replay()
+        {
+            RequireRecording();
             _dir = ReplayCli.TempDir("real");
             _run = ReplayCli.Run(_dir, "replay", Recording, "--out", _dir, "--no-compare", "--no-pictures", "--no-warmup", "--quiet");
         }

@@ -18,23 +18,17 @@ namespace GeoPose.Integration.Tests
     [TestFixture]
     public class RealRecordingVariantsTests
     {
-        const string Name = "beatsaber-quest2.csv.gz";
         static readonly string[] Variants = { "turned", "shorter", "taller", "noisier", "72hz" };
         static readonly string[] Modes = { "streaming", "windowed" };
         static readonly Dictionary<string, ReplayCli.Outcome> Runs = new Dictionary<string, ReplayCli.Outcome>();
         static string _dir;
 
-        static string Recording => Path.GetFullPath(Path.Combine(RepoPaths.Root, "..", "shared", "recordings", Name));
+        static string Recording => RealRecordingTests.Recording;
 
         [OneTimeSetUp]
         public void WriteVariants()
         {
-            if (!File.Exists(Recording))
-            {
-                string why = Recording + " is missing (the project's real recordings live in ../shared/recordings)";
-                if (string.Equals(Environment.GetEnvironmentVariable("CI")?.Trim(), "true", StringComparison.OrdinalIgnoreCase)) Assert.Fail(why);
-                Assert.Ignore(why);
-            }
+            RealRecordingTests.RequireRecording();
             _dir = ReplayCli.TempDir("variants");
             var psi = new ProcessStartInfo("/usr/bin/python3") { RedirectStandardOutput = true, RedirectStandardError = true, UseShellExecute = false };
             psi.ArgumentList.Add(Path.Combine(RepoPaths.Root, "tools", "recording_variants.py"));

@@ -529,6 +529,20 @@ def main(a) -> int:
     return 0
 
 
+def per_dataset_table(rows: list) -> list:
+    """Markdown lines of the test side per dataset, [(recipe, {dataset: summary})]: the four headline
+    numbers in one cell per dataset; nothing when the test side holds one dataset only."""
+    datasets = sorted({d for _, per in rows for d in per})
+    if len(datasets) < 2:
+        return []
+    md = ["", "The test side per dataset (MPJPE cm / MPJRE deg / rootPE cm / rootRE deg):", "",
+          "| recipe | " + " | ".join(datasets) + " |", "|---|" + "---|" * len(datasets)]
+    for recipe, per in rows:
+        md.append(f"| {recipe} | " + " | ".join(
+            " / ".join(f"{per[d][k]:.2f}" for k in HEADLINE) if d in per else "-" for d in datasets) + " |")
+    return md
+
+
 def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "",
                     name: str = "") -> Path:
     """One table: each checkpoint's validation metrics at its selected step (train side only) and its
@@ -545,8 +559,8 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         head_world = cfg.get("frame") == "head-world"
         res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False,
                        noisy=False)
-        test = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]["all"]
-        rows.append((ck.stem, state["step"], val, test))
+        method = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]
+        rows.append((ck.stem, state["step"], val, method["all"], method["per_dataset"]))
     name = name or f"ablation-{split}"
     md = [f"# {name}: recipes on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
           "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "
@@ -554,10 +568,11 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
           "| recipe | step | val score | val MPJPE | val MPJRE | val rootPE | val rootRE | test MPJPE cm | test MPJRE deg "
           "| test rootPE cm | test rootRE deg | test MPJRE (aa) deg | test jitter m/s^3 | test foot sliding cm/frame |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for recipe, step, v, t in rows:
+    for recipe, step, v, t, _ in rows:
         md.append(f"| {recipe} | {step} | {v.get('val_score', float('nan')):.3f} | "
                   + " | ".join(f"{v.get('val_' + k, float('nan')):.2f}" for k in HEADLINE) + " | "
                   + " | ".join(f"{t[k]:.2f}" for k in HEADLINE + ("mpjre_aa", "jitter", "foot_sliding")) + " |")
+    md += per_dataset_table([(recipe, per) for recipe, *_, per in rows])
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{name}.md"
     path.write_text("\n".join(md) + "\n")

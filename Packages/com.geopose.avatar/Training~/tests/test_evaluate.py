@@ -93,15 +93,32 @@ def test_ablation_table_rows_match_the_evaluation_of_each_checkpoint(small_datas
     rc = main(["evaluate", "--dataset", str(small_dataset[0]), "--model", str(tiny_model), "--split", "heldout",
                "--report", str(tmp_path / "eval")])
     assert rc == 0
-    mpjpe = json.loads((tmp_path / "eval" / "report-heldout.json").read_text())["methods"]["geopose-streaming"]["all"]["mpjpe"]
+    report = json.loads((tmp_path / "eval" / "report-heldout.json").read_text())["methods"]["geopose-streaming"]
+    mpjpe = report["all"]["mpjpe"]
     rc = main(["ablation", "--dataset", str(small_dataset[0]), "--models", str(tiny_model), str(tiny_model),
                "--split", "heldout", "--report", str(tmp_path), "--name", "recipes-heldout"])
     assert rc == 0
     assert not (tmp_path / "ablation-heldout.md").exists()
     rows = [r for r in (tmp_path / "recipes-heldout.md").read_text().splitlines() if r.startswith("| checkpoint")]
-    assert len(rows) == 2
+    datasets = sorted(report["per_dataset"])
+    assert len(rows) == (4 if len(datasets) > 1 else 2)
     # column 8 is the test MPJPE: the same number the evaluation report gives for this checkpoint
-    assert all(float(r.split("|")[8]) == pytest.approx(mpjpe, abs=0.006) for r in rows)
+    assert all(float(r.split("|")[8]) == pytest.approx(mpjpe, abs=0.006) for r in rows[:2])
+    # then, for a test side of several datasets, per dataset: MPJPE first in each cell
+    for r in rows[2:]:
+        for cell, d in zip(r.split("|")[2:2 + len(datasets)], datasets):
+            assert float(cell.split("/")[0]) == pytest.approx(report["per_dataset"][d]["mpjpe"], abs=0.006)
+
+
+def test_the_per_dataset_table_puts_each_recipes_headline_numbers_under_its_dataset():
+    from geopose.evaluate import per_dataset_table
+    one = {"mpjpe": 1.0, "mpjre": 2.0, "root_pe": 3.0, "root_re": 4.0}
+    two = {"mpjpe": 5.0, "mpjre": 6.0, "root_pe": 7.0, "root_re": 8.125}
+    assert per_dataset_table([("a", {"CMU": one})]) == []
+    md = per_dataset_table([("a", {"HDM05": two, "CMU": one}), ("b", {"CMU": two})])
+    assert md[3] == "| recipe | CMU | HDM05 |"
+    assert md[5] == "| a | 1.00 / 2.00 / 3.00 / 4.00 | 5.00 / 6.00 / 7.00 / 8.12 |"
+    assert md[6] == "| b | 5.00 / 6.00 / 7.00 / 8.12 | - |"
 
 
 def test_smoothing_sweep_scores_each_setting_clean_and_noisy(small_dataset, tiny_model, tmp_path):
