@@ -4,7 +4,8 @@ PY ?= /usr/bin/python3
 DATA ?= ../shared/mocap
 BUILD ?= build
 PKG := Packages/com.geopose.avatar
-TRAIN_DIR := $(PKG)/Training~
+# absolute, so that several $(GEOPOSE) in one recipe line (a for loop) each find it
+TRAIN_DIR := $(abspath $(PKG))/Training~
 GEOPOSE := cd "$(TRAIN_DIR)" && OMP_NUM_THREADS=$${OMP_NUM_THREADS:-$$(nproc)} $(PY) -m geopose
 ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
