@@ -79,8 +79,9 @@ namespace GeoPose.Integration.Tests
         }
 
         // A tracking space faces and sits wherever the headset was started: the body in it is the same.
-        // Positions a few metres from the tracking origin lose float precision in the solve (the lower
-        // body's jerk rises by about 6 % at 3.6 m), hence the tolerances.
+        // Float rounding elsewhere in the space can tip a step decision of the stance, which moves the
+        // lower body's jerk a few percent either way (1008 to 1058 m/s^3 for moves of 1 to 12 m),
+        // hence the tolerances.
         [Test]
         public void InATurnedAndMovedTrackingSpaceTheBodyIsTheSame()
         {

@@ -23,6 +23,7 @@ namespace GeoPose.Core
             public TrackerFrame Scaled;     // at the training scale, floor at 0
             public double LastTime = double.NaN;
             public float HistoryScale = float.NaN;
+            public bool Rescaled;           // a new calibration since the last solve: no tick to blend from
             public double LastSolveTime = double.NaN;
             public bool Pending;
             // the last two model poses and the pose between them the rig is solved on
@@ -139,6 +140,7 @@ namespace GeoPose.Core
             {
                 _pipeline.Restart(avatar);
                 a.HistoryScale = s;
+                a.Rescaled = true;
             }
             a.Scaled = a.Trackers;
             a.Scaled.Head.Position = ToTraining(a.Trackers.Head.Position, floor, s);
@@ -162,7 +164,11 @@ namespace GeoPose.Core
                 if (!a.Pending) continue;
                 a.Pending = false;
                 AvatarPose model = _pipeline.Pose(i);
-                bool cut = restarted && (model.Time <= a.Latest.Time || model.Time - a.Latest.Time > _settings.Pipeline.MaxGapSeconds);
+                // The tick before a new calibration is at the old training scale, which is about the
+                // tracking origin: blending from it would move the body by the scale change times its
+                // distance from the origin.
+                bool cut = a.Rescaled || restarted && (model.Time <= a.Latest.Time || model.Time - a.Latest.Time > _settings.Pipeline.MaxGapSeconds);
+                a.Rescaled = false;
                 if (model.Steps != a.LatestSteps)
                 {
                     a.Previous.CopyFrom(cut || a.LatestSteps < 0 ? model : a.Latest);

@@ -62,6 +62,40 @@ namespace GeoPose.Core.Tests.Avatar
         }
 
         [Test]
+        public void FarFromTheTrackingOriginTheBodyIsTheSame()
+        {
+            // The training scale is taken about the tracking origin, so a new height calibration
+            // moves the model's pose by the scale change times its distance from the origin; the
+            // rig must not show it (it blended the last tick at the old scale into the first at the
+            // new: 0.75 m off for a frame at 12 m from the origin, and its stance planted elsewhere).
+            var frames = DriverRun.Replay();
+            var offset = new Vec3(10f, 0f, -7f);
+            var moved = new TrackerFrame[frames.Count];
+            for (int i = 0; i < frames.Count; i++)
+            {
+                moved[i] = frames[i];
+                moved[i].Head.Position += offset; moved[i].Left.Position += offset; moved[i].Right.Position += offset;
+            }
+            double eye = 0, hips = 0, bones = 0;
+            using (var a = DriverRun.Driver())
+            using (var b = DriverRun.Driver())
+            {
+                for (int i = 0; i < frames.Count; i++)
+                {
+                    RigPose pa = a.Step(frames[i]), pb = b.Step(moved[i]);
+                    eye = Math.Max(eye, Vec3.Distance(pa.EyePoint + offset, pb.EyePoint));
+                    hips = Math.Max(hips, Vec3.Distance(pa.HipsPosition + offset, pb.HipsPosition));
+                    for (int j = 0; j < pa.Positions.Length; j++) bones = Math.Max(bones, Vec3.Distance(pa.Positions[j] + offset, pb.Positions[j]));
+                }
+            }
+            TestContext.WriteLine($"12 m from the origin, worst frame: eyes {eye * 1000:0.000} mm, hips {hips * 1000:0.000} mm, any bone {bones * 1000:0.000} mm");
+            Assert.That(eye, Is.LessThanOrEqualTo(0.001), "eye point, m");
+            Assert.That(hips, Is.LessThanOrEqualTo(0.001), "hips, m");
+            // float rounding 12 m out can tip a step decision: a plant a few millimetres elsewhere
+            Assert.That(bones, Is.LessThanOrEqualTo(0.005), "any bone, m");
+        }
+
+        [Test]
         public void OffTheHeadShiftTheHipsAreTheModelsPelvisOnTheUsersScale()
         {
             // The head shift moves the body to the HMD; without it (and without the foot logic) the
