@@ -136,7 +136,7 @@ namespace GeoPose.Benchmarks
             var sb = new StringBuilder();
             sb.AppendLine("## The avatar driver (managed backend, streaming, one thread)");
             sb.AppendLine();
-            sb.AppendLine("AvatarDriver with the component's defaults: calibration, input scaling, guard, resampler, model, decode, smoothing, FK and the retarget solve (head shift, arm IK, ground contact, foot lock, floor clamp) on the canonical rig; DriverBenchmarks.");
+            sb.AppendLine("AvatarDriver with the component's defaults: calibration, input scaling, guard, resampler, input smoothing, model, decode, output smoothing, FK and the retarget solve (head shift, arm IK, ground contact, foot lock, floor clamp) on the canonical rig; DriverBenchmarks. Allocated B/op is BenchmarkDotNet's count: for an operation of a millisecond a quick run makes few operations per iteration, and the count then shows the harness's own allocations; `AvatarDriverTests.TheDriverAllocatesNothingPerFrame` counts the bytes of 600 frames of 1 and of " + DriverBenchmarks.Crowd + " avatars directly, and asserts 0.");
             sb.AppendLine();
             sb.AppendLine("| case | ms per frame | target | met | model alone, ms | driver / model | allocated B/op |");
             sb.AppendLine("|---|---|---|---|---|---|---|");

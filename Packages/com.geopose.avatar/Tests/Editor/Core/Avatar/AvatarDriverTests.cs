@@ -195,7 +195,7 @@ namespace GeoPose.Core.Tests.Avatar
         {
             var frames = DriverRun.Replay();
             using (var d = DriverRun.Driver(new AvatarDriverSettings { ApplyDeviceOffsets = true }))
-            using (var crowd = DriverRun.Driver(avatars: 4))
+            using (var crowd = DriverRun.Driver(avatars: 32))
             {
                 int k = 0;
                 Action frame = () =>
@@ -203,7 +203,7 @@ namespace GeoPose.Core.Tests.Avatar
                     TrackerFrame f = frames[k % frames.Count];
                     f.Time = k / 60.0; // keeps advancing while the recording loops
                     d.Step(f);
-                    for (int a = 0; a < 4; a++) crowd.Submit(a, f);
+                    for (int a = 0; a < 32; a++) crowd.Submit(a, f);
                     crowd.Update();
                     k++;
                 };
@@ -215,7 +215,7 @@ namespace GeoPose.Core.Tests.Avatar
                     for (int i = 0; i < 600; i++) frame();
                     best = Math.Min(best, before.Stop());
                 }
-                Assert.That(best, Is.EqualTo(0), "bytes over 600 frames (1 + 4 avatars)");
+                Assert.That(best, Is.EqualTo(0), "bytes over 600 frames (1 + 32 avatars)");
             }
         }
     }
