@@ -12,7 +12,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import recording_variants
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "Packages" / "com.geopose.avatar" / "Tests" / "Data~"
@@ -102,6 +101,22 @@ def ten_minutes(real: Path, out: Path) -> Path:
         k += 1
 
 
+def variants(recording: Path, out: Path) -> dict:
+    """`geopose variants` of a recording: {name: (csv path, what the variant is)}, from each file's
+    `# variant:` line."""
+    r = subprocess.run([sys.executable, "-m", "geopose", "variants", "--recording", str(Path(recording).resolve()),
+                        "--out", str(Path(out).resolve())],
+                       cwd=ROOT / "Packages" / "com.geopose.avatar" / "Training~", capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"driver-report: geopose variants exited {r.returncode}:\n{r.stderr[-2000:]}")
+    found = {}
+    for name in r.stdout.split():
+        path = out / f"{name}.csv"
+        note = next(ln for ln in path.read_text().splitlines() if ln.startswith("# variant:"))
+        found[name] = (path, note.split(":", 1)[1].strip())
+    return found
+
+
 def main(dll, real_dir, out_dir):
     cases = dict(CASES)
     reals = sorted(Path(real_dir).glob("*.csv*"))
@@ -123,9 +138,9 @@ def main(dll, real_dir, out_dir):
                 s = replay(dll, rec, None, Path(tmp) / f"conv-{c}", "--no-viewer", "--controllers", c)
                 report["conventions"][c] = {m: s[m] for m in MODES}
                 print(f"driver-report: --controllers {c} done", file=sys.stderr)
-            for v, path in recording_variants.write_all(rec, Path(tmp) / "variants").items():
+            for v, (path, what) in variants(rec, Path(tmp) / "variants").items():
                 s = replay(dll, path, None, Path(tmp) / f"variant-{v}", "--no-viewer")
-                report["variants"][v] = {"what": recording_variants.VARIANTS[v][1], **{m: s[m] for m in MODES}}
+                report["variants"][v] = {"what": what, **{m: s[m] for m in MODES}}
                 print(f"driver-report: variant {v} done", file=sys.stderr)
             long = ten_minutes(rec, Path(tmp) / "ten-minutes.csv")
             replay(dll, long, None, Path(tmp) / "ten-minutes")
@@ -150,7 +165,7 @@ def main(dll, real_dir, out_dir):
         md.append("")
     if report["variants"]:
         md += ["## The first real recording as other setups would record it", "",
-               f"`tools/recording_variants.py` writes {reals[0].name} again as each setup below would have "
+               f"`geopose variants` (Training~/geopose/variants.py) writes {reals[0].name} again as each setup below would have "
                "recorded the same session; each cell is streaming / windowed, the first four while the HMD is "
                "still, the targets in the header.", "",
                "| variant | " + " | ".join(label for label, _ in VARIANT_COLUMNS) + " |",

@@ -10,7 +10,7 @@ namespace GeoPose.Integration.Tests
 {
     /// <summary>
     /// The real headset recording as other setups would have recorded the same session
-    /// (tools/recording_variants.py: a tracking space turned and moved, a shorter and a taller player,
+    /// (`geopose variants`, Training~/geopose/variants.py: a tracking space turned and moved, a shorter and a taller player,
     /// noisier tracking, a 72 Hz clock), replayed with the component's defaults: the real-recording
     /// targets must hold on each, so that they are not a property of the one file they were measured
     /// on. Fails under CI=true when the recording is missing.
@@ -30,14 +30,16 @@ namespace GeoPose.Integration.Tests
         {
             RealRecordingTests.RequireRecording();
             _dir = ReplayCli.TempDir("variants");
-            var psi = new ProcessStartInfo("/usr/bin/python3") { RedirectStandardOutput = true, RedirectStandardError = true, UseShellExecute = false };
-            psi.ArgumentList.Add(Path.Combine(RepoPaths.Root, "tools", "recording_variants.py"));
-            psi.ArgumentList.Add(Recording);
-            psi.ArgumentList.Add(_dir);
+            var psi = new ProcessStartInfo("/usr/bin/python3")
+            {
+                RedirectStandardOutput = true, RedirectStandardError = true, UseShellExecute = false,
+                WorkingDirectory = Path.Combine(RepoPaths.Root, "Packages", "com.geopose.avatar", "Training~"),
+            };
+            foreach (string arg in new[] { "-m", "geopose", "variants", "--recording", Recording, "--out", _dir }) psi.ArgumentList.Add(arg);
             using var p = Process.Start(psi);
             string stdout = p.StandardOutput.ReadToEnd(), stderr = p.StandardError.ReadToEnd();
             p.WaitForExit();
-            Assert.That(p.ExitCode, Is.EqualTo(0), "recording_variants.py failed:\n" + stderr);
+            Assert.That(p.ExitCode, Is.EqualTo(0), "geopose variants failed:\n" + stderr);
             Assert.That(stdout.Split('\n', StringSplitOptions.RemoveEmptyEntries), Is.EqualTo(Variants), "the variants the tool writes");
         }
 

@@ -1,4 +1,4 @@
-"""`python3 -m geopose <command>`: prepare, inspect, train, ship, evaluate, ablation, export, golden, controller-prior, render, recording."""
+"""`python3 -m geopose <command>`: prepare, inspect, train, ship, evaluate, ablation, export, golden, controller-prior, render, recording, variants."""
 from __future__ import annotations
 
 import argparse
@@ -182,6 +182,16 @@ def _lost(v):
         raise SystemExit(f"recording: --lost AT SECONDS TRACKER: AT and SECONDS must be numbers, got {v[0]!r} {v[1]!r}")
 
 
+def _variants(a):
+    from .outputs import check_folder
+    from .variants import write_variants
+    if not Path(a.recording).is_file():
+        raise SystemExit(f"variants: --recording {a.recording} is not a file")
+    for name in write_variants(Path(a.recording), check_folder(Path(a.out), "variants: --out")):
+        print(name)
+    return 0
+
+
 def _recording(a):
     from .recording import HeadsetOptions, write_recording
     headset = HeadsetOptions(eye_height=a.eye_height, floor_offset=a.floor_offset, time_jitter=a.time_jitter,
@@ -331,6 +341,11 @@ def main(argv=None) -> int:
     s.add_argument("--out", required=True)
     s.add_argument("--frame", type=int, default=60)
     s.set_defaults(fn=_render)
+
+    s = sub.add_parser("variants", help="a real tracker CSV again as other setups would record it (variants.py)")
+    s.add_argument("--recording", required=True, help="tracker CSV (.csv or .csv.gz)")
+    s.add_argument("--out", required=True, help="folder for NAME.csv of each variant")
+    s.set_defaults(fn=_variants)
 
     s = sub.add_parser("recording", help="tracker CSV (+ ground truth) from a mocap clip")
     s.add_argument("--file", required=True)

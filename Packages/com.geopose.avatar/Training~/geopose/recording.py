@@ -126,6 +126,28 @@ def scale_for_eye_height(clip: F.Clip, target: float) -> float:
     return s
 
 
+def read_csv(path: Path):
+    """A tracker CSV (gzip when it ends in .gz) as (comment lines without their "# ", times (T,),
+    positions (T, 3, 3), quaternions (T, 3, 4)); the tracked columns, when present, are not read."""
+    import gzip
+    with (gzip.open(path, "rt") if path.suffix == ".gz" else open(path)) as fh:
+        lines = fh.read().splitlines()
+    comments = [ln[1:].strip() for ln in lines if ln.startswith("#")]
+    rows = []
+    body = [(n, ln) for n, ln in enumerate(lines, 1) if ln and not ln.startswith("#")][1:]   # after the header
+    for n, ln in body:
+        try:
+            rows.append([float(v) for v in ln.split(",")[:22]])
+        except ValueError as e:
+            raise SystemExit(f"{path}:{n}: {e}") from None
+        if len(rows[-1]) != 22:
+            raise SystemExit(f"{path}:{n}: {len(rows[-1])} columns, expected at least 22 ({','.join(HEADER[:22])})")
+    if not rows:
+        raise SystemExit(f"{path}: no tracker rows")
+    poses = np.array(rows)[:, 1:].reshape(-1, 3, 7)
+    return comments, np.array(rows)[:, 0], poses[..., :3].copy(), poses[..., 3:].copy()
+
+
 def write_csv(path: Path, times, pos, quat, comment: str, tracked=None, decimals: int = 6):
     n = len(times)
     tracked = np.ones((n, 3)) if tracked is None else tracked

@@ -84,3 +84,38 @@ def test_bad_options_are_named():
         HeadsetOptions(eye_height=3.0)
     with pytest.raises(SystemExit, match="--lost tracker 'nose'"):
         HeadsetOptions(lost=(0.0, 1.0, "nose"))
+
+
+def test_the_variants_are_the_same_session_turned_scaled_noisier_and_resampled(tmp_path):
+    from geopose import geometry as g
+    from geopose.recording import read_csv, write_csv
+    from geopose.variants import MOVE_M, TURN_DEG, write_variants
+    t = np.array([0.0, 0.0, 0.011, 0.022, 0.034, 0.045])       # a repeated first stamp, 90 Hz-ish
+    p = np.array([[[0.1, 1.7, 0.2], [-0.3, 1.2, 0.4], [0.3, 1.2, 0.4]]]) + 0.01 * np.arange(6)[:, None, None]
+    q = g.mat_to_quat(g.axis_angle(np.broadcast_to(np.array([0.2, 1.0, 0.1]), (6, 3, 3)),
+                                   np.linspace(0.0, 0.5, 6)[:, None] + np.array([0.0, 1.0, 2.0])))
+    src = tmp_path / "session.csv"
+    write_csv(src, t, p, q, "a session")
+    comments, t2, p2, q2 = read_csv(src)
+    assert comments == ["a session"] and np.allclose(t2, t) and np.allclose(p2, p, atol=1e-6) and np.allclose(q2, q, atol=1e-6)
+    v = write_variants(src, tmp_path / "v")
+    assert list(v) == ["turned", "shorter", "taller", "noisier", "72hz"]
+    read = {k: read_csv(path) for k, path in v.items()}
+    # turned: every distance between trackers kept, the head turned by the angle about +Y and moved
+    _, _, pt, qt = read["turned"]
+    assert np.allclose(np.linalg.norm(pt[:, 1] - pt[:, 0], axis=-1), np.linalg.norm(p[:, 1] - p[:, 0], axis=-1), atol=1e-5)
+    r = g.rot_y(np.radians(TURN_DEG))
+    assert np.allclose(pt[:, 0], p[:, 0] @ r.T + np.array(MOVE_M), atol=1e-5)
+    assert np.allclose(np.degrees(g.angle_between(g.quat_to_mat(qt), r @ g.quat_to_mat(q))), 0.0, atol=1e-3)
+    assert read["turned"][0][-1].startswith("variant: the tracking space turned")
+    # shorter: about the floor point under the first HMD pose, heights scaled
+    _, _, ps, _ = read["shorter"]
+    assert np.allclose(ps[:, :, 1], 0.85 * p[:, :, 1], atol=1e-5)
+    assert np.allclose(ps[0, 0] * [1, 0, 1], p[0, 0] * [1, 0, 1], atol=1e-6)
+    # noisier: about 1 mm per axis
+    _, _, pn, _ = read["noisier"]
+    assert 0.0002 < np.std(pn - p) < 0.003
+    # 72hz: uniform stamps from the first to the last, the start pose kept
+    _, t72, p72, _ = read["72hz"]
+    assert np.allclose(np.diff(t72), 1.0 / 72.0, atol=2e-6) and t72[-1] <= t[-1]
+    assert np.allclose(p72[0], p[0], atol=1e-6)
