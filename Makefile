@@ -151,7 +151,7 @@ NOTE_ABLATION = Each numbered row adds changes to the row above, all at 600 iter
 # The runtime's one-euro settings, of the input filter (on the trackers the network reads) and of
 # the output filter, on the shipped network's validation runs, clean and under tracker noise.
 smoothing-sweep: setup-python prepare
-	$(GEOPOSE) smoothing-sweep --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose.pt" --config configs/geopose.json --min-cutoff 4 2 1.5 --beta 0.7 3 5 --derivative-cutoff 1 --input-min-cutoff 1 2 4 --input-beta 3 5 10 --input-derivative-cutoff 1 --out "$(REPORT)/smoothing-validation.md" --command "make smoothing-sweep"
+	$(GEOPOSE) smoothing-sweep --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose.pt" --config configs/geopose.json --min-cutoff 4 2 1.5 1 --beta 0.7 3 5 --derivative-cutoff 1 --input-min-cutoff 0.5 1 2 4 --input-beta 3 5 10 --input-derivative-cutoff 1 --out "$(REPORT)/smoothing-validation.md" --command "make smoothing-sweep"
 
 evaluate: setup-python prepare
 	$(GEOPOSE) evaluate --dataset "$(DATASET_ALL)" --model "$(SHIP_CKPT)/geopose.pt" --head-world "$(SHIP_CKPT)/head-world-shipped.pt" --split people --report "$(REPORT)" --command "make evaluate" --note "$(NOTE_PEOPLE)"

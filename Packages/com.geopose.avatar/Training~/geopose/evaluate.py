@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -611,8 +611,51 @@ def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: 
                         pp, pr = smooth_pose(pp, pr, ds.offsets[c], 1.0 / RATE_HZ, s)
                     series.append(MX.per_frame(pp, pr, tp, tr))
                 joined = {k: np.concatenate([d[k] for d in series]) for k in series[0]}
-                rows.append({"input": pre, "smoothing": s, "noisy": noisy, **MX.summarize(joined)})
+                rows.append({"input": pre, "smoothing": s, "noisy": noisy, **MX.summarize(joined),
+                             "run_jitter": np.array([np.nansum(d["jitter"]) for d in series]),
+                             "run_jitter_truth": np.array([np.nansum(d["jitter_truth"]) for d in series]),
+                             "run_person": [f"{ds.clips[c]['dataset']}/{ds.clips[c]['subject']}" for _, _, c in runs]})
     return rows
+
+
+# The aim for the body a user sees under tracker noise: its jitter through the runtime's smoothing
+# at most this many times the true motion's.
+JITTER_AIM = 1.2
+
+
+def jitter_ratio_over_people(row: dict, q: float = 0.95, draws: int = 2000, seed: int = 0) -> float:
+    """The q-quantile of a sweep row's jitter / truth jitter over validation sets drawn person by
+    person: within each dataset its validation people (CMU subject, HDM05 actor, ReActIdle person,
+    `run_person` "dataset/subject") drawn again with replacement, as many as it has, each bringing
+    all of their runs. The test sides are people the network never saw (or their other trials),
+    taken dataset by dataset, and the ratio moves more from one person to the next than from one
+    run to the next, so a setting is judged by how the ratio spreads over people."""
+    people = sorted(set(row["run_person"]))
+    idx = {p: i for i, p in enumerate(people)}
+    of = np.array([idx[p] for p in row["run_person"]])
+    jit = np.bincount(of, row["run_jitter"], len(people))
+    tru = np.bincount(of, row["run_jitter_truth"], len(people))
+    rng = np.random.default_rng(seed)
+    groups = {}
+    for i, p in enumerate(people):
+        groups.setdefault(p.split("/")[0], []).append(i)
+    pick = np.concatenate([np.asarray(g)[rng.integers(0, len(g), (draws, len(g)))] for g in groups.values()], axis=1)
+    return float(np.quantile(jit[pick].sum(1) / np.maximum(tru[pick].sum(1), 1e-12), q))
+
+
+def _people_count(keys) -> str:
+    per = {}
+    for k in sorted(set(keys)):
+        per[k.split("/")[0]] = per.get(k.split("/")[0], 0) + 1
+    return ", ".join(f"{d} {n}" for d, n in per.items()) + " people"
+
+
+def pick_smoothing(rows: list, aim: float = JITTER_AIM):
+    """The runtime's default pair: of the noisy rows whose jitter ratio stays within the aim for 95 %
+    of the validation sets drawn by person (jitter_ratio_over_people), the least root error
+    (rootPE: the pelvis is what smoothing drags). None when no row keeps the aim."""
+    ok = [r for r in rows if r["noisy"] and r["smoothing"] is not None and jitter_ratio_over_people(r) <= aim]
+    return min(ok, key=lambda r: r["root_pe"]) if ok else None
 
 
 def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) -> Path:
@@ -621,18 +664,45 @@ def sweep_report(rows: list, out: Path, command: str, noise: Noise = Noise()) ->
           f"runtime's one-euro filter on the trackers the network reads (raw: none), output: the same filter "
           f"on the decoded pose, with each setting (min cutoff Hz / beta / derivative cutoff Hz); noisy: "
           f"{noise.m * 1000:g} mm / {noise.deg:g} deg white tracker noise and a {noise.lag_frames}-frame lag, "
-          "scored against the un-noised truth. Jitter: mean jerk of the joints (m/s^3).", "",
-          "| input | output | noisy | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg "
-          "| jitter | truth jitter | jitter / truth |", "|---|---|---|---|---|---|---|---|---|---|"]
+          "scored against the un-noised truth. Jitter: mean jerk of the joints (m/s^3); over people: the "
+          f"95th percentile of jitter / truth over validation sets drawn again person by person within each "
+          f"dataset (`jitter_ratio_over_people`; {_people_count(rows[0]['run_person'])}).", ""]
     def name(s):
         return "raw" if s is None else f"{s.min_cutoff_hz:g} / {s.beta:g} / {s.derivative_cutoff_hz:g}"
+    best = pick_smoothing(rows)
+    md += [f"**The runtime's defaults** (`pick_smoothing`: of the noisy rows whose jitter / truth over "
+           f"people stays within {JITTER_AIM:g}, the least rootPE): "
+           + (f"input {name(best['input'])}, output {name(best['smoothing'])}: jitter / truth {best['jitter'] / best['jitter_truth']:.2f}, "
+              f"over people {jitter_ratio_over_people(best):.2f}, rootPE {best['root_pe']:.3f} cm."
+              if best else "none: no row keeps the aim."), "",
+           "| input | output | noisy | MPJPE cm | MPJRE deg | rootPE cm | rootRE deg "
+           "| jitter | truth jitter | jitter / truth | over people |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         md.append(f"| {name(r['input'])} | {name(r['smoothing'])} | {'yes' if r['noisy'] else 'no'} | "
                   + " | ".join(f"{r[k]:.2f}" for k in HEADLINE)
-                  + f" | {r['jitter']:.0f} | {r['jitter_truth']:.0f} | {r['jitter'] / r['jitter_truth']:.2f} |")
+                  + f" | {r['jitter']:.0f} | {r['jitter_truth']:.0f} | {r['jitter'] / r['jitter_truth']:.2f} | "
+                  + (f"{jitter_ratio_over_people(r):.2f} |" if r["noisy"] else "|"))
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(md) + "\n")
+    # Every row scores the same validation runs, so their people are written once.
+    out.with_suffix(".json").write_text(jsonio.dumps_report(
+        {"command": command, "aim": JITTER_AIM, "run_person": rows[0]["run_person"], "rows": [
+            {**{k: v for k, v in r.items() if k != "run_person"},
+             # per-run sums of m/s^3 over hundreds of frames: a tenth is far below what the ratio reads
+             "run_jitter": np.round(r["run_jitter"], 1), "run_jitter_truth": np.round(r["run_jitter_truth"], 1),
+             "input": None if r["input"] is None else asdict(r["input"]),
+             "smoothing": None if r["smoothing"] is None else asdict(r["smoothing"])} for r in rows]}) + "\n")
     return out
+
+
+def read_sweep(path: Path) -> list:
+    """The rows a sweep report's JSON twin holds, as smoothing_sweep returned them."""
+    d = json.loads(Path(path).read_text())
+    return [{**r, "input": None if r["input"] is None else Smoothing(**r["input"]),
+             "smoothing": None if r["smoothing"] is None else Smoothing(**r["smoothing"]),
+             "run_person": d["run_person"],
+             "run_jitter": np.asarray(r["run_jitter"], float), "run_jitter_truth": np.asarray(r["run_jitter_truth"], float)}
+            for r in d["rows"]]
 
 
 PROTOCOL_METHODS = ("geopose-streaming", "geopose-streaming-smoothed", "baseline-head-world-streaming",

@@ -7,8 +7,10 @@ Tracker noise reaches the network's output amplified (its jerk rises about fivef
 the input filter works on three smooth tracker paths instead of a body of 22 joints. Only the
 network's copy of the trackers is filtered; the rig's IK keeps the raw poses so that the eyes and
 hands stay on the devices. The two default settings are one pair, chosen together on the shipped
-network's validation runs under tracker noise (`make smoothing-sweep`): of the pairs whose jitter
-stays within the true motion's, the one with the least root error.
+network's validation runs under tracker noise (`make smoothing-sweep`, evaluate.pick_smoothing): of
+the pairs whose jitter stays within 1.2 times the true motion's for 95 % of the validation sets drawn
+again person by person, the one with the least root error (tests/test_evaluate.py holds these
+defaults to that pick).
 
 Per avatar the pipeline filters three things before forward kinematics: the pelvis world position,
 the pelvis world rotation and each joint's local rotation. A rotation is filtered by slerp with the
@@ -30,7 +32,7 @@ from .constants import RATE_HZ
 @dataclass(frozen=True)
 class Smoothing:
     """PipelineSettings' defaults (SmoothingMinCutoffHz, SmoothingBeta, SmoothingDerivativeCutoffHz)."""
-    min_cutoff_hz: float = 1.5
+    min_cutoff_hz: float = 1.0
     beta: float = 3.0
     derivative_cutoff_hz: float = 1.0
 
@@ -39,7 +41,7 @@ class Smoothing:
 # InputSmoothingBeta, InputSmoothingDerivativeCutoffHz): the filter on each tracker before the avatar
 # frame and the features, on by default.
 INPUT_ON = True
-INPUT = Smoothing(min_cutoff_hz=1.0, beta=5.0, derivative_cutoff_hz=1.0)
+INPUT = Smoothing(min_cutoff_hz=0.5, beta=3.0, derivative_cutoff_hz=1.0)
 
 
 def alpha(cutoff_hz, dt: float):

@@ -1,5 +1,6 @@
 """evaluate: the report holds both modes, both baselines, per-dataset and per-category rows."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -136,6 +137,10 @@ def test_smoothing_sweep_scores_each_setting_clean_and_noisy(small_dataset, tiny
     assert jitter[("raw", "1", "yes")] < jitter[("raw", "4", "yes")] < jitter[("raw", "raw", "yes")]
     assert jitter[("raw", "raw", "yes")] > jitter[("raw", "raw", "no")]
     assert jitter[("2 / 3 / 1", "raw", "yes")] < jitter[("raw", "raw", "yes")]
+    from geopose.evaluate import read_sweep
+    back = read_sweep(out.with_suffix(".json"))
+    assert len(back) == 12 and {r["smoothing"].min_cutoff_hz for r in back if r["smoothing"]} == {4.0, 1.0}
+    assert all(len(r["run_person"]) == len(r["run_jitter"]) > 0 for r in back)
 
 
 @pytest.mark.parametrize("flag,value", [("--min-cutoff", "0"), ("--beta", "-1"), ("--derivative-cutoff", "nan")])
@@ -225,3 +230,47 @@ def test_protocols_side_by_side(small_dataset, tiny_model, tmp_path):
     assert len([x for x in t if "below baseline b in a turned tracking space" in x["target"]]) == 4
     with pytest.raises(SystemExit, match="report-people.json not found"):
         main(["protocols", "--report", str(tmp_path), "--splits", "people"])
+
+
+def _sweep_row(noisy, root_pe, people, jitter, truth, smoothing="s"):
+    return {"noisy": noisy, "smoothing": smoothing, "input": None, "root_pe": root_pe, "jitter": sum(jitter),
+            "jitter_truth": sum(truth), "run_person": people, "run_jitter": np.array(jitter, float),
+            "run_jitter_truth": np.array(truth, float)}
+
+
+def test_the_jitter_ratio_is_judged_over_people_drawn_again():
+    from geopose.evaluate import jitter_ratio_over_people
+    # Person A (two runs, 10 / 10 in all) and person B (30 / 10). Drawing two people with
+    # replacement: AA 1.0 (1/4), AB 2.0 (1/2), BB 3.0 (1/4); the 95th percentile is BB's 3.0, the
+    # 20th AA's 1.0, the median AB's 2.0.
+    row = _sweep_row(True, 1.0, ["D/A", "D/B", "D/A"], [4.0, 30.0, 6.0], [5.0, 10.0, 5.0])
+    assert jitter_ratio_over_people(row) == pytest.approx(3.0)
+    assert jitter_ratio_over_people(row, q=0.2) == pytest.approx(1.0)
+    assert jitter_ratio_over_people(row, q=0.5) == pytest.approx(2.0)
+    # People are drawn within their dataset: a second dataset's one person (E/C, 10 / 10) is in
+    # every draw, so the ratios are (20 + 10) / 30 = 1, 50 / 30, 70 / 30.
+    row = _sweep_row(True, 1.0, ["D/A", "D/B", "E/C"], [10.0, 30.0, 10.0], [10.0, 10.0, 10.0])
+    assert jitter_ratio_over_people(row) == pytest.approx(70 / 30)
+    assert jitter_ratio_over_people(row, q=0.2) == pytest.approx(1.0)
+
+
+def test_the_default_pair_is_the_least_root_error_within_the_aim_over_people():
+    from geopose.evaluate import pick_smoothing
+    steady = _sweep_row(True, 6.5, ["D/A", "D/B"], [10.0, 11.0], [10.0, 10.0], "steady")        # 1.1 at worst
+    lagging = _sweep_row(True, 7.0, ["D/A", "D/B"], [5.0, 5.0], [10.0, 10.0], "lagging")        # 0.5
+    loose = _sweep_row(True, 6.0, ["D/A", "D/B"], [10.0, 14.0], [10.0, 10.0], "loose")          # 1.4 at worst
+    clean = _sweep_row(False, 5.0, ["D/A", "D/B"], [1.0, 1.0], [10.0, 10.0], "clean")          # not under noise
+    raw = _sweep_row(True, 5.5, ["D/A", "D/B"], [1.0, 1.0], [10.0, 10.0], None)                # no output filter
+    assert pick_smoothing([steady, lagging, loose, clean, raw])["smoothing"] == "steady"
+    assert pick_smoothing([loose, clean]) is None
+
+
+def test_the_runtime_defaults_are_the_sweeps_pick():
+    """smoothing.py's pair (and through golden-frame.json the C# PipelineSettings') is what
+    pick_smoothing takes from the committed sweep (`make smoothing-sweep`)."""
+    from geopose.evaluate import pick_smoothing, read_sweep
+    from geopose.smoothing import INPUT, INPUT_ON, Smoothing
+    sweep = Path(__file__).resolve().parents[2] / "Documentation~" / "evaluation" / "smoothing-validation.json"
+    best = pick_smoothing(read_sweep(sweep))
+    assert best is not None
+    assert (best["input"], best["smoothing"]) == ((INPUT if INPUT_ON else None), Smoothing())

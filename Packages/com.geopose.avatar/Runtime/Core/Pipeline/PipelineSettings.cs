@@ -49,7 +49,7 @@ namespace GeoPose.Core
         /// </summary>
         public bool Smoothing = true;
         /// <summary>One-euro minimum cutoff, Hz: lower = smoother at rest, more lag.</summary>
-        public float SmoothingMinCutoffHz = 1.5f;
+        public float SmoothingMinCutoffHz = 1f;
         /// <summary>Range of <see cref="SmoothingMinCutoffHz"/>, Hz.</summary>
         public const float SmoothingMinCutoffHzMin = 0.01f, SmoothingMinCutoffHzMax = 100f;
         /// <summary>One-euro speed coefficient: higher = less lag in fast motion.</summary>
@@ -65,17 +65,18 @@ namespace GeoPose.Core
         /// avatar frame and the model's features. Tracker noise reaches the model's output amplified, so
         /// on noisy trackers it is taken out here, on three smooth paths, rather than only on the body. On
         /// by default, with the output filter's defaults the pair chosen under tracker noise: of the pairs
-        /// whose body jerks no more than the true motion, the one with the least pelvis error. Turning it
+        /// whose body jerks at most 1.2 times as much as the true motion for 95 % of the validation sets
+        /// drawn person by person, the one with the least pelvis error. Turning it
         /// off leaves the output filter alone, tuned for this pair. The rig's IK always places the head
         /// and hands on the raw trackers.
         /// </summary>
         public bool InputSmoothing = true;
         /// <summary>Input filter's minimum cutoff, Hz: lower = steadier body under tracker noise, more lag.</summary>
-        public float InputSmoothingMinCutoffHz = 1f;
+        public float InputSmoothingMinCutoffHz = 0.5f;
         /// <summary>Range of <see cref="InputSmoothingMinCutoffHz"/>: the output filter's.</summary>
         public const float InputSmoothingMinCutoffHzMin = SmoothingMinCutoffHzMin, InputSmoothingMinCutoffHzMax = SmoothingMinCutoffHzMax;
         /// <summary>Input filter's speed coefficient (per m/s and per rad/s): higher = less lag in fast motion.</summary>
-        public float InputSmoothingBeta = 5f;
+        public float InputSmoothingBeta = 3f;
         /// <summary>Range of <see cref="InputSmoothingBeta"/>: the output filter's.</summary>
         public const float InputSmoothingBetaMin = SmoothingBetaMin, InputSmoothingBetaMax = SmoothingBetaMax;
         /// <summary>Input filter's derivative cutoff, Hz.</summary>
