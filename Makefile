@@ -11,7 +11,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares
+.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares heading-history
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -181,6 +181,15 @@ dataset-shares: setup-python prepare
 	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose-reactidle-fifth/best.pt" --out "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" --dataset "$(DATASET_ALL)"
 	for s in people trials-strict; do \
 	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name dataset-shares-$$s --command "make dataset-shares" --note "$(NOTE_SHARES)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" || exit 1; done
+
+# The heading history (Documentation~/evaluation/heading-history-*.md): the shipped recipe
+# with X also carrying where the head has been facing over 0.5 and 2 s (features.heading_history).
+NOTE_HISTORY = Both rows: the shipped recipe (configs/geopose.json: 3100 iterations of 256 on the shipped split, grip offsets, tracker noise and the arm composition), each checkpoint chosen on validation (the same validation runs for both). geopose: the shipped network, X the 27 tracker columns in the avatar frame. geopose-heading-history: configs/geopose-heading-history.json, X with 4 more columns, the (sin, cos) of the angle from the heading to its exponential average over 0.5 s and over 2 s (features.heading_history). One seed each.
+heading-history: setup-python prepare
+	$(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/geopose-heading-history" --config configs/geopose-heading-history.json
+	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose-heading-history/best.pt" --out "$(SHIP_CKPT)/geopose-heading-history.pt" --dataset "$(DATASET_ALL)"
+	for s in people trials-strict; do \
+	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name heading-history-$$s --command "make heading-history" --note "$(NOTE_HISTORY)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-heading-history.pt" || exit 1; done
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.

@@ -51,9 +51,14 @@ def mirror_points() -> np.ndarray:
     return np.array([sk.INDEX[_mirror_joint(n)] for n in sk.POINTS])
 
 
+# A left-right mirror turns the heading the other way: the sines change sign.
+HISTORY_MIRROR = torch.tensor([-1.0, 1.0] * 4)
+
+
 def mirror_arrays(x: np.ndarray, y: np.ndarray):
     xi, xs, yi, ys = mirror_maps()
-    return x[..., xi] * xs, y[..., yi] * ys
+    hist = x[..., sk.X_DIM:] * HISTORY_MIRROR.numpy()[:x.shape[-1] - sk.X_DIM]
+    return np.concatenate([x[..., :sk.X_DIM][..., xi] * xs, hist], axis=-1), y[..., yi] * ys
 
 
 @dataclass
@@ -99,14 +104,18 @@ class SequenceAugmenter:
         self.grip_r[rows] = _random_rotations((n, 2), np.radians(c.grip_deg), g)
 
     def __call__(self, x: torch.Tensor, y: torch.Tensor):
-        """Raw x [B, T, 27], y [B, T, 111] -> augmented copies."""
+        """Raw x [B, T, 27 (+ the heading history)], y [B, T, 111] -> augmented copies. The history
+        (features.heading_history) is the head's, which grip and noise leave alone; a mirror turns
+        its angles the other way."""
         c = self.cfg
         if not c.active:
             return x, y
+        x, hist = x[..., :sk.X_DIM], x[..., sk.X_DIM:]
         if self.flip.any():
             f = self.flip[:, None, None]
             x = torch.where(f, x[..., self.xi] * self.xs, x)
             y = torch.where(f, y[..., self.yi] * self.ys, y)
+            hist = torch.where(f, hist * HISTORY_MIRROR[:hist.shape[-1]], hist)
         b, t, _ = x.shape
         tr = x.reshape(b, t, 3, 9)
         p, r = tr[..., 0:3], _sixd_to_mat(tr[..., 3:9])
@@ -117,9 +126,9 @@ class SequenceAugmenter:
             r = torch.cat([r[:, :, :1], rc @ self.grip_r[:, None]], 2)
         p, r = tracker_noise(p, r, c.noise_m, c.noise_deg, self.gen)
         s = self.scale[:, None, None, None]
-        x = torch.cat([p * s, r[..., :, 0], r[..., :, 1]], -1).reshape(b, t, 27)
+        x = torch.cat([p * s, r[..., :, 0], r[..., :, 1]], -1).reshape(b, t, sk.X_DIM)
         y = torch.cat([y[..., 0:3] * self.scale[:, None, None], y[..., 3:]], -1)
-        return x, y
+        return torch.cat([x, hist], -1), y
 
 
 def tracker_noise(p: torch.Tensor, r: torch.Tensor, noise_m: float, noise_deg: float, gen: torch.Generator):
@@ -236,8 +245,10 @@ class ArmComposer:
     reference frame `frame` (train.load_arrays); the composed rows are re-expressed in it."""
 
     def __init__(self, cfg: ArmConfig, y, origin, m, offsets, clip_of_frame, runs, length: int, batch: int,
-                 rng: np.random.Generator, frame: str = "avatar"):
+                 rng: np.random.Generator, frame: str = "avatar", history=None):
         self.cfg, self.rng, self.frame = cfg, rng, frame
+        # The composed body's head is the standing clip's, so its heading history is that clip's.
+        self.history = history if history is not None and history.shape[-1] > 0 else None
         self.y, self.origin, self.m, self.offsets, self.clip_of = y, origin, m, offsets, clip_of_frame
         self.starts = standing_starts(y, origin, m, offsets, runs, length, cfg.still_m_per_s) if cfg.p > 0 else None
         if cfg.p > 0 and len(self.starts) == 0:
@@ -263,10 +274,12 @@ class ArmComposer:
         t = x.shape[1]
         for r in np.flatnonzero(self.on):
             idx = self.body[r] + np.arange(t)
-            clip = compose_arms(x[r].numpy(), y[r].numpy(), self.y[idx], self.origin[idx], self.m[idx],
+            clip = compose_arms(x[r, :, :sk.X_DIM].numpy(), y[r].numpy(), self.y[idx], self.origin[idx], self.m[idx],
                                 self.offsets[self.clip_of[idx[0]]])
             xc, yc, o, mm = F.features(clip)
             xc, yc = F.reframe(xc, yc, o, mm, self.frame)
+            if self.history is not None:
+                xc = np.concatenate([xc, self.history[idx]], axis=-1)
             x[r], y[r] = torch.from_numpy(xc.astype(np.float32)), torch.from_numpy(yc.astype(np.float32))
         self.body[self.on] += t
         return x, y

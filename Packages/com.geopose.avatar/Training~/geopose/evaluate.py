@@ -32,7 +32,7 @@ from . import skeleton as sk
 from .augment import tracker_noise
 from .dataset import Dataset, prepare
 from .constants import RATE_HZ
-from .inference import run_streaming, run_windowed
+from .inference import network_x, run_streaming, run_windowed
 from .outputs import check_folder, plain_name
 from .smoothing import INPUT, INPUT_ON, Smoothing, smooth_pose, smooth_trackers
 
@@ -197,13 +197,12 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
         by_clip.setdefault(c, []).append((s, e))
     clips = sorted(by_clip)
     t0 = time.time()
-    xs = [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips]
-    stream = run_streaming(net, xs)
-    require_finite_predictions(str(model_path), stream, clips, ds)
     sl_of = [slice(ds.starts[c], ds.starts[c + 1]) for c in clips]
+    stream = run_streaming(net, [network_x(net, ds.x[sl], ds.m[sl]) for sl in sl_of])
+    require_finite_predictions(str(model_path), stream, clips, ds)
 
     def run(network, name, inputs):
-        y = run_streaming(network, [n[0] for n in inputs])
+        y = run_streaming(network, [network_x(network, x, m) for x, _, m in inputs])
         require_finite_predictions(name, y, clips, ds)
         return y
     # The runtime's defaults: its input filter (when on by default) on the trackers the network and
@@ -247,7 +246,7 @@ def evaluate(ds: Dataset, model_path: Path, split: str, head_world: Path | None 
                  "baseline-hung-pelvis": (baseline_hung(x[frames], ratio), o, mm)}
         preds["geopose-streaming-output-smoothed"] = preds["geopose-streaming"]
         if windowed:
-            preds["geopose-windowed"] = (run_windowed(net, x, frames), o, mm)
+            preds["geopose-windowed"] = (run_windowed(net, network_x(net, x, m), frames), o, mm)
         if noisy:
             preds["geopose-streaming-noisy"] = preds["geopose-streaming-noisy-output-smoothed"] = at(stream_n, nz)
             preds["geopose-streaming-noisy-smoothed"] = at(stream_ns, nzs)
@@ -330,7 +329,8 @@ def per_joint_errors(ds: Dataset, model_path: Path, split: str):
     for c, s, e in segs:
         by_clip.setdefault(c, []).append((s, e))
     clips = sorted(by_clip)
-    stream = run_streaming(net, [ds.x[ds.starts[c]:ds.starts[c + 1]] for c in clips])
+    stream = run_streaming(net, [network_x(net, ds.x[ds.starts[c]:ds.starts[c + 1]], ds.m[ds.starts[c]:ds.starts[c + 1]])
+                                 for c in clips])
     errs = []
     for i, c in enumerate(clips):
         frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
@@ -602,7 +602,7 @@ def smoothing_sweep(ds: Dataset, model_path: Path, config_path: Path, settings: 
                 fed = [clean_inputs(ds.x[a:b], ds.origin[a:b], ds.m[a:b], False, pre) for a, b, _ in runs]
             else:
                 fed = [(ds.x[a:b], ds.origin[a:b], ds.m[a:b]) for a, b, _ in runs]
-            preds = run_streaming(net, [x for x, _, _ in fed])
+            preds = run_streaming(net, [network_x(net, x, m) for x, _, m in fed])
             decoded = [F.decode_y(y, o, m, ds.offsets[c]) for y, (_, o, m), (_, _, c) in zip(preds, fed, runs)]
             for s in [None] + list(settings):
                 series = []

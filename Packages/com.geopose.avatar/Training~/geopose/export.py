@@ -109,6 +109,10 @@ def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed:
     model files, which the checksum file must match, as they were. ``dataset``: the prepared
     dataset a checkpoint without a data record was trained on (train.data_record)."""
     net = model_from_checkpoint(checkpoint)      # refuses NaN / inf / absurd parameters and buffers by name
+    if net.cfg.heading_history_s:
+        raise SystemExit(f"export: {checkpoint} reads the heading history ({net.cfg.x_dim} input columns, "
+                         f"heading_history_s {list(net.cfg.heading_history_s)}); the runtime computes the "
+                         f"{sk.X_DIM} tracker columns only, so this network can be evaluated but not exported")
     n, hdim = net.n_units, net.cfg.lstm_hidden
     win, stream = Windowed(net).eval(), Streaming(net).eval()
     x = torch.zeros(2, net.window, sk.X_DIM) + net.x_mean

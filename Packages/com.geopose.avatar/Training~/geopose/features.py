@@ -177,6 +177,39 @@ def encode_x(tracker_pos, tracker_rot, origin, m) -> np.ndarray:
     return np.concatenate([pa, g.sixd_encode(ra)], axis=-1).reshape(len(origin), sk.X_DIM)
 
 
+HISTORY_DIM = 2   # columns of heading_history per time constant, appended to X (ModelConfig.heading_history_s)
+
+
+def heading_history(m: np.ndarray, rate_hz: float, tau_s, previous=None):
+    """(T, 2 K) per frame, in the current avatar frame: for each time constant tau_s[k], the
+    (sin, cos) of the angle from the heading to an exponential average of the headings over tau_s[k]
+    seconds. The avatar frame turns with the head, so its own X cannot say where the head has been
+    facing, which the pelvis's facing follows. An average, not a turn rate, because tracker noise
+    differentiated at 60 Hz would drown a turn rate.
+
+    m (T, 3, 3): the avatar frames of one continuous stream. previous: the K averages (horizontal
+    unit vectors) after the frame before m[0], or None at a stream's start (each average starts at
+    the first heading). Returns (H, the K averages after the last frame)."""
+    m = np.asarray(m, np.float64)
+    taus = np.asarray(tau_s, np.float64).reshape(-1)
+    alpha = 1.0 - np.exp(-1.0 / (rate_hz * taus))
+    z = m[:, 2]
+    avg = np.repeat(z[:1], len(taus), axis=0) if previous is None else np.array(previous, np.float64)
+    out = np.empty((len(m), HISTORY_DIM * len(taus)))
+    for t in range(len(m)):
+        avg = (1.0 - alpha[:, None]) * avg + alpha[:, None] * z[t]
+        avg = avg / np.maximum(np.linalg.norm(avg, axis=-1, keepdims=True), 1e-9)
+        out[t, 0::2] = avg @ m[t, 0]
+        out[t, 1::2] = avg @ m[t, 2]
+    return out, avg
+
+
+def history_columns(m: np.ndarray, clip_starts, rate_hz: float, tau_s) -> np.ndarray:
+    """heading_history over each clip of a concatenation (clip_starts: each clip's first row)."""
+    bounds = sorted(set(int(b) for b in clip_starts) | {0, len(m)})
+    return np.concatenate([heading_history(m[a:b], rate_hz, tau_s)[0] for a, b in zip(bounds[:-1], bounds[1:])])
+
+
 def encode_y(clip: Clip, origin, m) -> np.ndarray:
     """Y (T, 111): pelvis p_a, 6D(R_a(pelvis)), then 6D of the 17 local rotations."""
     loc = local_rotations(clip.rotations)

@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
+from . import features as F
 from . import skeleton as sk
 
 
@@ -28,6 +29,19 @@ class ModelConfig:
     lstm_hidden: int = 100
     unit_fc: int = 150
     final_fc: int = 256
+    # Time constants (s) of features.heading_history, whose columns follow X's 27 tracker columns.
+    heading_history_s: tuple = ()
+
+    def __post_init__(self):
+        self.heading_history_s = tuple(float(t) for t in self.heading_history_s)
+        want = sk.X_DIM + F.HISTORY_DIM * len(self.heading_history_s)
+        if self.x_dim != want:
+            raise ValueError(f"ModelConfig: x_dim {self.x_dim} with heading_history_s {self.heading_history_s} "
+                             f"(expected {want})")
+
+    @classmethod
+    def for_history(cls, heading_history_s) -> "ModelConfig":
+        return cls(x_dim=sk.X_DIM + F.HISTORY_DIM * len(heading_history_s), heading_history_s=tuple(heading_history_s))
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -20,6 +20,8 @@ import torch
 from . import features as F
 from . import jsonio
 from . import metrics as MX
+from . import skeleton as sk
+from .constants import RATE_HZ
 from .augment import ArmComposer, ArmConfig, AugmentConfig, SequenceAugmenter, mirror_arrays
 from .dataset import Dataset
 from .inference import run_streaming
@@ -72,6 +74,8 @@ class TrainConfig:
     noise_deg: float = 0.0        # ... and rotation (deg)
     weight_decay: float = 0.0     # Adam weight decay (L2)
     arms: dict = field(default_factory=dict)   # arm composition (augment.ArmConfig): {"p", "still_m_per_s"}
+    heading_history_s: list = field(default_factory=list)   # time constants (s): X also carries the
+                                  # heading's history over each (features.heading_history)
     dataset_shares: dict = field(default_factory=dict)   # {dataset: share of the training sequences}; the
                                   # datasets not named share the rest in proportion to their frames
 
@@ -109,6 +113,12 @@ class TrainConfig:
         if not all(isinstance(k, int) and not isinstance(k, bool) and k > 0 for k in self.snapshots):
             raise ValueError(f"TrainConfig.snapshots must be a list of positive steps, got {self.snapshots}")
         ArmConfig.from_dict(self.arms)
+        if not (isinstance(self.heading_history_s, list) and len(self.heading_history_s) <= 4 and all(
+                isinstance(t, (int, float)) and not isinstance(t, bool) and 0.05 <= t <= 60 for t in self.heading_history_s)):
+            raise ValueError(f"TrainConfig.heading_history_s must be a list of up to 4 time constants in "
+                             f"[0.05, 60] s, got {self.heading_history_s}")
+        if self.heading_history_s and self.frame != "avatar":
+            raise ValueError("TrainConfig.heading_history_s is a feature of the avatar frame (frame 'avatar')")
         sh = self.dataset_shares
         if not (all(isinstance(k, str) for k in sh) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                                             and 0 < v <= 1 for v in sh.values())
@@ -220,6 +230,8 @@ def load_arrays(ds: Dataset, cfg: TrainConfig):
         x, y = F.reframe(ds.x, ds.y, ds.origin, ds.m, "head-world")
         tp, _ = F.decode_trackers(ds.x, ds.origin, ds.m)
         origin, m = F.head_world_frame(tp)
+    if cfg.heading_history_s:
+        x = np.concatenate([x, F.history_columns(m, ds.starts, RATE_HZ, cfg.heading_history_s)], axis=-1)
     return x.astype(np.float32), y.astype(np.float32), origin, m
 
 
@@ -246,9 +258,10 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     ckpt = out / "checkpoint.pt"
     resume = resumable(ckpt, fingerprint) if ckpt.exists() else None   # before any long work
     init = model_from_checkpoint(Path(cfg.init)) if cfg.init and resume is None else None
-    if init is not None and init.cfg != ModelConfig():
+    model_cfg = ModelConfig.for_history(cfg.heading_history_s)
+    if init is not None and init.cfg != model_cfg:
         raise SystemExit(f"train: --init {cfg.init} is a network of another shape ({init.cfg.to_dict()}); this run "
-                         f"trains {ModelConfig().to_dict()}")
+                         f"trains {model_cfg.to_dict()}")
     x_all, y_all, frame_o, frame_m = load_arrays(ds, cfg)
     train_r, val_r = train_runs(ds, cfg, with_clip=True)
     seq = cfg.window * (cfg.chunks if cfg.mode == "streaming" else 1)
@@ -269,7 +282,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                          f"checkpoint could be selected: raise val_fraction or train on more clips")
 
     data = data_record(dataset)
-    model = GeoPoseNet(ModelConfig())
+    model = GeoPoseNet(model_cfg)
     model.window = cfg.window
     with torch.no_grad():
         xs, ys = x_all[train_idx], y_all[train_idx]
@@ -327,7 +340,8 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     clip_of_frame = np.searchsorted(ds.starts, np.arange(len(x_all)), side="right") - 1
     # Its own generator, so that composing leaves the sampler's sequences as they are without it.
     arms = ArmComposer(cfg.arm_config, y_all, frame_o, frame_m, ds.offsets, clip_of_frame, train_r, seq,
-                       local_batch, np.random.default_rng([cfg.seed * 1000 + rank + step, 1]), cfg.frame)
+                       local_batch, np.random.default_rng([cfg.seed * 1000 + rank + step, 1]), cfg.frame,
+                       history=x_all[:, sk.X_DIM:])
     state = model.zero_state(local_batch, device)
     while step < cfg.iterations:
         net.train()
@@ -627,12 +641,10 @@ def strip_checkpoint(src: Path, dst: Path, dataset: Path | None = None) -> Path:
 def require_config_matches_tensors(path, cfg: ModelConfig, tensors: dict) -> None:
     """SystemExit unless model_config agrees with the stored tensors, checked before the network
     is built: a config of absurd sizes (lstm_hidden 10^6) would allocate terabytes first."""
-    from . import skeleton as sk
     expect = {"x_mean": (cfg.x_dim,), "y_mean": (cfg.y_dim,), "units.0.lstm.weight_hh_l0": (4 * cfg.lstm_hidden, cfg.lstm_hidden),
               "units.0.fc.0.weight": (cfg.unit_fc, cfg.lstm_hidden), "final.0.weight": (cfg.final_fc, None)}
-    if (cfg.x_dim, cfg.y_dim) != (sk.X_DIM, sk.Y_DIM):
-        raise SystemExit(f"checkpoint {path}: model_config x_dim {cfg.x_dim}, y_dim {cfg.y_dim}: the runtime's "
-                         f"are {sk.X_DIM} and {sk.Y_DIM}")
+    if cfg.y_dim != sk.Y_DIM:      # x_dim is checked by ModelConfig against its heading_history_s
+        raise SystemExit(f"checkpoint {path}: model_config y_dim {cfg.y_dim}: the runtime's is {sk.Y_DIM}")
     for name, shape in expect.items():
         t = tensors.get(name)
         if t is None or len(t.shape) != len(shape) or any(w is not None and w != d for w, d in zip(shape, t.shape)):

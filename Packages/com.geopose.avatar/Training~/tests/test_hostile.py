@@ -1119,7 +1119,7 @@ def test_a_model_config_of_absurd_size_is_refused_before_any_allocation(tmp_path
     from geopose.train import model_from_checkpoint
     for bad, words in (({"lstm_hidden": 10 ** 6}, "does not match tensor 'units.0.lstm.weight_hh_l0' ([400, 100])"),
                        ({"final_fc": 10 ** 9}, "does not match tensor 'final.0.weight'"),
-                       ({"x_dim": 28}, "x_dim 28, y_dim 111: the runtime's are 27 and 111")):
+                       ({"x_dim": 28}, "x_dim 28 with heading_history_s () (expected 27)"), ({"y_dim": 112}, "y_dim 112: the runtime's is 111")):
         state = _plain_checkpoint()
         state["model_config"].update(bad)
         torch.save(state, tmp_path / "cfg.pt")
