@@ -11,7 +11,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares heading-history
+.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares heading-history stance-reach
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -181,6 +181,12 @@ dataset-shares: setup-python prepare
 	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose-reactidle-fifth/best.pt" --out "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" --dataset "$(DATASET_ALL)"
 	for s in people trials-strict; do \
 	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name dataset-shares-$$s --command "make dataset-shares" --note "$(NOTE_SHARES)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-reactidle-fifth.pt" || exit 1; done
+
+# How near a standing player's planted feet the network's feet can stand on people it never saw
+# (Documentation~/evaluation/stance-reach.json, Documentation~/avatar-driver.md "Stance").
+stance-reach: setup-python prepare
+	OMP_NUM_THREADS=$${OMP_NUM_THREADS:-$$(nproc)} $(PY) tools/stance_reach.py "$(DATASET_ALL)" "$(SHIP_CKPT)/geopose.pt" "$(REPORT)/stance-reach.json"
+	$(PY) tools/docs.py
 
 # The heading history (Documentation~/evaluation/heading-history-*.md): the shipped recipe
 # with X also carrying where the head has been facing over 0.5 and 2 s (features.heading_history).

@@ -38,6 +38,7 @@ ALIASES = {
     "bounds": (PKG / "Tests" / "Data~" / "avatar-bounds.json", "hand-set bounds the tests assert"),
     "driver": (DOCS / "evaluation" / "driver-report.json", "make driver-report"),
     "cp": (DOCS / "evaluation" / "controller-prior.json", "make controller-prior"),
+    "reach": (DOCS / "evaluation" / "stance-reach.json", "make stance-reach"),
 }
 
 # Pages written whole by a command; each names it at its top.
