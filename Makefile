@@ -190,12 +190,15 @@ stance-reach: setup-python prepare
 
 # The heading history (Documentation~/evaluation/heading-history-*.md): the shipped recipe
 # with X also carrying where the head has been facing over 0.5 and 2 s (features.heading_history).
-NOTE_HISTORY = Both rows: the shipped recipe (configs/geopose.json: 3100 iterations of 256 on the shipped split, grip offsets, tracker noise and the arm composition), each checkpoint chosen on validation (the same validation runs for both). geopose: the shipped network, X the 27 tracker columns in the avatar frame. geopose-heading-history: configs/geopose-heading-history.json, X with 4 more columns, the (sin, cos) of the angle from the heading to its exponential average over 0.5 s and over 2 s (features.heading_history). One seed each.
+NOTE_HISTORY = All rows: the shipped recipe (configs/geopose.json: 3100 iterations of 256 on the shipped split, grip offsets, tracker noise and the arm composition), each checkpoint chosen on validation (the same validation runs for all). geopose: the shipped network, X the 27 tracker columns in the avatar frame. geopose-heading-history: configs/geopose-heading-history.json, X with 4 more columns, the (sin, cos) of the angle from the heading to its exponential average over 0.5 s and over 2 s (features.heading_history). geopose-heading-history-reactidle-fifth: configs/geopose-heading-history-reactidle-fifth.json, that with ReActIdle drawn for a fifth of the training sequences (as configs/geopose-reactidle-fifth.json). One seed each.
+NOTE_HISTORY_CROSS = Both rows: the cross-dataset protocol's recipe (configs/geopose-cross-dataset.json: the shipped recipe trained without HDM05), each checkpoint chosen on validation. geopose-cross-dataset: the network of report-cross-dataset.md. geopose-heading-history-cross-dataset: configs/geopose-heading-history-cross-dataset.json, the same with the heading history over 0.5 and 2 s. One seed each.
 heading-history: setup-python prepare
-	$(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/geopose-heading-history" --config configs/geopose-heading-history.json
-	$(GEOPOSE) ship --checkpoint "$(TRAINED)/geopose-heading-history/best.pt" --out "$(SHIP_CKPT)/geopose-heading-history.pt" --dataset "$(DATASET_ALL)"
+	for n in geopose-heading-history geopose-heading-history-reactidle-fifth geopose-heading-history-cross-dataset; do \
+	  $(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/$$n" --config configs/$$n.json && \
+	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/best.pt" --out "$(SHIP_CKPT)/$$n.pt" --dataset "$(DATASET_ALL)" || exit 1; done
 	for s in people trials-strict; do \
-	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name heading-history-$$s --command "make heading-history" --note "$(NOTE_HISTORY)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-heading-history.pt" || exit 1; done
+	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name heading-history-$$s --command "make heading-history" --note "$(NOTE_HISTORY)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-heading-history.pt" "$(SHIP_CKPT)/geopose-heading-history-reactidle-fifth.pt" || exit 1; done
+	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name heading-history-cross-dataset --command "make heading-history" --note "$(NOTE_HISTORY_CROSS)" --models "$(SHIP_CKPT)/geopose-cross-dataset.pt" "$(SHIP_CKPT)/geopose-heading-history-cross-dataset.pt"
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.
