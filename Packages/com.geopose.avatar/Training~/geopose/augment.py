@@ -51,13 +51,9 @@ def mirror_points() -> np.ndarray:
     return np.array([sk.INDEX[_mirror_joint(n)] for n in sk.POINTS])
 
 
-# A left-right mirror turns the heading the other way: the sines change sign.
-HISTORY_MIRROR = torch.tensor([-1.0, 1.0] * 4)
-
-
 def mirror_arrays(x: np.ndarray, y: np.ndarray):
     xi, xs, yi, ys = mirror_maps()
-    hist = x[..., sk.X_DIM:] * HISTORY_MIRROR.numpy()[:x.shape[-1] - sk.X_DIM]
+    hist = x[..., sk.X_DIM:] * F.history_mirror_signs(x.shape[-1] - sk.X_DIM)
     return np.concatenate([x[..., :sk.X_DIM][..., xi] * xs, hist], axis=-1), y[..., yi] * ys
 
 
@@ -115,7 +111,8 @@ class SequenceAugmenter:
             f = self.flip[:, None, None]
             x = torch.where(f, x[..., self.xi] * self.xs, x)
             y = torch.where(f, y[..., self.yi] * self.ys, y)
-            hist = torch.where(f, hist * HISTORY_MIRROR[:hist.shape[-1]], hist)
+            signs = torch.from_numpy(F.history_mirror_signs(hist.shape[-1])).to(hist.dtype)
+            hist = torch.where(f, hist * signs, hist)
         b, t, _ = x.shape
         tr = x.reshape(b, t, 3, 9)
         p, r = tr[..., 0:3], _sixd_to_mat(tr[..., 3:9])

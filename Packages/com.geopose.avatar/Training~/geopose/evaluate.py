@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections import Counter
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -329,12 +330,11 @@ def per_joint_errors(ds: Dataset, model_path: Path, split: str):
     for c, s, e in segs:
         by_clip.setdefault(c, []).append((s, e))
     clips = sorted(by_clip)
-    stream = run_streaming(net, [network_x(net, ds.x[ds.starts[c]:ds.starts[c + 1]], ds.m[ds.starts[c]:ds.starts[c + 1]])
-                                 for c in clips])
+    sl_of = [slice(ds.starts[c], ds.starts[c + 1]) for c in clips]
+    stream = run_streaming(net, [network_x(net, ds.x[sl], ds.m[sl]) for sl in sl_of])
     errs = []
-    for i, c in enumerate(clips):
+    for i, (c, sl) in enumerate(zip(clips, sl_of)):
         frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
-        sl = slice(ds.starts[c], ds.starts[c + 1])
         o, mm = ds.origin[sl][frames], ds.m[sl][frames]
         tp, _ = F.decode_y(ds.y[sl][frames], o, mm, ds.offsets[c])
         pp, _ = F.decode_y(stream[i][frames], o, mm, ds.offsets[c])
@@ -644,9 +644,7 @@ def jitter_ratio_over_people(row: dict, q: float = 0.95, draws: int = 2000, seed
 
 
 def _people_count(keys) -> str:
-    per = {}
-    for k in sorted(set(keys)):
-        per[k.split("/")[0]] = per.get(k.split("/")[0], 0) + 1
+    per = Counter(k.split("/")[0] for k in sorted(set(keys)))
     return ", ".join(f"{d} {n}" for d, n in per.items()) + " people"
 
 

@@ -204,6 +204,12 @@ def heading_history(m: np.ndarray, rate_hz: float, tau_s, previous=None):
     return out, avg
 
 
+def history_mirror_signs(columns: int) -> np.ndarray:
+    """Per column of heading_history, its sign under a left-right mirror: every angle turns the other
+    way, so the sines change sign and the cosines keep theirs."""
+    return np.where(np.arange(columns) % HISTORY_DIM == 0, -1.0, 1.0)
+
+
 def history_columns(m: np.ndarray, clip_starts, rate_hz: float, tau_s) -> np.ndarray:
     """heading_history over each clip of a concatenation (clip_starts: each clip's first row)."""
     bounds = sorted(set(int(b) for b in clip_starts) | {0, len(m)})

@@ -74,7 +74,7 @@ def test_a_mirror_turns_the_history_the_other_way():
     psi = np.cumsum(np.random.default_rng(5).normal(0, 0.05, 200))
     h, _ = F.heading_history(frames_facing(psi), RATE, (0.5, 2.0))
     hm, _ = F.heading_history(frames_facing(-psi), RATE, (0.5, 2.0))
-    np.testing.assert_allclose(h * augment.HISTORY_MIRROR.numpy()[:4], hm, atol=1e-12)
+    np.testing.assert_allclose(h * F.history_mirror_signs(4), hm, atol=1e-12)
 
 
 def test_concatenated_clips_start_their_history_afresh():
