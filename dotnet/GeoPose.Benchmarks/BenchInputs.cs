@@ -68,21 +68,25 @@ namespace GeoPose.Benchmarks
     static class Windows
     {
         /// <summary>
-        /// `count` consecutive inputs of [avatars, frames, 27]: avatar b's features (its own motion
-        /// phase) over the last `frames` model ticks, one tick later in each input. The motion
+        /// `count` consecutive inputs of [avatars, frames, F] (F: the shipped network's X width):
+        /// avatar b's features (its own motion phase) over the last `frames` model ticks, one tick
+        /// later in each input. The motion
         /// repeats every `count` ticks, so cycling through the inputs never jumps: the last input
         /// slides into the first like any other step.
         /// </summary>
         public static float[][] Sliding(int avatars, int frames, int count = 240)
         {
-            int fs = ModelShape.FeatureSize;
+            ModelConstants constants = Models.Weights.Constants;
+            int fs = constants.FeatureSize;
             var result = new float[count][];
             var histories = new WindowedHistory[avatars];
+            var inputs = new ModelInput[avatars];
             var sources = new FrameSource[avatars];
             var f = new float[fs];
             for (int b = 0; b < avatars; b++)
             {
                 histories[b] = new WindowedHistory(frames, fs);
+                inputs[b] = new ModelInput(constants);
                 sources[b] = new FrameSource(phase: 0.37f * b, count: count);
             }
             for (int i = -frames; i < count; i++)
@@ -91,7 +95,7 @@ namespace GeoPose.Benchmarks
                 for (int b = 0; b < avatars; b++)
                 {
                     TrackerFrame t = sources[b].Next();
-                    Features.Compute(t, AvatarFrame.Solve(t, Vec3.UnitZ), f);
+                    inputs[b].Write(t, AvatarFrame.Solve(t, Vec3.UnitZ), f);
                     histories[b].Push(f);
                     if (x != null) histories[b].CopyTo(new Span<float>(x, b * frames * fs, frames * fs));
                 }

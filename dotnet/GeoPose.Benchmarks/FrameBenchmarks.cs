@@ -45,18 +45,20 @@ namespace GeoPose.Benchmarks
 
             _frame = _source[200];
             _avatarFrame = AvatarFrame.Solve(_frame, Vec3.UnitZ);
-            _features = new float[ModelShape.FeatureSize];
+            int fs = _model.Constants.FeatureSize;
+            _features = new float[fs];
             Features.Compute(_frame, _avatarFrame, _features);
             bool w = Kind == PoseModelKind.Windowed;
-            _x = new float[(w ? ModelShape.Window : 1) * ModelShape.FeatureSize];
-            var history = new WindowedHistory();
+            _x = new float[(w ? ModelShape.Window : 1) * fs];
+            var history = new WindowedHistory(ModelShape.Window, fs);
+            var input = new ModelInput(_model.Constants);
             for (int i = 0; i < (w ? ModelShape.Window : 1); i++)
             {
                 TrackerFrame f = _source[200 - ModelShape.Window + 1 + i];
-                Features.Compute(f, AvatarFrame.Solve(f, Vec3.UnitZ), _features);
+                input.Write(f, AvatarFrame.Solve(f, Vec3.UnitZ), _features);
                 history.Push(_features);
             }
-            if (w) history.CopyTo(_x); else Array.Copy(_features, _x, ModelShape.FeatureSize);
+            if (w) history.CopyTo(_x); else Array.Copy(_features, _x, fs);
             _y = new float[ModelShape.OutputSize];
             _state = new StreamingState(1);
             if (w) _model.RunWindowed(1, _x, _y);

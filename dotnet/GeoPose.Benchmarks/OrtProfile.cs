@@ -33,7 +33,7 @@ namespace GeoPose.Benchmarks
                 using (var m = OrtPoseModel.Load(RepoPaths.ModelFor(kind), 1, new OrtPoseModelOptions { ProfilePrefix = prefix }))
                 {
                     var w = kind == PoseModelKind.Windowed;
-                    var x = new float[(w ? ModelShape.Window : 1) * ModelShape.FeatureSize];
+                    var x = new float[(w ? ModelShape.Window : 1) * m.Constants.FeatureSize];
                     var rng = new Random(2);
                     for (int i = 0; i < x.Length; i++) x[i] = (float)(rng.NextDouble() - 0.5);
                     var y = new float[ModelShape.OutputSize];

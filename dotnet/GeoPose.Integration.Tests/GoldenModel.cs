@@ -7,10 +7,10 @@ namespace GeoPose.Integration.Tests
     sealed class GoldenModel
     {
         public string Schema;
-        public float[][] WindowedX;   // case -> [35 * 27]
+        public float[][] WindowedX;   // case -> [35 * X] (X: the network's input width)
         public float[][] WindowedY;   // case -> [111]
         public int Batch, Frames;
-        public float[][][] StreamX;   // [batch][frames][27]
+        public float[][][] StreamX;   // [batch][frames][X]
         public float[][][] StreamY;   // [batch][frames][111]
         public float[] HFinal, CFinal; // [9 * batch * 100], ONNX layout
 

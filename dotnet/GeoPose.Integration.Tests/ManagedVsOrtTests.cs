@@ -15,15 +15,19 @@ namespace GeoPose.Integration.Tests
     {
         const float Tolerance = 1e-4f;
 
+        // X per frame of the shipped network
+        static int Fs => PoseWeights.Read(RepoPaths.Weights).Constants.FeatureSize;
+
         static float[][] Stream(int frames, int seed)
         {
             var w = PoseWeights.Read(RepoPaths.Weights);
-            float[] mean = w.Get("x_mean", ModelShape.FeatureSize), std = w.Get("x_std", ModelShape.FeatureSize);
+            int fs = w.Constants.FeatureSize;
+            float[] mean = w.Get("x_mean", fs), std = w.Get("x_std", fs);
             var rnd = new Random(seed);
             var f = new float[frames][];
             for (int t = 0; t < frames; t++)
             {
-                f[t] = new float[ModelShape.FeatureSize];
+                f[t] = new float[fs];
                 for (int i = 0; i < f[t].Length; i++)
                     f[t][i] = mean[i] + std[i] * (float)(Math.Sin(0.04 * t + 0.7 * i + seed) + 0.3 * (rnd.NextDouble() - 0.5));
             }
@@ -42,7 +46,7 @@ namespace GeoPose.Integration.Tests
         [TestCase(32)]
         public void Streaming_80Steps_SameAsOrt(int batch)
         {
-            int fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int fs = Fs, fy = ModelShape.OutputSize;
             using var ort = OrtPoseModel.Load(RepoPaths.StreamingModel, batch);
             using var man = ManagedPoseModel.Load(RepoPaths.Weights, PoseModelKind.Streaming, batch);
             var streams = new float[batch][][];
@@ -70,12 +74,12 @@ namespace GeoPose.Integration.Tests
         [TestCase(5)]
         public void Windowed_SlidingStream_SameAsOrt(int batch)
         {
-            int fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize, fw = ModelShape.Window * fs;
+            int fs = Fs, fy = ModelShape.OutputSize, fw = ModelShape.Window * fs;
             using var ort = OrtPoseModel.Load(RepoPaths.WindowedModel, batch);
             using var man = ManagedPoseModel.Load(RepoPaths.Weights, PoseModelKind.Windowed, batch);
             var streams = new float[batch][][];
             var histories = new WindowedHistory[batch];
-            for (int b = 0; b < batch; b++) { streams[b] = Stream(90, 7 + b); histories[b] = new WindowedHistory(); }
+            for (int b = 0; b < batch; b++) { streams[b] = Stream(90, 7 + b); histories[b] = new WindowedHistory(ModelShape.Window, fs); }
             var x = new float[batch * fw];
             float[] yo = new float[batch * fy], ym = new float[batch * fy];
             float worst = 0;

@@ -24,7 +24,7 @@ namespace GeoPose.Integration.Tests
             float worst = 0;
             for (int i = 0; i < _g.WindowedX.Length; i++)
             {
-                Assert.That(_g.WindowedX[i].Length, Is.EqualTo(ModelShape.Window * ModelShape.FeatureSize), "case " + i + " x");
+                Assert.That(_g.WindowedX[i].Length, Is.EqualTo(ModelShape.Window * m.Constants.FeatureSize), "case " + i + " x");
                 m.RunWindowed(1, _g.WindowedX[i], y);
                 worst = Math.Max(worst, MaxAbs(y, _g.WindowedY[i]));
             }
@@ -35,8 +35,9 @@ namespace GeoPose.Integration.Tests
         [Test]
         public void Windowed_AllCasesInOneBatch_MatchesPyTorch()
         {
-            int n = _g.WindowedX.Length, fx = ModelShape.Window * ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int n = _g.WindowedX.Length;
             using var m = OrtPoseModel.Load(RepoPaths.WindowedModel, maxBatch: n + 2);
+            int fx = ModelShape.Window * m.Constants.FeatureSize, fy = ModelShape.OutputSize;
             var x = new float[n * fx];
             var y = new float[n * fy];
             for (int i = 0; i < n; i++) _g.WindowedX[i].CopyTo(x, i * fx);
@@ -50,9 +51,10 @@ namespace GeoPose.Integration.Tests
         [Test]
         public void Streaming_SteppedFrameByFrame_CarryingState_MatchesPyTorch()
         {
-            int b = _g.Batch, fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int b = _g.Batch;
             Assert.That(b, Is.GreaterThanOrEqualTo(1));
             using var m = OrtPoseModel.Load(RepoPaths.StreamingModel, maxBatch: b);
+            int fs = m.Constants.FeatureSize, fy = ModelShape.OutputSize;
             var state = new StreamingState(b);
             var x = new float[b * fs];
             var y = new float[b * fy];
@@ -81,7 +83,7 @@ namespace GeoPose.Integration.Tests
         {
             // Batch 1 on a model built for 4 and row 0 of a batch of 3 must agree: the layout [9, B, 100] is honoured.
             using var m = OrtPoseModel.Load(RepoPaths.StreamingModel, maxBatch: 4);
-            int fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int fs = m.Constants.FeatureSize, fy = ModelShape.OutputSize;
             var s1 = new StreamingState(1); var s3 = new StreamingState(3);
             var x1 = new float[fs]; var x3 = new float[3 * fs];
             var y1 = new float[fy]; var y3 = new float[3 * fy];

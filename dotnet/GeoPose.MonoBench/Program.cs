@@ -77,13 +77,13 @@ namespace GeoPose.MonoBench
         // One model call outside the pipeline, which would catch the exception and hold the pose.
         static string Probe(ManagedPoseModel model)
         {
-            var x = new float[ModelShape.FeatureSize * ModelShape.Window];
+            var x = new float[model.Constants.FeatureSize * ModelShape.Window];
             var y = new float[ModelShape.OutputSize];
             var h = new float[ModelShape.StateSize(1)];
             try
             {
                 if (model.Kind == PoseModelKind.Windowed) model.RunWindowed(1, x, y);
-                else model.RunStreaming(1, new float[ModelShape.FeatureSize], h, h, y, new float[h.Length], new float[h.Length]);
+                else model.RunStreaming(1, new float[model.Constants.FeatureSize], h, h, y, new float[h.Length], new float[h.Length]);
                 return null;
             }
             catch (Exception e) { return e.ToString(); }

@@ -83,7 +83,7 @@ namespace GeoPose.OnnxRuntime
             var yb = new float[ModelShape.OutputSize];
             if (a.Kind == PoseModelKind.Windowed)
             {
-                var x = new float[ModelShape.Window * ModelShape.FeatureSize];
+                var x = new float[ModelShape.Window * a.Constants.FeatureSize];
                 for (int k = 0; k < x.Length; k++) x[k] = (float)(rng.NextDouble() * 2 - 1);
                 a.RunWindowed(1, x, ya);
                 b.RunWindowed(1, x, yb);
@@ -94,7 +94,7 @@ namespace GeoPose.OnnxRuntime
                 int s = ModelShape.StateSize(1);
                 float[] ha = new float[s], ca = new float[s], hb = new float[s], cb = new float[s];
                 float[] ha2 = new float[s], ca2 = new float[s], hb2 = new float[s], cb2 = new float[s];
-                var x = new float[ModelShape.FeatureSize];
+                var x = new float[a.Constants.FeatureSize];
                 for (int step = 0; step < ModelShape.Window; step++)
                 {
                     for (int k = 0; k < x.Length; k++) x[k] = (float)(rng.NextDouble() * 2 - 1);

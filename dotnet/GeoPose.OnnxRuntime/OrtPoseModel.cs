@@ -54,7 +54,7 @@ namespace GeoPose.OnnxRuntime
             Metadata = new Dictionary<string, string>(session.ModelMetadata.CustomMetadataMap);
             Constants = ModelConstants.FromMetadata(Metadata, path);
             int window = kind == PoseModelKind.Windowed ? ModelShape.Window : 1;
-            _x = GC.AllocateArray<float>(maxBatch * window * ModelShape.FeatureSize, pinned: true);
+            _x = GC.AllocateArray<float>(maxBatch * window * Constants.FeatureSize, pinned: true);
             _y = GC.AllocateArray<float>(maxBatch * ModelShape.OutputSize, pinned: true);
             if (kind == PoseModelKind.Streaming)
             {
@@ -119,8 +119,10 @@ namespace GeoPose.OnnxRuntime
             try
             {
                 PoseModelKind kind = session.InputMetadata.ContainsKey(ModelShape.InputH) ? PoseModelKind.Streaming : PoseModelKind.Windowed;
-                Check(full, session, kind);
-                return new OrtPoseModel(full, session, kind, maxBatch, options) { ChecksumVerified = verified };
+                var model = new OrtPoseModel(full, session, kind, maxBatch, options) { ChecksumVerified = verified };
+                try { Check(full, session, kind, model.Constants.FeatureSize); }
+                catch { model.Dispose(); throw; }
+                return model;
             }
             catch
             {
@@ -129,10 +131,11 @@ namespace GeoPose.OnnxRuntime
             }
         }
 
-        static void Check(string file, InferenceSession s, PoseModelKind kind)
+        // featureSize: the X width the graph's constants say (the tracker columns and the heading history's)
+        static void Check(string file, InferenceSession s, PoseModelKind kind, int featureSize)
         {
             bool w = kind == PoseModelKind.Windowed;
-            CheckNode(file, "input", s.InputMetadata, ModelShape.InputX, w ? new[] { -1, ModelShape.Window, ModelShape.FeatureSize } : new[] { -1, ModelShape.FeatureSize });
+            CheckNode(file, "input", s.InputMetadata, ModelShape.InputX, w ? new[] { -1, ModelShape.Window, featureSize } : new[] { -1, featureSize });
             CheckNode(file, "output", s.OutputMetadata, ModelShape.OutputY, new[] { -1, ModelShape.OutputSize });
             if (!w)
             {
@@ -174,7 +177,7 @@ namespace GeoPose.OnnxRuntime
             b = new Bound();
             if (Kind == PoseModelKind.Windowed)
             {
-                b.Inputs = new[] { Value(info, _x, batch * ModelShape.Window * ModelShape.FeatureSize, new long[] { batch, ModelShape.Window, ModelShape.FeatureSize }) };
+                b.Inputs = new[] { Value(info, _x, batch * ModelShape.Window * Constants.FeatureSize, new long[] { batch, ModelShape.Window, Constants.FeatureSize }) };
                 b.Outputs = new[] { Value(info, _y, batch * ModelShape.OutputSize, new long[] { batch, ModelShape.OutputSize }) };
             }
             else
@@ -183,7 +186,7 @@ namespace GeoPose.OnnxRuntime
                 long[] st = { ModelShape.Layers, batch, ModelShape.Hidden };
                 b.Inputs = new[]
                 {
-                    Value(info, _x, batch * ModelShape.FeatureSize, new long[] { batch, ModelShape.FeatureSize }),
+                    Value(info, _x, batch * Constants.FeatureSize, new long[] { batch, Constants.FeatureSize }),
                     Value(info, _h, s, st), Value(info, _c, s, st),
                 };
                 b.Outputs = new[]
@@ -216,7 +219,7 @@ namespace GeoPose.OnnxRuntime
         {
             if (Kind != PoseModelKind.Windowed) throw new NotSupportedException(Path + " is a streaming model");
             Bound b = For(batch);
-            int nx = batch * ModelShape.Window * ModelShape.FeatureSize, ny = batch * ModelShape.OutputSize;
+            int nx = batch * ModelShape.Window * Constants.FeatureSize, ny = batch * ModelShape.OutputSize;
             x.Slice(0, nx).CopyTo(_x);
             Run(b);
             new ReadOnlySpan<float>(_y, 0, ny).CopyTo(y);
@@ -228,7 +231,7 @@ namespace GeoPose.OnnxRuntime
         {
             if (Kind != PoseModelKind.Streaming) throw new NotSupportedException(Path + " is a windowed model");
             Bound b = For(batch);
-            int nx = batch * ModelShape.FeatureSize, ny = batch * ModelShape.OutputSize, ns = ModelShape.StateSize(batch);
+            int nx = batch * Constants.FeatureSize, ny = batch * ModelShape.OutputSize, ns = ModelShape.StateSize(batch);
             x.Slice(0, nx).CopyTo(_x);
             h.Slice(0, ns).CopyTo(_h);
             c.Slice(0, ns).CopyTo(_c);

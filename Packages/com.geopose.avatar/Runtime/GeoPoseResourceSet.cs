@@ -18,12 +18,12 @@ namespace GeoPose.Avatar
     public sealed class GeoPoseResourceSet : ScriptableObject
     {
 #if GEOPOSE_INFERENCE_ENGINE || GEOPOSE_SENTIS
-        /// <summary>geopose-windowed.onnx: x [B, 35, 27] -> y [B, 111].</summary>
-        [Tooltip("geopose-windowed.onnx (x [B,35,27] -> y [B,111]): the Windowed mode's model (Inference Engine backend).")]
+        /// <summary>geopose-windowed.onnx: x [B, 35, X] -> y [B, 111] (X: the tracker columns and the heading history, from the weights file's constants).</summary>
+        [Tooltip("geopose-windowed.onnx (x [B,35,X] -> y [B,111]): the Windowed mode's model (Inference Engine backend).")]
         public ModelAsset windowedModel;
 
-        /// <summary>geopose-streaming.onnx: x [B, 27], h, c [9, B, 100] -> y, h_out, c_out.</summary>
-        [Tooltip("geopose-streaming.onnx (x [B,27], h/c [9,B,100] -> y, h_out, c_out): the Streaming mode's model (Inference Engine backend).")]
+        /// <summary>geopose-streaming.onnx: x [B, X], h, c [9, B, 100] -> y, h_out, c_out.</summary>
+        [Tooltip("geopose-streaming.onnx (x [B,X], h/c [9,B,100] -> y, h_out, c_out): the Streaming mode's model (Inference Engine backend).")]
         public ModelAsset streamingModel;
 #endif
 

@@ -3,8 +3,10 @@ the benchmark's ONNX Runtime overhead floor: one call that moves the same tensor
 
     /usr/bin/python3 dotnet/GeoPose.Benchmarks/TrivialGraphs/make_trivial_graphs.py
 
-windowed:  x [B, 35, 27] -> y = Flatten(x)[:, :111]
-streaming: x [B, 27], h, c [9, B, 100] -> y = Concat(x x5)[:, :111], h_out = Identity(h), c_out = Identity(c)
+windowed:  x [B, 35, X] -> y = Flatten(x)[:, :111]
+streaming: x [B, X], h, c [9, B, 100] -> y = Concat(x x5)[:, :111], h_out = Identity(h), c_out = Identity(c)
+X and the geopose.* metadata (the model constants every GeoPose graph carries, which the loader
+requires) are the shipped streaming graph's: run this again after `make ship`.
 *-nodes:   the same, with a chain of NODES Relu nodes on x first: as many kernel launches as ORT runs
            for the real graph after its optimisations (its profiler counts 104 for both), each doing
            almost nothing -- the per-node dispatch floor.
@@ -16,6 +18,10 @@ import onnx
 from onnx import TensorProto, helper, numpy_helper
 
 HERE = Path(__file__).resolve().parent
+SHIPPED = HERE.parents[2] / "Packages" / "com.geopose.avatar" / "Runtime" / "Models" / "geopose-streaming.onnx"
+_shipped = onnx.load(str(SHIPPED))
+X = _shipped.graph.input[0].type.tensor_type.shape.dim[1].dim_value
+METADATA = {p.key: p.value for p in _shipped.metadata_props if p.key.startswith("geopose.") and p.key != "geopose.mode"}
 
 
 def const(name, values):
@@ -25,19 +31,21 @@ def const(name, values):
 def save(graph, name):
     model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)], producer_name="geopose-bench")
     model.ir_version = 7
+    mode = "windowed" if "windowed" in name else "streaming"
+    onnx.helper.set_model_props(model, {**METADATA, "geopose.mode": mode})
     onnx.checker.check_model(model)
     onnx.save(model, str(HERE / name))
 
 
 inits = [const("starts", [0]), const("ends", [111]), const("axes", [1])]
-x_w = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", 35, 27])
+x_w = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", 35, X])
 y = helper.make_tensor_value_info("y", TensorProto.FLOAT, ["B", 111])
 save(helper.make_graph([
     helper.make_node("Flatten", ["x"], ["flat"], axis=1),
     helper.make_node("Slice", ["flat", "starts", "ends", "axes"], ["y"]),
 ], "trivial_windowed", [x_w], [y], inits), "trivial-windowed.onnx")
 
-x_s = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", 27])
+x_s = helper.make_tensor_value_info("x", TensorProto.FLOAT, ["B", X])
 state = lambda n: helper.make_tensor_value_info(n, TensorProto.FLOAT, [9, "B", 100])
 save(helper.make_graph([
     helper.make_node("Concat", ["x"] * 5, ["wide"], axis=1),

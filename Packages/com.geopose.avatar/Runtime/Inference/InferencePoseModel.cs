@@ -32,7 +32,7 @@ namespace GeoPose.Avatar
 
         readonly Worker _worker;
         readonly BatchBuffers[] _buffers;
-        readonly int _window;
+        readonly int _window, _featureSize;
         bool _disposed;
 
         /// <summary>Which graph this model runs.</summary>
@@ -73,6 +73,7 @@ namespace GeoPose.Avatar
             MaxBatch = maxBatch;
             Constants = constants;
             _window = constants.Window;
+            _featureSize = constants.FeatureSize;
             _buffers = new BatchBuffers[maxBatch + 1];
             _worker = new Worker(model, device == InferenceDevice.GPUCompute ? BackendType.GPUCompute : BackendType.CPU);
         }
@@ -95,16 +96,16 @@ namespace GeoPose.Avatar
             b = new BatchBuffers();
             if (Kind == PoseModelKind.Windowed)
             {
-                b.XData = new float[batch * _window * ModelShape.FeatureSize];
-                b.X = new Tensor<float>(new TensorShape(batch, _window, ModelShape.FeatureSize));
+                b.XData = new float[batch * _window * _featureSize];
+                b.X = new Tensor<float>(new TensorShape(batch, _window, _featureSize));
             }
             else
             {
                 int s = ModelShape.StateSize(batch);
-                b.XData = new float[batch * ModelShape.FeatureSize];
+                b.XData = new float[batch * _featureSize];
                 b.HData = new float[s];
                 b.CData = new float[s];
-                b.X = new Tensor<float>(new TensorShape(batch, ModelShape.FeatureSize));
+                b.X = new Tensor<float>(new TensorShape(batch, _featureSize));
                 b.H = new Tensor<float>(new TensorShape(ModelShape.Layers, batch, ModelShape.Hidden));
                 b.C = new Tensor<float>(new TensorShape(ModelShape.Layers, batch, ModelShape.Hidden));
             }

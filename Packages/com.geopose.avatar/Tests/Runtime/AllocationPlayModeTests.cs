@@ -71,7 +71,7 @@ namespace GeoPose.Tests.Unity
         {
             using (var model = new InferencePoseModel(ModelFor(kind), kind, InferenceDevice.CPU, Weights().Constants))
             {
-                var x = new float[ModelShape.FeatureSize * (kind == PoseModelKind.Windowed ? ModelShape.Window : 1)];
+                var x = new float[model.Constants.FeatureSize * (kind == PoseModelKind.Windowed ? ModelShape.Window : 1)];
                 var h = new float[ModelShape.StateSize(1)];
                 var c = new float[ModelShape.StateSize(1)];
                 var y = new float[ModelShape.OutputSize];

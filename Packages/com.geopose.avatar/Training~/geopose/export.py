@@ -1,8 +1,10 @@
 """Checkpoint -> the two ONNX graphs Runtime/ loads (and geopose-weights.bytes, the same network for the
 managed C# backend) (Documentation~/conventions.md, "ONNX models").
 
-windowed : x [B, 35, 27]                        -> y [B, 111]  (the last frame; zero initial state)
-streaming: x [B, 27], h [9, B, 100], c [9, B, 100] -> y [B, 111], h_out, c_out
+windowed : x [B, 35, X]                        -> y [B, 111]  (the last frame; zero initial state)
+streaming: x [B, X], h [9, B, 100], c [9, B, 100] -> y [B, 111], h_out, c_out
+X: the 27 tracker columns, then the heading history's 2 per time constant when the network reads one
+(geopose.heading_history_s in the metadata).
 Normalisation is baked into both graphs; metadata names joints, the 6D convention and the model's
 constants (constants.py: training eye height, window, rate, tracker and rest offsets), which the weights
 file carries too.
@@ -72,7 +74,9 @@ def metadata(mode: str, constants: ModelConstants) -> dict:
     return {"geopose.version": VERSION, "geopose.mode": mode, "geopose.joints": ",".join(sk.JOINTS),
             "geopose.points": ",".join(sk.POINTS), "geopose.sixd": "columns",
             "geopose.space": "unity-left-handed-y-up-metres",
-            "geopose.x": "3 trackers (head, left, right) x [p_a(3), 6D(R_a)(6)]",
+            "geopose.x": "3 trackers (head, left, right) x [p_a(3), 6D(R_a)(6)]" + (
+                ", then (sin, cos) of the angle from the heading to its exponential average per heading_history_s"
+                if constants.heading_history_s else ""),
             "geopose.y": "pelvis p_a(3), 6D(R_a pelvis)(6), 6D(local R) x 17 in joint order",
             **constants.metadata()}
 
@@ -109,13 +113,9 @@ def export_models(checkpoint: Path, out: Path, golden: Path | None = None, seed:
     model files, which the checksum file must match, as they were. ``dataset``: the prepared
     dataset a checkpoint without a data record was trained on (train.data_record)."""
     net = model_from_checkpoint(checkpoint)      # refuses NaN / inf / absurd parameters and buffers by name
-    if net.cfg.heading_history_s:
-        raise SystemExit(f"export: {checkpoint} reads the heading history ({net.cfg.x_dim} input columns, "
-                         f"heading_history_s {list(net.cfg.heading_history_s)}); the runtime computes the "
-                         f"{sk.X_DIM} tracker columns only, so this network can be evaluated but not exported")
     n, hdim = net.n_units, net.cfg.lstm_hidden
     win, stream = Windowed(net).eval(), Streaming(net).eval()
-    x = torch.zeros(2, net.window, sk.X_DIM) + net.x_mean
+    x = torch.zeros(2, net.window, net.cfg.x_dim) + net.x_mean
     require_finite_output(net, x, f"checkpoint {checkpoint}")
     state = load_checkpoint(checkpoint)
     if not state.get("data") and dataset is not None:
@@ -175,7 +175,7 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
     rng = np.random.default_rng(seed)
     mean, std = net.x_mean.numpy(), net.x_std.numpy()
     if inputs is None:
-        inputs = (mean + 0.5 * std * rng.standard_normal((3, 60, sk.X_DIM))).astype(np.float32)
+        inputs = (mean + 0.5 * std * rng.standard_normal((3, 60, net.cfg.x_dim))).astype(np.float32)
     win_cases = []
     for i in range(len(inputs)):
         xw = torch.from_numpy(inputs[i:i + 1, -net.window:])
@@ -189,7 +189,7 @@ def write_model_golden(net, folder: Path, seed: int = 0, inputs: np.ndarray | No
         ys.append(y.numpy())
     stream = {"batch": 2, "frames": int(seq.shape[1]), "x": _r(seq.numpy()), "y": _r(np.stack(ys, 1)),
               "h_final": _r(h.numpy()), "c_final": _r(c.numpy())}
-    doc = {"schema": "windowed: list of {x [35][27] oldest first, y [111]} (batch 1). streaming: x [batch][frames][27] "
+    doc = {"schema": "windowed: list of {x [35][X] oldest first, y [111]} (batch 1; X the network's input width). streaming: x [batch][frames][X] "
                      "stepped from zero h/c one frame at a time; y [batch][frames][111]; h_final/c_final [9][batch][100]. "
                      "Model files: Runtime/Models/geopose-{windowed,streaming}.onnx. Tolerance 1e-4.",
            "windowed": win_cases, "streaming": stream}

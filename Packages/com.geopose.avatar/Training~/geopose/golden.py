@@ -25,7 +25,9 @@ SCHEMA = ("skeleton: points, parents, offsets [22][3] (parent canonical frame, m
           "filtered_positions, filtered_rotations (each joint its own filter state; tolerance 1e-4). "
           "input_smoothing_cases: the same filter on the trackers the network reads, with the input defaults: "
           "positions [T][3][3] and rotations [T][3][4] xyzw of head, left, right -> filtered_positions, "
-          "filtered_rotations. input_smoothing_on: whether the input filter is on by default.")
+          "filtered_rotations. input_smoothing_on: whether the input filter is on by default. "
+          "heading_history_cases: rate_hz + tau_s [K] + m_rows [T][3][3] (the avatar frames of one stream from its "
+          "start) -> history [T][2K] (features.heading_history; tolerance 1e-5).")
 
 
 def _case_trackers(rng, name, head_rot, yaw=0.0, shift=(0.0, 0.0)):
@@ -90,6 +92,19 @@ def decode_cases(rng):
     return out
 
 
+def heading_history_cases(rng):
+    """Streams of avatar frames: a wandering heading with a sudden look back (180 degrees, where an
+    average of opposite headings must not collapse), at the model's rate and at another."""
+    cases = []
+    for rate, taus, n in ((60.0, (0.5, 2.0), 150), (24.0, (0.25, 1.0, 8.0), 60)):
+        psi = np.cumsum(rng.normal(0.0, 0.08, n)) + 0.3
+        psi[n // 2:] += np.pi
+        m = np.stack([g.rot_y(a).T for a in psi]).round(9)
+        h, _ = F.heading_history(m, rate, taus)
+        cases.append({"rate_hz": rate, "tau_s": list(taus), "m_rows": m.tolist(), "history": h.tolist()})
+    return cases
+
+
 def write_frame_golden(folder: Path, seed: int = 7) -> Path:
     rng = np.random.default_rng(seed)
     doc = {"schema": SCHEMA, "version": 1,
@@ -98,7 +113,7 @@ def write_frame_golden(folder: Path, seed: int = 7) -> Path:
                         "standing_eye_share": sk.STANDING_EYE_SHARE},
            "frame_cases": frame_cases(rng), "sixd_cases": sixd_cases(rng), "decode_cases": decode_cases(rng),
            "smoothing_cases": smoothing.golden_cases(rng), "input_smoothing_cases": smoothing.input_golden_cases(rng),
-           "input_smoothing_on": smoothing.INPUT_ON}
+           "input_smoothing_on": smoothing.INPUT_ON, "heading_history_cases": heading_history_cases(rng)}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "golden-frame.json"
     path.write_text(jsonio.dumps(doc, indent=0))

@@ -306,9 +306,10 @@ def _with_arms_of(body: F.Clip, arms_file: Path, start: float) -> F.Clip:
 
 
 def expected_metrics(model: Path, x, y, origin, m, offsets) -> dict:
-    from .inference import run_streaming, run_windowed
+    from .inference import network_x, run_streaming, run_windowed
     from .train import model_from_checkpoint
     net = model_from_checkpoint(model)
+    x = network_x(net, x, m)
     true_p, true_r = F.decode_y(y, origin, m, offsets)
     res = {}
     for mode, yp in (("windowed", run_windowed(net, x)), ("streaming", run_streaming(net, [x])[0])):

@@ -1,5 +1,7 @@
 """The heading history (features.heading_history): hand-derived lags, streaming, invariance,
 mirroring, and the networks that read it."""
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -119,13 +121,31 @@ def test_the_augmenter_keeps_the_history_and_mirrors_it():
     np.testing.assert_allclose(out[[0, 2], :, sk.X_DIM:].numpy(), np.tile([-0.3, 0.9], (2, 5, 1)), atol=1e-7)
 
 
-def test_export_refuses_a_network_the_runtime_cannot_feed(tmp_path):
+def test_export_writes_the_history_with_the_model(tmp_path):
+    """The time constants travel in both graphs' metadata and the weights file, and the graphs read
+    the wider X; a network without a history writes no such constant."""
+    import onnx
     from geopose.export import export_models
-    net = GeoPoseNet(ModelConfig.for_history((1.0,)))
-    net.window = 35
-    ckpt = tmp_path / "history.pt"
-    torch.save({"model": net.state_dict(), "model_config": net.cfg.to_dict(), "step": 1,
-                "config": {"window": 35, "heading_history_s": [1.0]}}, ckpt)
-    with pytest.raises(SystemExit, match="reads the heading history"):
-        export_models(ckpt, tmp_path / "out")
-    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+    from geopose.weights import read_weights
+    for taus in ((1.0, 2.5), ()):
+        net = GeoPoseNet(ModelConfig.for_history(taus))
+        ckpt = tmp_path / f"history{len(taus)}.pt"
+        torch.save({"model": net.state_dict(), "model_config": net.cfg.to_dict(), "step": 1,
+                    "config": {"window": 35, "heading_history_s": list(taus)},
+                    "data": {"standing_hmd_height": 1.6}}, ckpt)
+        out = tmp_path / f"out{len(taus)}"
+        export_models(ckpt, out, golden=out)
+        header, _ = read_weights(out / "geopose-weights.bytes")
+        assert header["x_dim"] == sk.X_DIM + 2 * len(taus)
+        for name in ("geopose-windowed.onnx", "geopose-streaming.onnx"):
+            m = onnx.load(str(out / name))
+            meta = {q.key: q.value for q in m.metadata_props}
+            dims = [d.dim_value for d in m.graph.input[0].type.tensor_type.shape.dim]
+            assert dims[-1] == sk.X_DIM + 2 * len(taus), name
+            if taus:
+                assert meta["geopose.heading_history_s"] == "1,2.5"
+                assert header["constants"]["heading_history_s"] == [1.0, 2.5]
+            else:
+                assert "geopose.heading_history_s" not in meta and "heading_history_s" not in header["constants"]
+        g_ = json.loads((out / "golden-model.json").read_text())
+        assert len(g_["windowed"][0]["x"][0]) == sk.X_DIM + 2 * len(taus)

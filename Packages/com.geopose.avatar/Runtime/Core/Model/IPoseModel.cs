@@ -5,17 +5,18 @@ namespace GeoPose.Core
     /// <summary>Which of the two exported graphs a model runs (conventions.md, ONNX models).</summary>
     public enum PoseModelKind
     {
-        /// <summary>geopose-windowed.onnx: x [B, 35, 27] (oldest first) -> y [B, 111], zero initial state.</summary>
+        /// <summary>geopose-windowed.onnx: x [B, 35, F] (oldest first) -> y [B, 111], zero initial state; F = <see cref="ModelConstants.FeatureSize"/>.</summary>
         Windowed,
-        /// <summary>geopose-streaming.onnx: x [B, 27], h/c [9, B, 100] -> y [B, 111], h_out/c_out [9, B, 100].</summary>
+        /// <summary>geopose-streaming.onnx: x [B, F], h/c [9, B, 100] -> y [B, 111], h_out/c_out [9, B, 100].</summary>
         Streaming,
     }
 
-    /// <summary>Tensor sizes shared by both models and the pipeline.</summary>
+    /// <summary>
+    /// Tensor sizes shared by both models and the pipeline. Features per frame (X) are the model's:
+    /// <see cref="ModelConstants.FeatureSize"/>.
+    /// </summary>
     public static class ModelShape
     {
-        /// <summary>Features per frame (X).</summary>
-        public const int FeatureSize = Features.Size;
         /// <summary>Outputs per frame (Y).</summary>
         public const int OutputSize = PoseDecoder.OutputSize;
         /// <summary>Frames in a windowed model's input.</summary>
@@ -49,11 +50,11 @@ namespace GeoPose.Core
         /// <summary>The constants the network was trained with, read from its model file.</summary>
         ModelConstants Constants { get; }
 
-        /// <summary>Windowed: x [batch, 35, 27] -> y [batch, 111]. Throws NotSupportedException on a streaming model.</summary>
+        /// <summary>Windowed: x [batch, 35, F] -> y [batch, 111] (F = Constants.FeatureSize). Throws NotSupportedException on a streaming model.</summary>
         void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y);
 
         /// <summary>
-        /// Streaming: x [batch, 27], h and c [9, batch, 100] -> y [batch, 111], hOut and cOut
+        /// Streaming: x [batch, F], h and c [9, batch, 100] -> y [batch, 111], hOut and cOut
         /// [9, batch, 100]. hOut/cOut never alias h/c. Throws NotSupportedException on a windowed model.
         /// </summary>
         void RunStreaming(int batch, ReadOnlySpan<float> x, ReadOnlySpan<float> h, ReadOnlySpan<float> c,

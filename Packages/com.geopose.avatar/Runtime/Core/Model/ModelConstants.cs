@@ -24,6 +24,12 @@ namespace GeoPose.Core
 
         static readonly int[] Counts = { 1, 1, 1, 3, 3, 3, 3 * CanonicalSkeleton.PointCount };
 
+        /// <summary>
+        /// The optional constant of a network that reads the heading history after the tracker
+        /// columns: its time constants, seconds (absent: the network reads the tracker columns only).
+        /// </summary>
+        public const string HeadingHistoryName = "heading_history_s";
+
         /// <summary>Standing HMD (eye) height of the training subjects, metres: every user is scaled to it.</summary>
         public float TrainingEyeHeight { get; }
         /// <summary>Frames of a windowed input (<see cref="ModelShape.Window"/>).</summary>
@@ -38,10 +44,15 @@ namespace GeoPose.Core
         public Vec3 RightControllerOffset { get; }
         /// <summary>The reference adult's rest offsets (parent frame, metres), one per canonical point.</summary>
         public IReadOnlyList<Vec3> RestOffsets => _rest;
+        /// <summary>The heading history's time constants, seconds (<see cref="HeadingHistory"/>); empty when the network reads none.</summary>
+        public IReadOnlyList<float> HeadingHistorySeconds => _headingHistory;
+        /// <summary>Floats of X per frame: the tracker columns, then the heading history's.</summary>
+        public int FeatureSize => Features.Size + HeadingHistory.PerTimeConstant * _headingHistory.Length;
         /// <summary>Where the values were read from, for messages.</summary>
         public string Source { get; }
 
         readonly Vec3[] _rest;
+        readonly float[] _headingHistory;
 
         /// <summary>
         /// Constants from their values by name (<see cref="Names"/>); throws InvalidDataException
@@ -73,7 +84,18 @@ namespace GeoPose.Core
             RightControllerOffset = Vector(v[5], 0);
             _rest = new Vec3[CanonicalSkeleton.PointCount];
             for (int i = 0; i < _rest.Length; i++) _rest[i] = Vector(v[6], 3 * i);
+            _headingHistory = values.TryGetValue(HeadingHistoryName, out float[] taus) && taus != null ? (float[])taus.Clone() : new float[0];
+            if (_headingHistory.Length > MaxHeadingHistory) throw Error(HeadingHistoryName + " has " + _headingHistory.Length + " time constants; at most " + MaxHeadingHistory + " are plausible");
+            for (int k = 0; k < _headingHistory.Length; k++)
+                if (!(_headingHistory[k] > 0f) || float.IsInfinity(_headingHistory[k]))
+                    throw Error(HeadingHistoryName + "[" + k + "] is " + Text(_headingHistory[k]) + ", not a time constant > 0 s");
         }
+
+        // a bound on a damaged file, not a modelling choice: a network reads a handful of time constants
+        const int MaxHeadingHistory = 64;
+
+        /// <summary>A new heading history for this network's time constants, stepped at the model's rate (null when it reads none).</summary>
+        internal HeadingHistory NewHeadingHistory() => _headingHistory.Length == 0 ? null : new HeadingHistory(_headingHistory, RateHz);
 
         /// <summary>
         /// Constants from an ONNX graph's metadata (<c>geopose.NAME</c> = comma-separated numbers);
@@ -83,7 +105,7 @@ namespace GeoPose.Core
         {
             if (metadata == null) throw new ArgumentNullException(nameof(metadata));
             var values = new Dictionary<string, float[]>(StringComparer.Ordinal);
-            foreach (string name in Names)
+            foreach (string name in AllNames)
             {
                 if (!metadata.TryGetValue(MetadataPrefix + name, out string text)) continue;
                 string[] parts = text.Split(',');
@@ -94,6 +116,16 @@ namespace GeoPose.Core
                 values[name] = f;
             }
             return new ModelConstants(values, source);
+        }
+
+        static readonly string[] AllNames = Concat(Names, HeadingHistoryName);
+
+        static string[] Concat(string[] a, string b)
+        {
+            var all = new string[a.Length + 1];
+            a.CopyTo(all, 0);
+            all[a.Length] = b;
+            return all;
         }
 
         /// <summary>The metadata key prefix of the ONNX graphs.</summary>
@@ -115,6 +147,7 @@ namespace GeoPose.Core
             if (!Near(RightControllerOffset, other.RightControllerOffset, tol)) return Differs("right_controller_offset", RightControllerOffset.ToString(), other.RightControllerOffset.ToString(), other);
             for (int i = 0; i < _rest.Length; i++)
                 if (!Near(_rest[i], other._rest[i], tol)) return Differs("rest_offsets[" + CanonicalSkeleton.Names[i] + "]", _rest[i].ToString(), other._rest[i].ToString(), other);
+            if (!SameList(_headingHistory, other._headingHistory, tol)) return Differs(HeadingHistoryName, ListText(_headingHistory), ListText(other._headingHistory), other);
             return null;
         }
 
@@ -125,6 +158,20 @@ namespace GeoPose.Core
             field + " is " + mine + " in " + Source + " but " + theirs + " in " + other.Source + ": the files come from different exports";
 
         static bool Near(Vec3 a, Vec3 b, float tol) => Math.Abs(a.X - b.X) <= tol && Math.Abs(a.Y - b.Y) <= tol && Math.Abs(a.Z - b.Z) <= tol;
+
+        static bool SameList(float[] a, float[] b, float tol)
+        {
+            if (a.Length != b.Length) return false;
+            for (int i = 0; i < a.Length; i++) if (Math.Abs(a[i] - b[i]) > tol) return false;
+            return true;
+        }
+
+        static string ListText(float[] a)
+        {
+            var parts = new string[a.Length];
+            for (int i = 0; i < a.Length; i++) parts[i] = Text(a[i]);
+            return "[" + string.Join(", ", parts) + "]";
+        }
 
         static Vec3 Vector(float[] v, int at) => new Vec3(v[at], v[at + 1], v[at + 2]);
 

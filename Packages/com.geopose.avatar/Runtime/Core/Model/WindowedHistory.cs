@@ -15,8 +15,8 @@ namespace GeoPose.Core
         int _next;   // slot the next frame goes to = the oldest frame once full
         bool _primed;
 
-        /// <summary>Creates an empty history of window frames of frameSize floats.</summary>
-        public WindowedHistory(int window = ModelShape.Window, int frameSize = ModelShape.FeatureSize)
+        /// <summary>Creates an empty history of window frames (<see cref="ModelShape.Window"/>) of frameSize floats (the model's <see cref="ModelConstants.FeatureSize"/>).</summary>
+        public WindowedHistory(int window, int frameSize)
         {
             if (window < 1 || frameSize < 1) throw new ArgumentOutOfRangeException(nameof(window));
             _window = window; _size = frameSize;

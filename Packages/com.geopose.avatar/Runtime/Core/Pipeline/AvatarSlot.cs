@@ -6,6 +6,7 @@ namespace GeoPose.Core
         public readonly TrackerGuard Guard;
         public readonly TrackerResampler Resampler = new TrackerResampler();
         public readonly WindowedHistory History;            // windowed models only
+        public readonly ModelInput Input;                   // X as the model reads it, with its own heading history
         public readonly TrackerFrame[] Ticks = new TrackerFrame[ModelShape.Window];
         public int TickCount;
         public bool Restart = true;                          // next tick restarts the model's history
@@ -20,10 +21,11 @@ namespace GeoPose.Core
         public readonly OneEuroQuat[] RotationFilters;       // 0: pelvis world rotation, j: local rotation of joint j
         public OneEuroTrackers InputFilter;                  // the trackers the model reads (input smoothing)
 
-        public AvatarSlot(PipelineSettings settings, Skeleton skeleton, bool windowed)
+        public AvatarSlot(PipelineSettings settings, Skeleton skeleton, ModelConstants model, bool windowed)
         {
             Guard = new TrackerGuard(settings);
-            History = windowed ? new WindowedHistory() : null;
+            History = windowed ? new WindowedHistory(ModelShape.Window, model.FeatureSize) : null;
+            Input = new ModelInput(model);
             Pose = new AvatarPose(skeleton);
             RotationFilters = new OneEuroQuat[skeleton.RotationJointCount];
         }

@@ -39,7 +39,8 @@ namespace GeoPose.Core
         readonly AvatarSlot[] _slots;
         readonly bool _windowed;
         readonly float[] _x, _y;
-        readonly float[] _features = new float[ModelShape.FeatureSize];
+        readonly int _featureSize;
+        readonly float[] _features;
         readonly TrackerFrame[] _incoming = new TrackerFrame[ModelShape.Window];
         readonly Mat3[] _locals;
         readonly StreamingState _state;
@@ -57,9 +58,12 @@ namespace GeoPose.Core
             _settings = settings ?? new PipelineSettings();
             _ownsModel = ownsModel;
             _windowed = model.Kind == PoseModelKind.Windowed;
+            ModelConstants constants = model.Constants ?? throw new ArgumentException("the model reports no constants", nameof(model));
+            _featureSize = constants.FeatureSize;
+            _features = new float[_featureSize];
             _slots = new AvatarSlot[avatarCount];
-            for (int i = 0; i < avatarCount; i++) _slots[i] = new AvatarSlot(_settings, skeleton, _windowed);
-            _x = new float[avatarCount * ModelShape.FeatureSize * (_windowed ? ModelShape.Window : 1)];
+            for (int i = 0; i < avatarCount; i++) _slots[i] = new AvatarSlot(_settings, skeleton, constants, _windowed);
+            _x = new float[avatarCount * _featureSize * (_windowed ? ModelShape.Window : 1)];
             _y = new float[avatarCount * ModelShape.OutputSize];
             _locals = new Mat3[skeleton.RotationJointCount];
             if (!_windowed) _state = new StreamingState(avatarCount);
@@ -148,7 +152,7 @@ namespace GeoPose.Core
         int UpdateWindowed()
         {
             bool any = false;
-            int frameFloats = ModelShape.Window * ModelShape.FeatureSize;
+            int frameFloats = ModelShape.Window * _featureSize;
             for (int b = 0; b < _slots.Length; b++)
             {
                 AvatarSlot slot = _slots[b];
@@ -182,7 +186,7 @@ namespace GeoPose.Core
         {
             int rounds = 0;
             for (int b = 0; b < _slots.Length; b++) rounds = Math.Max(rounds, _slots[b].TickCount);
-            int fs = ModelShape.FeatureSize;
+            int fs = _featureSize;
             for (int r = 0; r < rounds; r++)
             {
                 for (int b = 0; b < _slots.Length; b++)
@@ -225,7 +229,7 @@ namespace GeoPose.Core
 
         void FeaturesOf(AvatarSlot slot, int k, Span<float> dst)
         {
-            if (slot.Restart) { slot.ResetFiltersPending = true; slot.InputFilter.Reset(); }
+            if (slot.Restart) { slot.ResetFiltersPending = true; slot.InputFilter.Reset(); slot.Input.Reset(); }
             TrackerFrame tick = slot.Ticks[k];
             if (_settings.InputSmoothing)
             {
@@ -239,7 +243,7 @@ namespace GeoPose.Core
             slot.Forward = frame.Forward;
             slot.LastFrame = frame;
             slot.LastTickTime = tick.Time;
-            Features.Compute(tick, frame, dst);
+            slot.Input.Write(tick, frame, dst);
         }
 
         void Emit(AvatarSlot slot, bool modelOk, ReadOnlySpan<float> y, bool restarted)

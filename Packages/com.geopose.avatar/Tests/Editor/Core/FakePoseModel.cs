@@ -19,8 +19,8 @@ namespace GeoPose.Core.Tests
 
         public FakePoseModel(PoseModelKind kind) { Kind = kind; }
 
-        /// <summary>Constants of a stand-in network: the reference adult, trained at <paramref name="eyeHeight"/>.</summary>
-        public static ModelConstants Reference(float eyeHeight = 1.555f)
+        /// <summary>Constants of a stand-in network: the reference adult, trained at <paramref name="eyeHeight"/>, reading a heading history over <paramref name="headingHistory"/> seconds when given.</summary>
+        public static ModelConstants Reference(float eyeHeight = 1.555f, float[] headingHistory = null)
         {
             var rest = new float[3 * CanonicalSkeleton.PointCount];
             for (int i = 0; i < CanonicalSkeleton.PointCount; i++)
@@ -28,19 +28,21 @@ namespace GeoPose.Core.Tests
                 Vec3 o = CanonicalSkeleton.DefaultOffsets[i];
                 rest[3 * i] = o.X; rest[3 * i + 1] = o.Y; rest[3 * i + 2] = o.Z;
             }
-            return new ModelConstants(new System.Collections.Generic.Dictionary<string, float[]>
+            var values = new System.Collections.Generic.Dictionary<string, float[]>
             {
                 ["training_eye_height"] = new[] { eyeHeight }, ["window"] = new float[] { ModelShape.Window },
                 ["rate_hz"] = new float[] { ModelShape.RateHz }, ["hmd_offset"] = new[] { 0f, 0.08f, 0.10f },
                 ["left_controller_offset"] = new[] { -0.08f, 0f, 0f }, ["right_controller_offset"] = new[] { 0.08f, 0f, 0f },
                 ["rest_offsets"] = rest,
-            }, "stand-in model");
+            };
+            if (headingHistory != null) values[ModelConstants.HeadingHistoryName] = headingHistory;
+            return new ModelConstants(values, "stand-in model");
         }
 
         public void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y)
         {
             if (Kind != PoseModelKind.Windowed) throw new NotSupportedException("streaming model");
-            int fs = ModelShape.FeatureSize, w = ModelShape.Window;
+            int fs = Constants.FeatureSize, w = ModelShape.Window;
             if (x.Length < batch * w * fs || y.Length < batch * ModelShape.OutputSize) throw new ArgumentException("bad tensor sizes");
             Inject();
             LastBatch = batch;
@@ -59,7 +61,7 @@ namespace GeoPose.Core.Tests
             Span<float> y, Span<float> hOut, Span<float> cOut)
         {
             if (Kind != PoseModelKind.Streaming) throw new NotSupportedException("windowed model");
-            int fs = ModelShape.FeatureSize, n = ModelShape.StateSize(batch);
+            int fs = Constants.FeatureSize, n = ModelShape.StateSize(batch);
             if (x.Length < batch * fs || h.Length < n || c.Length < n || hOut.Length < n || cOut.Length < n || y.Length < batch * ModelShape.OutputSize)
                 throw new ArgumentException("bad tensor sizes");
             Inject();

@@ -262,6 +262,30 @@ namespace GeoPose.Core.Tests
             Assert.That(n, Is.GreaterThan(0));
         }
 
+        [Test]
+        public void HeadingHistory_MatchesPython()
+        {
+            // HeadingHistory stepped over each stream of avatar frames against features.heading_history.
+            int n = 0;
+            foreach (object o in Cases("heading_history_cases"))
+            {
+                var c = MiniJson.Obj(o, "heading_history_cases");
+                double[] taus = MiniJson.Numbers(MiniJson.Get(c, "tau_s"), "tau_s");
+                var hh = new HeadingHistory(Array.ConvertAll(taus, t => (float)t), (float)Num(c, "rate_hz"));
+                List<object> frames = MiniJson.Arr(MiniJson.Get(c, "m_rows"), "m_rows"), want = MiniJson.Arr(MiniJson.Get(c, "history"), "history");
+                var h = new float[hh.Size];
+                Assert.That(hh.Size, Is.EqualTo(2 * taus.Length));
+                for (int t = 0; t < frames.Count; t++)
+                {
+                    hh.Write(new AvatarFrame(Vec3.Zero, Rows(frames[t], "m_rows")), h);
+                    double[] e = MiniJson.Numbers(want[t], "history");
+                    for (int k = 0; k < e.Length; k++) Near(h[k], e[k], "case " + n + " frame " + t + " column " + k);
+                }
+                n++;
+            }
+            Assert.That(n, Is.GreaterThan(0));
+        }
+
         // One golden case of smoothing.py's one-euro filter: its settings, input and filtered output.
         sealed class FilterCase
         {

@@ -15,6 +15,9 @@ namespace GeoPose.Core.Tests
     {
         const float Tolerance = 1e-4f;
         static PoseWeights _weights;
+
+        // X per frame of the shipped network (its tracker columns and heading history)
+        static int Fs => Weights().Constants.FeatureSize;
         static Dictionary<string, object> _golden;
 
         static PoseWeights Weights()
@@ -58,7 +61,7 @@ namespace GeoPose.Core.Tests
         {
             var cases = MiniJson.Arr(MiniJson.Get(Golden(), "windowed"), "windowed");
             Assert.That(cases.Count, Is.GreaterThan(0));
-            int fx = ModelShape.Window * ModelShape.FeatureSize, fy = ModelShape.OutputSize, n = cases.Count;
+            int fx = ModelShape.Window * Fs, fy = ModelShape.OutputSize, n = cases.Count;
             // batch of n + 2 with the cases in rows 1..n: rows must not leak into each other
             using var m = new ManagedPoseModel(Weights(), PoseModelKind.Windowed, n + 2);
             var xb = new float[(n + 2) * fx];
@@ -93,7 +96,7 @@ namespace GeoPose.Core.Tests
             var xs = MiniJson.Arr(MiniJson.Get(s, "x"), "x");
             var ys = MiniJson.Arr(MiniJson.Get(s, "y"), "y");
             int b = Math.Min(xs.Count, maxBatch), frames = MiniJson.Arr(xs[0], "x[0]").Count;
-            int fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int fs = Fs, fy = ModelShape.OutputSize;
             using var m = new ManagedPoseModel(Weights(), PoseModelKind.Streaming, maxBatch);
             var state = new StreamingState(b);
             var x = new float[b * fs];
@@ -128,7 +131,7 @@ namespace GeoPose.Core.Tests
             // 9 avatars (two 4-row blocks + a remainder row) with different inputs: each row equals
             // the same avatar run alone.
             const int n = 9;
-            int fs = ModelShape.FeatureSize, fy = ModelShape.OutputSize;
+            int fs = Fs, fy = ModelShape.OutputSize;
             using var alone = new ManagedPoseModel(Weights(), PoseModelKind.Streaming, 1);
             using var many = new ManagedPoseModel(Weights(), PoseModelKind.Streaming, n);
             var sN = new StreamingState(n);
@@ -158,12 +161,12 @@ namespace GeoPose.Core.Tests
         static float[][] Stream(int frames, int seed)
         {
             var w = Weights();
-            float[] mean = w.Get("x_mean", ModelShape.FeatureSize), std = w.Get("x_std", ModelShape.FeatureSize);
+            float[] mean = w.Get("x_mean", Fs), std = w.Get("x_std", Fs);
             var rnd = new Random(seed);
             var f = new float[frames][];
             for (int t = 0; t < frames; t++)
             {
-                f[t] = new float[ModelShape.FeatureSize];
+                f[t] = new float[Fs];
                 for (int i = 0; i < f[t].Length; i++)
                     f[t][i] = mean[i] + std[i] * (float)(0.8 * Math.Sin(0.05 * t + i) + 0.2 * (rnd.NextDouble() - 0.5));
             }
@@ -177,8 +180,8 @@ namespace GeoPose.Core.Tests
             using var scratch = new ManagedPoseModel(Weights(), PoseModelKind.Windowed, 1, slidingWindows: false);
             Assert.That(sliding.SlidingWindows, Is.True);
             Assert.That(scratch.SlidingWindows, Is.False);
-            var history = new WindowedHistory();
-            var x = new float[ModelShape.Window * ModelShape.FeatureSize];
+            var history = new WindowedHistory(ModelShape.Window, Fs);
+            var x = new float[ModelShape.Window * Fs];
             var a = new float[ModelShape.OutputSize];
             var b = new float[ModelShape.OutputSize];
             float worst = 0;
@@ -201,7 +204,7 @@ namespace GeoPose.Core.Tests
             // Four rows: sliding by one; repeating a window then sliding; jumping 3 frames (catch-up)
             // then 9 (restart); unrelated random windows. Every answer must equal the from-scratch one.
             const int n = 4, frames = 140;
-            int fw = ModelShape.Window * ModelShape.FeatureSize, fy = ModelShape.OutputSize, fs = ModelShape.FeatureSize;
+            int fw = ModelShape.Window * Fs, fy = ModelShape.OutputSize, fs = Fs;
             using var sliding = new ManagedPoseModel(Weights(), PoseModelKind.Windowed, n);
             using var scratch = new ManagedPoseModel(Weights(), PoseModelKind.Windowed, n, slidingWindows: false);
             var streams = new float[n][][];
@@ -272,8 +275,8 @@ namespace GeoPose.Core.Tests
             using var st = new ManagedPoseModel(Weights(), PoseModelKind.Streaming, 4);
             using var w = new ManagedPoseModel(Weights(), PoseModelKind.Windowed, 2);
             var state = new StreamingState(4);
-            var x = new float[4 * ModelShape.FeatureSize];
-            var xw = new float[2 * ModelShape.Window * ModelShape.FeatureSize];
+            var x = new float[4 * Fs];
+            var xw = new float[2 * ModelShape.Window * Fs];
             var y = new float[4 * ModelShape.OutputSize];
             for (int i = 0; i < 50; i++)
             {
@@ -296,7 +299,7 @@ namespace GeoPose.Core.Tests
         {
             using var st = new ManagedPoseModel(Weights(), PoseModelKind.Streaming, 2);
             var y = new float[2 * ModelShape.OutputSize];
-            Assert.Throws<NotSupportedException>(() => st.RunWindowed(1, new float[ModelShape.Window * ModelShape.FeatureSize], y));
+            Assert.Throws<NotSupportedException>(() => st.RunWindowed(1, new float[ModelShape.Window * Fs], y));
             var s = new StreamingState(3);
             var e = Assert.Throws<ArgumentOutOfRangeException>(() => st.RunStreaming(3, new float[3 * 27], s.H, s.C, new float[3 * 111], s.HOut, s.COut));
             StringAssert.Contains("1..2", e.Message);
@@ -373,7 +376,8 @@ namespace GeoPose.Core.Tests
 
             var w = PoseWeights.Parse(good, "ok.bytes");
             var s = Assert.Throws<InvalidDataException>(() => w.Get("final.0.weight", 1, 2));
-            StringAssert.Contains("final.0.weight is [256, 138], expected [1, 2]", s.Message);
+            // the final layer reads X and the nine units' outputs (111)
+            StringAssert.Contains("final.0.weight is [256, " + (Fs + 111) + "], expected [1, 2]", s.Message);
             var missing = Assert.Throws<InvalidDataException>(() => w.Get("units.9.lstm.weight_ih_l0", 400, 27));
             StringAssert.Contains("units.9.lstm.weight_ih_l0 is missing", missing.Message);
         }

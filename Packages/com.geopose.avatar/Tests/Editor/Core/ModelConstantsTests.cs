@@ -62,6 +62,28 @@ namespace GeoPose.Core.Tests
         }
 
         [Test]
+        public void AHeadingHistoryWidensXAndIsCheckedByName()
+        {
+            var v = Values(FakePoseModel.Reference());
+            v[ModelConstants.HeadingHistoryName] = new[] { 0.5f, 2f };
+            var c = new ModelConstants(v, "m");
+            Assert.That(c.HeadingHistorySeconds, Is.EqualTo(new[] { 0.5f, 2f }));
+            Assert.That(c.FeatureSize, Is.EqualTo(27 + 2 * 2));
+            Assert.That(FakePoseModel.Reference().FeatureSize, Is.EqualTo(27), "absent: the tracker columns only");
+            Assert.That(c.Mismatch(FakePoseModel.Reference()), Is.EqualTo("heading_history_s is [0.5, 2] in m but [] in stand-in model: the files come from different exports"));
+            v[ModelConstants.HeadingHistoryName] = new[] { 0.5f, 0f };
+            Assert.That(Refused(v), Is.EqualTo("m: model constant heading_history_s[1] is 0, not a time constant > 0 s"));
+            v[ModelConstants.HeadingHistoryName] = new[] { float.NaN };
+            Assert.That(Refused(v), Is.EqualTo("m: model constant heading_history_s[0] is NaN, not a time constant > 0 s"));
+            var meta = new Dictionary<string, string>();
+            foreach (var kv in Values(FakePoseModel.Reference()))
+                meta["geopose." + kv.Key] = string.Join(",", Array.ConvertAll(kv.Value, x => ((double)x).ToString("G9", System.Globalization.CultureInfo.InvariantCulture)));
+            meta["geopose.window"] = "35";
+            meta["geopose.heading_history_s"] = "0.5,2";   // as export writes it
+            Assert.That(ModelConstants.FromMetadata(meta, "g.onnx").HeadingHistorySeconds, Is.EqualTo(new[] { 0.5f, 2f }));
+        }
+
+        [Test]
         public void TwoExportsAreToldApart()
         {
             var a = FakePoseModel.Reference(1.555f);

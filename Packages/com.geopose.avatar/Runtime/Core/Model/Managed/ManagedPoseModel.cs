@@ -62,10 +62,12 @@ namespace GeoPose.Core
         {
             if (weights == null) throw new ArgumentNullException(nameof(weights));
             if (maxBatch < 1) throw new ArgumentOutOfRangeException(nameof(maxBatch), "at least one avatar");
-            if (weights.XDim != ModelShape.FeatureSize || weights.YDim != ModelShape.OutputSize ||
+            int fs = weights.Constants.FeatureSize;
+            if (weights.XDim != fs || weights.YDim != ModelShape.OutputSize ||
                 weights.Hidden != ModelShape.Hidden || weights.Units != ModelShape.Layers)
                 throw new InvalidDataException($"{weights.Source}: network is X {weights.XDim}, Y {weights.YDim}, " +
-                    $"{weights.Units} units of {weights.Hidden}; this runtime needs X {ModelShape.FeatureSize}, " +
+                    $"{weights.Units} units of {weights.Hidden}; this runtime needs X {fs} (its constants' " +
+                    $"{Features.Size} tracker columns + {fs - Features.Size} of heading history), " +
                     $"Y {ModelShape.OutputSize}, {ModelShape.Layers} units of {ModelShape.Hidden}");
             Kind = kind;
             MaxBatch = maxBatch;
@@ -179,7 +181,7 @@ namespace GeoPose.Core
         {
             if (Kind != PoseModelKind.Streaming) throw new NotSupportedException($"{Source}: this backend was built for the windowed model");
             int state = ModelShape.StateSize(batch);
-            Check(batch, x.Length, batch * ModelShape.FeatureSize, y.Length);
+            Check(batch, x.Length, batch * Constants.FeatureSize, y.Length);
             if (h.Length < state || c.Length < state || hOut.Length < state || cOut.Length < state)
                 throw new ArgumentException($"h, c, hOut and cOut must each hold 9 x {batch} x 100 = {state} floats");
             int H = _hidden;
@@ -215,7 +217,7 @@ namespace GeoPose.Core
         public unsafe void RunWindowed(int batch, ReadOnlySpan<float> x, Span<float> y)
         {
             if (Kind != PoseModelKind.Windowed) throw new NotSupportedException($"{Source}: this backend was built for the streaming model");
-            Check(batch, x.Length, batch * ModelShape.Window * ModelShape.FeatureSize, y.Length);
+            Check(batch, x.Length, batch * ModelShape.Window * Constants.FeatureSize, y.Length);
             fixed (float* s = _scratch)
             fixed (float* px = x)
             fixed (float* py = y)
