@@ -47,12 +47,13 @@ namespace GeoPose.OnnxRuntime
             }
         }
 
-        OrtPoseModel(string path, InferenceSession session, PoseModelKind kind, int maxBatch, OrtPoseModelOptions options)
+        OrtPoseModel(string path, InferenceSession session, PoseModelKind kind, int maxBatch, OrtPoseModelOptions options,
+            IReadOnlyDictionary<string, string> metadata, ModelConstants constants)
         {
             Path = path; _session = session; Kind = kind; MaxBatch = maxBatch; _runPath = options.RunPath;
             _runOptions = new RunOptions();
-            Metadata = new Dictionary<string, string>(session.ModelMetadata.CustomMetadataMap);
-            Constants = ModelConstants.FromMetadata(Metadata, path);
+            Metadata = metadata;
+            Constants = constants;
             int window = kind == PoseModelKind.Windowed ? ModelShape.Window : 1;
             _x = GC.AllocateArray<float>(maxBatch * window * Constants.FeatureSize, pinned: true);
             _y = GC.AllocateArray<float>(maxBatch * ModelShape.OutputSize, pinned: true);
@@ -119,10 +120,10 @@ namespace GeoPose.OnnxRuntime
             try
             {
                 PoseModelKind kind = session.InputMetadata.ContainsKey(ModelShape.InputH) ? PoseModelKind.Streaming : PoseModelKind.Windowed;
-                var model = new OrtPoseModel(full, session, kind, maxBatch, options) { ChecksumVerified = verified };
-                try { Check(full, session, kind, model.Constants.FeatureSize); }
-                catch { model.Dispose(); throw; }
-                return model;
+                var metadata = new Dictionary<string, string>(session.ModelMetadata.CustomMetadataMap);
+                ModelConstants constants = ModelConstants.FromMetadata(metadata, full);
+                Check(full, session, kind, constants.FeatureSize);
+                return new OrtPoseModel(full, session, kind, maxBatch, options, metadata, constants) { ChecksumVerified = verified };
             }
             catch
             {

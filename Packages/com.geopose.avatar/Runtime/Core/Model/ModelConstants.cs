@@ -105,27 +105,20 @@ namespace GeoPose.Core
         {
             if (metadata == null) throw new ArgumentNullException(nameof(metadata));
             var values = new Dictionary<string, float[]>(StringComparer.Ordinal);
-            foreach (string name in AllNames)
-            {
-                if (!metadata.TryGetValue(MetadataPrefix + name, out string text)) continue;
-                string[] parts = text.Split(',');
-                var f = new float[parts.Length];
-                for (int i = 0; i < parts.Length; i++)
-                    if (!float.TryParse(parts[i], NumberStyles.Float, CultureInfo.InvariantCulture, out f[i]))
-                        throw new InvalidDataException((source ?? "model") + ": metadata " + MetadataPrefix + name + ": '" + parts[i] + "' is not a number");
-                values[name] = f;
-            }
+            foreach (string name in Names) ReadMetadata(metadata, name, source, values);
+            ReadMetadata(metadata, HeadingHistoryName, source, values);
             return new ModelConstants(values, source);
         }
 
-        static readonly string[] AllNames = Concat(Names, HeadingHistoryName);
-
-        static string[] Concat(string[] a, string b)
+        static void ReadMetadata(IReadOnlyDictionary<string, string> metadata, string name, string source, Dictionary<string, float[]> values)
         {
-            var all = new string[a.Length + 1];
-            a.CopyTo(all, 0);
-            all[a.Length] = b;
-            return all;
+            if (!metadata.TryGetValue(MetadataPrefix + name, out string text)) return;
+            string[] parts = text.Split(',');
+            var f = new float[parts.Length];
+            for (int i = 0; i < parts.Length; i++)
+                if (!float.TryParse(parts[i], NumberStyles.Float, CultureInfo.InvariantCulture, out f[i]))
+                    throw new InvalidDataException((source ?? "model") + ": metadata " + MetadataPrefix + name + ": '" + parts[i] + "' is not a number");
+            values[name] = f;
         }
 
         /// <summary>The metadata key prefix of the ONNX graphs.</summary>

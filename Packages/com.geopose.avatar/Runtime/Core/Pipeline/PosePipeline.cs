@@ -39,8 +39,7 @@ namespace GeoPose.Core
         readonly AvatarSlot[] _slots;
         readonly bool _windowed;
         readonly float[] _x, _y;
-        readonly int _featureSize;
-        readonly float[] _features;
+        readonly float[] _features;                          // one frame's X: the model's FeatureSize
         readonly TrackerFrame[] _incoming = new TrackerFrame[ModelShape.Window];
         readonly Mat3[] _locals;
         readonly StreamingState _state;
@@ -59,11 +58,10 @@ namespace GeoPose.Core
             _ownsModel = ownsModel;
             _windowed = model.Kind == PoseModelKind.Windowed;
             ModelConstants constants = model.Constants ?? throw new ArgumentException("the model reports no constants", nameof(model));
-            _featureSize = constants.FeatureSize;
-            _features = new float[_featureSize];
+            _features = new float[constants.FeatureSize];
             _slots = new AvatarSlot[avatarCount];
             for (int i = 0; i < avatarCount; i++) _slots[i] = new AvatarSlot(_settings, skeleton, constants, _windowed);
-            _x = new float[avatarCount * _featureSize * (_windowed ? ModelShape.Window : 1)];
+            _x = new float[avatarCount * _features.Length * (_windowed ? ModelShape.Window : 1)];
             _y = new float[avatarCount * ModelShape.OutputSize];
             _locals = new Mat3[skeleton.RotationJointCount];
             if (!_windowed) _state = new StreamingState(avatarCount);
@@ -152,7 +150,7 @@ namespace GeoPose.Core
         int UpdateWindowed()
         {
             bool any = false;
-            int frameFloats = ModelShape.Window * _featureSize;
+            int frameFloats = ModelShape.Window * _features.Length;
             for (int b = 0; b < _slots.Length; b++)
             {
                 AvatarSlot slot = _slots[b];
@@ -186,7 +184,7 @@ namespace GeoPose.Core
         {
             int rounds = 0;
             for (int b = 0; b < _slots.Length; b++) rounds = Math.Max(rounds, _slots[b].TickCount);
-            int fs = _featureSize;
+            int fs = _features.Length;
             for (int r = 0; r < rounds; r++)
             {
                 for (int b = 0; b < _slots.Length; b++)
