@@ -555,12 +555,15 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         state = load_checkpoint(ck)
         hist = {h["step"]: h for h in state.get("history", [])}
         val = hist.get(state["step"], {})
+        step = state["step"]
+        if state.get("averaged"):            # best.pt is the mean of the weights from step `from` on
+            val, step = val.get("average", {}), f"mean {state['averaged']['from']}-{step}"
         cfg = state.get("config", {})
         head_world = cfg.get("frame") == "head-world"
         res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False,
                        noisy=False)
         method = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]
-        rows.append((ck.stem, state["step"], val, method["all"], method["per_dataset"]))
+        rows.append((ck.stem, step, val, method["all"], method["per_dataset"]))
     name = name or f"ablation-{split}"
     md = [f"# {name}: recipes on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
           "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "

@@ -4,6 +4,7 @@ sequences with the LSTM state carried). Single process, or data-parallel under `
 config; a run resumes from its checkpoint after a stop."""
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import os
@@ -78,6 +79,9 @@ class TrainConfig:
                                   # heading's history over each (features.heading_history)
     dataset_shares: dict = field(default_factory=dict)   # {dataset: share of the training sequences}; the
                                   # datasets not named share the rest in proportion to their frames
+    average_from: int = 0         # >0: from this step on, every validation step also scores the mean of the
+                                  # weights of every validation step since (weight averaging); best.pt is
+                                  # whichever of the raw and the averaged networks validates best
 
     def __post_init__(self):
         if self.mode not in ("windowed", "streaming"):
@@ -91,7 +95,7 @@ class TrainConfig:
                       ("lr_every", 10 ** 9), ("val_every", 10 ** 9), ("ckpt_every", 10 ** 9)):
             if not 0 < getattr(self, f) <= hi:
                 raise ValueError(f"TrainConfig.{f} must be 1-{hi}, got {getattr(self, f)}")
-        for f, hi in (("seed", 2 ** 32), ("threads", 1024), ("max_clips", 10 ** 9)):
+        for f, hi in (("seed", 2 ** 32), ("threads", 1024), ("max_clips", 10 ** 9), ("average_from", 10 ** 9)):
             if not 0 <= getattr(self, f) <= hi:
                 raise ValueError(f"TrainConfig.{f} must be 0-{hi}, got {getattr(self, f)}")
         if not 0 < self.lr <= 1:                                   # also NaN
@@ -307,6 +311,9 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         model.load_state_dict(init.state_dict())
         log(f"initialised from {cfg.init}")
     model.to(device)
+    average = WeightAverage(model) if cfg.average_from else None
+    if average is not None and resume is not None and resume.get("average"):
+        average.load(resume["average"])
     net = model
     if world > 1:
         from torch.nn.parallel import DistributedDataParallel
@@ -378,14 +385,27 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
             recent = []
             if np.isfinite(v["val_score"]) and (best is None or v["val_score"] < best["val_score"]):
                 best, is_best = {"step": step, "val_score": v["val_score"]}, True
+            if average is not None and step >= cfg.average_from:
+                average.add(model, step)
+                va = val(average.net, device, w)
+                history[-1]["average"] = {**va, "from": average.first, "count": average.count}
+                log(f"step {step}: the mean of {average.count} validation steps' weights from step {average.first}: "
+                    f"score {va['val_score']:.3f}")
+                if np.isfinite(va["val_score"]) and (best is None or va["val_score"] < best["val_score"]):
+                    best, is_best = {"step": step, "val_score": va["val_score"], "average_from": average.first,
+                                     "average_count": average.count}, "average"
             log(f"step {step}: train {history[-1]['train']:.5f} val {v['val']:.5f} score {v['val_score']:.3f} "
                 f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
                 f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
         if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best):
-            save_checkpoint(ckpt, model, opt, step, cfg, history, best, fingerprint, data)
+            save_checkpoint(ckpt, model, opt, step, cfg, history, best, fingerprint, data,
+                            average.state() if average is not None else None)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
-            if is_best:
+            if is_best == "average":
+                save_checkpoint(out / "best.pt", average.net, opt, step, cfg, history, best, fingerprint, data,
+                                averaged={"from": average.first, "count": average.count})
+            elif is_best:
                 shutil.copy(ckpt, out / "best.pt")
     bar.close()
     if world > 1:
@@ -461,12 +481,44 @@ def data_record(dataset: Path) -> dict:
     return {"standing_hmd_height": float(s["standing_hmd_height"]), "fingerprint": s.get("fingerprint")}
 
 
-def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None, fingerprint=None, data=None):
+def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None, fingerprint=None, data=None,
+                    average=None, averaged=None):
+    """`average`: the run's WeightAverage state (to resume it); `averaged`: {from, count} when `model`
+    is itself that average (a best.pt chosen as the mean of the weights from step `from` to `step`)."""
     tmp = Path(str(path) + ".tmp")
     torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "step": step,
                 "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history,
-                "best": best, "fingerprint": fingerprint, "data": data}, tmp)
+                "best": best, "fingerprint": fingerprint, "data": data, "average": average,
+                "averaged": averaged}, tmp)
     os.replace(tmp, path)
+
+
+class WeightAverage:
+    """The running mean of a network's weights over the validation steps it is given (stochastic
+    weight averaging with an equal weight per step): one network the runtime runs at the cost of
+    one, in place of the noisy pick of one step among many that validate alike."""
+
+    def __init__(self, model):
+        self.net = copy.deepcopy(model)
+        self.first, self.count = 0, 0
+
+    def add(self, model, step: int) -> None:
+        self.count += 1
+        if self.count == 1:
+            self.first = step
+            self.net.load_state_dict(model.state_dict())
+            return
+        with torch.no_grad():
+            for mine, theirs in zip(self.net.state_dict().values(), model.state_dict().values()):
+                if mine.is_floating_point():
+                    mine += (theirs - mine) / self.count     # buffers (the normalisation) are equal: unchanged
+
+    def state(self) -> dict:
+        return {"model": self.net.state_dict(), "first": self.first, "count": self.count}
+
+    def load(self, state: dict) -> None:
+        self.net.load_state_dict(state["model"])
+        self.first, self.count = int(state["first"]), int(state["count"])
 
 
 # Config fields a resumed run may change: they decide how long and how often, not what is learnt.
@@ -621,6 +673,7 @@ def strip_checkpoint(src: Path, dst: Path, dataset: Path | None = None) -> Path:
     model_from_checkpoint(src)                  # a network no command would load is not shipped
     state = load_checkpoint(src)
     state.pop("optimizer", None)
+    state.pop("average", None)           # the running average a resumed run would go on with
     if dataset is not None:
         rec = data_record(dataset)
         old = state.get("data")
@@ -682,6 +735,9 @@ def plot_curves(history, path: Path, title: str):
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=110)
     ax.plot(s, [h["train"] for h in history], label="train")
     ax.plot(s, [h["val"] for h in history], label="validation")
+    avg = [h for h in history if "average" in h]
+    if avg:
+        ax.plot([h["step"] for h in avg], [h["average"]["val"] for h in avg], label="validation, weight average")
     ax.set_xlabel("iteration")
     ax.set_ylabel("loss (Eq. 15, normalised Y)")
     ax.set_yscale("log")
