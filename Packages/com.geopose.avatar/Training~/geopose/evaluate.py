@@ -321,8 +321,11 @@ def check_held_out(ds: Dataset, model_path: Path, split: str) -> None:
                          f"{len(overlap)} test clip(s) of split '{split}' (e.g. {overlap[0]}): not held out")
 
 
-def per_joint_errors(ds: Dataset, model_path: Path, split: str):
-    """Root-aligned position error per point (cm) of the streaming network on the split."""
+def per_joint_errors(ds: Dataset, model_path: Path, split: str) -> dict:
+    """The streaming network's error per joint on the split, over all test frames and per dataset:
+    {"all" | dataset: {"position": root-aligned position error per point (22,) cm (the pelvis NaN),
+    "rotation": geodesic angle of each of the 18 global rotations (18,) deg}}. Their means over the
+    joints are the headline MPJPE and MPJRE, the pelvis rotation the rootRE."""
     from .train import model_from_checkpoint
     net = model_from_checkpoint(model_path)
     segs = ds.segments(split, "test") if split != "all" else ds.segments("all", "")
@@ -332,16 +335,21 @@ def per_joint_errors(ds: Dataset, model_path: Path, split: str):
     clips = sorted(by_clip)
     sl_of = [slice(ds.starts[c], ds.starts[c + 1]) for c in clips]
     stream = run_streaming(net, [network_x(net, ds.x[sl], ds.m[sl]) for sl in sl_of])
-    errs = []
+    pos, rot = {}, {}
     for i, (c, sl) in enumerate(zip(clips, sl_of)):
         frames = np.concatenate([np.arange(s, e) for s, e in by_clip[c]])
         o, mm = ds.origin[sl][frames], ds.m[sl][frames]
-        tp, _ = F.decode_y(ds.y[sl][frames], o, mm, ds.offsets[c])
-        pp, _ = F.decode_y(stream[i][frames], o, mm, ds.offsets[c])
-        errs.append(np.linalg.norm((pp - pp[:, :1]) - (tp - tp[:, :1]), axis=-1) * 100)
-    e = np.concatenate(errs).mean(axis=0)
-    e[0] = np.nan              # root-aligned: the pelvis error is zero by construction
-    return e
+        tp, tr = F.decode_y(ds.y[sl][frames], o, mm, ds.offsets[c])
+        pp, pr = F.decode_y(stream[i][frames], o, mm, ds.offsets[c])
+        for key in ("all", ds.clips[c]["dataset"]):
+            pos.setdefault(key, []).append(np.linalg.norm((pp - pp[:, :1]) - (tp - tp[:, :1]), axis=-1) * 100)
+            rot.setdefault(key, []).append(np.degrees(g.angle_between(pr, tr)))
+    out = {}
+    for key in pos:
+        e = np.concatenate(pos[key]).mean(axis=0)
+        e[0] = np.nan          # root-aligned: the pelvis error is zero by construction
+        out[key] = {"position": e, "rotation": np.concatenate(rot[key]).mean(axis=0)}
+    return out
 
 
 def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_path: Path, plot_clip=None,
@@ -350,8 +358,12 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
     name = result["split"] + (f"-{tag}" if tag else "")
     series, meta = result.pop("_series"), result.pop("_meta")
     result["command"] = command
+    pj = per_joint_errors(ds, model_path, result["split"])
+    result["methods"]["geopose-streaming"]["per_joint"] = {
+        d: {"position_cm": dict(zip(sk.POINTS, v["position"].tolist())),
+            "rotation_deg": dict(zip(sk.JOINTS, v["rotation"].tolist()))} for d, v in pj.items()}
     (folder / f"report-{name}.json").write_text(jsonio.dumps_report(result, indent=1))  # undefined -> null
-    plots = _plots(result, series, meta, folder, ds, model_path, plot_clip, name)
+    plots = _plots(result, series, meta, folder, pj["all"], plot_clip, name)
     md = [f"# GeoPose evaluation — split `{result['split']}`" + (f" ({tag})" if tag else ""), "", note, "",
           "Produced by:", "", "```", command, "```", "",
           f"{result['frames']} test frames from {result['clips']} clips (60 Hz). Columns:", ""]
@@ -434,24 +446,38 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
             if v:
                 md.append(f"| {p} | {k} | {int((postures == p).sum())} | "
                           + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
+    per_joint = result["methods"][main]["per_joint"]
+    data = ["all"] + [d for d in per_joint if d != "all"]
+    md += ["", f"## Per joint ({main}: global rotation error deg, its mean over the 18 joints is MPJRE; "
+           "root-aligned position error cm)", "",
+           "| joint | " + " | ".join(f"rotation {d}" for d in data) + " | position all |",
+           "|---|" + "---|" * (len(data) + 1)]
+    for j in sk.JOINTS:
+        pe = per_joint["all"]["position_cm"][j]
+        md.append(f"| {j} | " + " | ".join(f"{per_joint[d]['rotation_deg'][j]:.2f}" for d in data)
+                  + (" | - |" if j == "pelvis" else f" | {pe:.2f} |"))
     md += ["", "## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots]
     (folder / f"report-{name}.md").write_text("\n".join(md) + "\n")
     return folder / f"report-{name}.md"
 
 
-def _plots(result, series, meta, folder: Path, ds, model_path, plot_clip, name):
+def _plots(result, series, meta, folder: Path, pj: dict, plot_clip, name):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     out = []
     split = result["split"]
-    pj = per_joint_errors(ds, model_path, split)
-    fig, ax = plt.subplots(figsize=(8, 3.2), dpi=110)
-    ax.bar(range(sk.N_POINTS), np.nan_to_num(pj), color="#3a7bd5")
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 3.4), dpi=110, gridspec_kw={"width_ratios": [22, 18]})
+    ax.bar(range(sk.N_POINTS), np.nan_to_num(pj["position"]), color="#3a7bd5")
     ax.set_xticks(range(sk.N_POINTS))
     ax.set_xticklabels(sk.POINTS, rotation=70, fontsize=7)
-    ax.set_ylabel("root-aligned error (cm)")
-    ax.set_title(f"GeoPose streaming: error per joint ({split} split)", fontsize=9)
+    ax.set_ylabel("root-aligned position error (cm)")
+    ax.set_title(f"GeoPose streaming: position error per point ({split} split)", fontsize=9)
+    ax2.bar(range(sk.N_ROT), pj["rotation"], color="#d5823a")
+    ax2.set_xticks(range(sk.N_ROT))
+    ax2.set_xticklabels(sk.JOINTS, rotation=70, fontsize=7)
+    ax2.set_ylabel("global rotation error (deg)")
+    ax2.set_title("rotation error per joint (its mean is MPJRE)", fontsize=9)
     fig.tight_layout()
     p = folder / f"per-joint-{name}.png"
     fig.savefig(p)

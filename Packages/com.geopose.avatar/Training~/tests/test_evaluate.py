@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from geopose import skeleton as sk
 from geopose.__main__ import main
 from geopose.train import TrainConfig, train
 
@@ -37,6 +38,18 @@ def test_report_has_every_method_and_breakdown(small_mocap, small_dataset, tiny_
     md = (tmp_path / "report-all.md").read_text()
     assert "baseline-hung-pelvis" in md and "Per category" in md
     assert (tmp_path / "per-joint-all.png").stat().st_size > 1000
+    # per joint, by its own path: the means over the joints are the headline numbers (metrics.per_frame)
+    main_ = r["methods"]["geopose-streaming"]
+    for d in ("all", "CMU", "HDM05"):
+        headline = main_["all"] if d == "all" else main_["per_dataset"][d]
+        rot = main_["per_joint"][d]["rotation_deg"]
+        pos = main_["per_joint"][d]["position_cm"]
+        assert list(rot) == list(sk.JOINTS) and list(pos) == list(sk.POINTS)
+        assert np.mean(list(rot.values())) == pytest.approx(headline["mpjre"], rel=1e-6)
+        assert rot["pelvis"] == pytest.approx(headline["root_re"], rel=1e-6)
+        assert pos["pelvis"] is None        # root-aligned: zero by construction, so not reported
+        assert np.sum([v for v in pos.values() if v is not None]) / sk.N_POINTS == pytest.approx(headline["mpjpe"], rel=1e-6)
+    assert "## Per joint" in md and f"| left_elbow | {main_['per_joint']['all']['rotation_deg']['left_elbow']:.2f} |" in md
     # the hung-pelvis baseline has its legs in the rest pose: its rotation error is large
     assert r["methods"]["baseline-hung-pelvis"]["all"]["mpjre"] > 10
     # the runtime's smoothing is a low-pass: it lowers the jerk of the same network's output
