@@ -299,13 +299,13 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         model.y_std.copy_(torch.from_numpy(np.maximum(ys.std(0), 1e-2)))
         del xs, ys
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    step, history, best = 0, [], None
+    step, history, best, best_step = 0, [], None, None   # best_step: the best single step (with averaging)
     if resume is not None:
         state = resume
         model.load_state_dict(state["model"])
         opt.load_state_dict(state["optimizer"])
         step, history = state["step"], state.get("history", [])
-        best = state.get("best")
+        best, best_step = state.get("best"), state.get("best_step")
         log(f"resumed {ckpt} at step {step}")
     elif init is not None:
         model.load_state_dict(init.state_dict())
@@ -376,7 +376,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         sched.step()
         step += 1
         bar.update(1)
-        is_best = False
+        is_best = step_best = False
         if rank == 0 and (step % cfg.val_every == 0 or step == cfg.iterations):
             v = val(model, device, w)
             its = (step - it0) / max(time.time() - t0, 1e-9)
@@ -385,6 +385,9 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
             recent = []
             if np.isfinite(v["val_score"]) and (best is None or v["val_score"] < best["val_score"]):
                 best, is_best = {"step": step, "val_score": v["val_score"]}, True
+            if average is not None and np.isfinite(v["val_score"]) and (
+                    best_step is None or v["val_score"] < best_step["val_score"]):
+                best_step, step_best = {"step": step, "val_score": v["val_score"]}, True
             if average is not None and step >= cfg.average_from:
                 average.add(model, step)
                 va = val(average.net, device, w)
@@ -397,14 +400,17 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
             log(f"step {step}: train {history[-1]['train']:.5f} val {v['val']:.5f} score {v['val_score']:.3f} "
                 f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
                 f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
-        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best):
+        if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best
+                          or step_best):
             save_checkpoint(ckpt, model, opt, step, cfg, history, best, fingerprint, data,
-                            average.state() if average is not None else None)
+                            average.state() if average is not None else None, best_step=best_step)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
+            if step_best:                 # the single step averaging competes with, kept to compare
+                shutil.copy(ckpt, out / "best-step.pt")
             if is_best == "average":
                 save_checkpoint(out / "best.pt", average.net, opt, step, cfg, history, best, fingerprint, data,
-                                averaged={"from": average.first, "count": average.count})
+                                averaged={"from": average.first, "count": average.count}, best_step=best_step)
             elif is_best:
                 shutil.copy(ckpt, out / "best.pt")
     bar.close()
@@ -482,14 +488,15 @@ def data_record(dataset: Path) -> dict:
 
 
 def save_checkpoint(path: Path, model, opt, step, cfg, history, best=None, fingerprint=None, data=None,
-                    average=None, averaged=None):
+                    average=None, averaged=None, best_step=None):
     """`average`: the run's WeightAverage state (to resume it); `averaged`: {from, count} when `model`
-    is itself that average (a best.pt chosen as the mean of the weights from step `from` to `step`)."""
+    is itself that average (a best.pt chosen as the mean of the weights from step `from` to `step`);
+    `best_step`: with averaging, the best single step's record (its checkpoint is best-step.pt)."""
     tmp = Path(str(path) + ".tmp")
     torch.save({"model": model.state_dict(), "optimizer": opt.state_dict(), "step": step,
                 "config": asdict(cfg), "model_config": model.cfg.to_dict(), "history": history,
                 "best": best, "fingerprint": fingerprint, "data": data, "average": average,
-                "averaged": averaged}, tmp)
+                "averaged": averaged, "best_step": best_step}, tmp)
     os.replace(tmp, path)
 
 

@@ -60,6 +60,11 @@ def test_a_run_scores_the_average_and_keeps_whichever_validates_best(small_datas
         assert best["averaged"] == {"from": 20, "count": r["best"]["average_count"]}
     else:
         assert best["averaged"] is None
+    # the best single step is kept beside it, to compare
+    raw = [h["val_score"] for h in hist]
+    step = load_checkpoint(out / "best-step.pt")
+    assert r["history"][[h["step"] for h in hist].index(step["step"])]["val_score"] == min(raw)
+    assert step["averaged"] is None and step["best_step"] == {"step": step["step"], "val_score": min(raw)}
     last = load_checkpoint(out / "checkpoint.pt")
     assert last["average"]["count"] == 3 and last["averaged"] is None
     shipped = strip_checkpoint(out / "best.pt", tmp_path / "shipped.pt")
