@@ -392,8 +392,8 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                 average.add(model, step)
                 va = val(average.net, device, w)
                 history[-1]["average"] = {**va, "from": average.first, "count": average.count}
-                log(f"step {step}: the mean of {average.count} validation steps' weights from step {average.first}: "
-                    f"score {va['val_score']:.3f}")
+                log(f"step {step}: weights averaged over steps {average.first}-{step} ({average.count} validation "
+                    f"steps): score {va['val_score']:.3f}")
                 if np.isfinite(va["val_score"]) and (best is None or va["val_score"] < best["val_score"]):
                     best, is_best = {"step": step, "val_score": va["val_score"], "average_from": average.first,
                                      "average_count": average.count}, "average"
