@@ -73,3 +73,21 @@ def test_a_run_scores_the_average_and_keeps_whichever_validates_best(small_datas
     shutil.copytree(out, tmp_path / "resumed")
     r2 = train(small_dataset[0], tmp_path / "resumed", _cfg(iterations=50), progress=False, log=lambda *_: None)
     assert (r2["history"][-1]["average"]["from"], r2["history"][-1]["average"]["count"]) == (20, 4)
+
+
+def test_the_ablation_table_shows_an_averaged_checkpoint_with_the_average_s_validation(small_dataset, tmp_path):
+    from geopose.dataset import Dataset
+    from geopose.evaluate import ablation_report
+    out = tmp_path / "run"
+    train(small_dataset[0], out, _cfg(iterations=20), progress=False, log=lambda *_: None)
+    state = load_checkpoint(out / "checkpoint.pt")
+    # stand-in for an averaged best.pt: the validation recorded for the average differs from the raw step's
+    state["averaged"] = {"from": 10, "count": 2}
+    state["history"][-1]["average"] = {**{k: v for k, v in state["history"][-1].items() if k.startswith("val")},
+                                       "val_score": 1.234}
+    torch.save(state, tmp_path / "averaged.pt")
+    md = ablation_report(Dataset.load(small_dataset[0]), [tmp_path / "averaged.pt", out / "checkpoint.pt"], "all",
+                         tmp_path / "report", "test").read_text()
+    rows = [line for line in md.splitlines() if line.startswith("| averaged |") or line.startswith("| checkpoint |")]
+    assert rows[0].startswith("| averaged | mean 10-20 | 1.234 |")
+    assert rows[1].startswith("| checkpoint | 20 | ") and "| 1.234 |" not in rows[1]
