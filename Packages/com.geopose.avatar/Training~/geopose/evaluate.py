@@ -448,7 +448,7 @@ def write_report(result: dict, folder: Path, command: str, ds: Dataset, model_pa
                           + " | ".join(f"{v[m]:.2f}" for m in HEADLINE + ("lower_pe",)) + " |")
     per_joint = result["methods"][main]["per_joint"]
     data = ["all"] + [d for d in per_joint if d != "all"]
-    md += ["", f"## Per joint ({main}: global rotation error deg, its mean over the 18 joints is MPJRE; "
+    md += ["", f"## Per joint ({main}: global rotation error deg, its mean over the {sk.N_ROT} joints is MPJRE; "
            "root-aligned position error cm)", "",
            "| joint | " + " | ".join(f"rotation {d}" for d in data) + " | position all |",
            "|---|" + "---|" * (len(data) + 1)]

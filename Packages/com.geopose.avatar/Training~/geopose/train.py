@@ -376,7 +376,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
         sched.step()
         step += 1
         bar.update(1)
-        is_best = step_best = False
+        is_best = is_best_step = False
         if rank == 0 and (step % cfg.val_every == 0 or step == cfg.iterations):
             v = val(model, device, w)
             its = (step - it0) / max(time.time() - t0, 1e-9)
@@ -387,7 +387,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                 best, is_best = {"step": step, "val_score": v["val_score"]}, True
             if average is not None and np.isfinite(v["val_score"]) and (
                     best_step is None or v["val_score"] < best_step["val_score"]):
-                best_step, step_best = {"step": step, "val_score": v["val_score"]}, True
+                best_step, is_best_step = {"step": step, "val_score": v["val_score"]}, True
             if average is not None and step >= cfg.average_from:
                 average.add(model, step)
                 va = val(average.net, device, w)
@@ -396,19 +396,19 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
                     f"steps): score {va['val_score']:.3f}")
                 if np.isfinite(va["val_score"]) and (best is None or va["val_score"] < best["val_score"]):
                     best, is_best = {"step": step, "val_score": va["val_score"], "average_from": average.first,
-                                     "average_count": average.count}, "average"
+                                     "average_count": average.count}, True
             log(f"step {step}: train {history[-1]['train']:.5f} val {v['val']:.5f} score {v['val_score']:.3f} "
                 f"(MPJPE {v['val_mpjpe']:.2f} cm, MPJRE {v['val_mpjre']:.2f}, rootPE {v['val_root_pe']:.2f}, "
                 f"rootRE {v['val_root_re']:.2f}) lr {history[-1]['lr']:.2e} ({its:.2f} it/s)")
         if rank == 0 and (step % cfg.ckpt_every == 0 or step == cfg.iterations or step in cfg.snapshots or is_best
-                          or step_best):
+                          or is_best_step):
             save_checkpoint(ckpt, model, opt, step, cfg, history, best, fingerprint, data,
                             average.state() if average is not None else None, best_step=best_step)
             if step in cfg.snapshots:
                 shutil.copy(ckpt, out / f"checkpoint-{step}.pt")
-            if step_best:                 # the single step averaging competes with, kept to compare
+            if is_best_step:              # the single step averaging competes with, kept to compare
                 shutil.copy(ckpt, out / "best-step.pt")
-            if is_best == "average":
+            if is_best and "average_from" in best:
                 save_checkpoint(out / "best.pt", average.net, opt, step, cfg, history, best, fingerprint, data,
                                 averaged={"from": average.first, "count": average.count}, best_step=best_step)
             elif is_best:
