@@ -11,7 +11,7 @@ ABS_DATA = $(abspath $(DATA))
 ABS_BUILD = $(abspath $(BUILD))
 DEB_PACKAGES := python3-torch python3-onnx python3-numpy python3-pytest python3-tqdm python3-matplotlib libopenblas0-pthread
 
-.PHONY: cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares heading-history stance-reach
+.PHONY: candidates cross-dataset driver-report bench-driver setup setup-python setup-dotnet setup-npm setup-viewer setup-mono bench-mono docs test-docs test test-python test-python-slow test-dotnet test-viewer demo prepare train ship train-baselines evaluate bench bench-quick golden headset-recordings headset-acceptance controller-prior arms-over-standing arms-composition recordings smoothing-sweep dataset-shares heading-history stance-reach
 
 setup: setup-python setup-dotnet setup-viewer
 
@@ -206,6 +206,22 @@ heading-history: setup-python prepare
 	for s in people trials-strict; do \
 	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name heading-history-$$s --command "make heading-history" --note "$(NOTE_HISTORY)" --models "$(SHIP_CKPT)/geopose-tracker-only.pt" "$(SHIP_CKPT)/geopose-heading-history.pt" "$(SHIP_CKPT)/geopose.pt" || exit 1; done
 	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name heading-history-cross-dataset --command "make heading-history" --note "$(NOTE_HISTORY_CROSS)" --models "$(SHIP_CKPT)/geopose-tracker-only-cross-dataset.pt" "$(SHIP_CKPT)/geopose-heading-history-cross-dataset.pt" "$(SHIP_CKPT)/geopose-cross-dataset.pt"
+
+# Recipes tried against the shipped ones on validation and not chosen (Documentation~/evaluation/
+# candidates-*.md): each trained at the shipped budget from configs/candidates/, its train log kept in
+# checkpoints/validation-only/ (the runs that were stopped early say so there); the table scores the
+# shipped network alone on the test side.
+NOTE_CANDIDATES = The shipped network (configs/geopose.json, scored on the test side) and the recipes tried against it on validation at the same budget (3100 iterations of 256 on the shipped split), from configs/candidates/: geopose-fast-decay, the learning rate times 0.8 every 300 iterations instead of 0.99 (a tenth at the end) and twice the weight on the pelvis rotation (l2 2); geopose-heading-history-8s, the heading history over 0.5, 2 and 8 s; geopose-average, weight averaging from step 1500 (TrainConfig.average_from; its single steps repeat the shipped run's, so its best single step is the shipped network); geopose-dropout-0.1 and -0.2, dropout on each unit's LSTM output while training (TrainConfig.dropout). Each row is the network its run selected on validation. The rows without test columns were not scored on the test side: the dropout ones validated better than the shipped network and are scored when they are compared as the network to ship, with their cross-dataset twin; the others validated worse. One seed each.
+NOTE_CANDIDATES_CROSS = The shipped cross-dataset network (configs/geopose-cross-dataset.json, trained without HDM05, scored on HDM05) and the same recipes as candidates-people.md tried against it on validation, without HDM05 (configs/candidates/): geopose-fast-decay-cross-dataset, geopose-average-cross-dataset and geopose-dropout-0.1-cross-dataset. The rows without test columns were not scored on the test side. One seed each.
+CANDIDATES = geopose-fast-decay geopose-heading-history-8s geopose-average geopose-dropout-0.1 geopose-dropout-0.2
+CANDIDATES_CROSS = geopose-fast-decay-cross-dataset geopose-average-cross-dataset geopose-dropout-0.1-cross-dataset
+candidates: setup-python prepare
+	mkdir -p "$(SHIP_CKPT)/validation-only"
+	for n in $(CANDIDATES) $(CANDIDATES_CROSS); do \
+	  $(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/$$n" --config configs/candidates/$$n.json && \
+	  cp "$(TRAINED)/$$n/train-log.json" "$(SHIP_CKPT)/validation-only/$$n.json" || exit 1; done
+	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split people --report "$(REPORT)" --name candidates-people --command "make candidates" --note "$(NOTE_CANDIDATES)" --models "$(SHIP_CKPT)/geopose.pt" --validation-only $(foreach n,$(CANDIDATES),"$(SHIP_CKPT)/validation-only/$(n).json")
+	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name candidates-cross-dataset --command "make candidates" --note "$(NOTE_CANDIDATES_CROSS)" --models "$(SHIP_CKPT)/geopose-cross-dataset.pt" --validation-only $(foreach n,$(CANDIDATES_CROSS),"$(SHIP_CKPT)/validation-only/$(n).json")
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.

@@ -123,16 +123,19 @@ def _acceptance(a):
 def _ablation(a):
     import sys as _sys
     from .dataset import Dataset
-    from .evaluate import ablation_report
+    from .evaluate import ablation_report, read_train_log
     from .outputs import check_folder, plain_name
     from .train import model_from_checkpoint
     if a.name:
         plain_name(a.name, "ablation: --name")
     check_folder(Path(a.report), "ablation: --report")
-    for ck in a.models:                # every network is checked before the first is scored
+    for ck in a.models:                # every network and log is checked before the first is scored
         model_from_checkpoint(Path(ck))
+    for log in a.validation_only:
+        read_train_log(Path(log))
     cmd = a.command or "python3 -m geopose " + " ".join(_sys.argv[1:])
-    print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note, a.name))
+    print(ablation_report(Dataset.load(Path(a.dataset)), a.models, a.split, Path(a.report), cmd, a.note, a.name,
+                          [Path(p) for p in a.validation_only]))
     return 0
 
 
@@ -288,6 +291,8 @@ def main(argv=None) -> int:
     s.add_argument("--command")
     s.add_argument("--note", default="")
     s.add_argument("--name", default="", help="report file name without .md (default ablation-<split>)")
+    s.add_argument("--validation-only", nargs="+", default=[], metavar="TRAIN_LOG",
+                   help="train-log.json of recipes tried and not chosen: validation columns only, never scored on test")
     s.set_defaults(fn=_ablation)
 
     s = sub.add_parser("smoothing-sweep", help="one-euro settings of the input and output filters on the validation runs, with and without tracker noise")

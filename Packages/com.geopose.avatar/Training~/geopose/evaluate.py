@@ -569,39 +569,92 @@ def per_dataset_table(rows: list) -> list:
     return md
 
 
+def read_train_log(path: Path) -> dict:
+    """A run's train-log.json as `train` writes it ({config, step, best, history}), for a row of
+    validation only; SystemExit naming the file and what is wrong with it."""
+    path = Path(path)
+    try:
+        log = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SystemExit(f"train log not found: {path}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise SystemExit(f"train log {path}: not JSON: {e}") from None
+    if not isinstance(log, dict):
+        raise SystemExit(f"train log {path}: not an object")
+    for k, kind in (("config", dict), ("step", int), ("best", dict), ("history", list)):
+        if not isinstance(log.get(k), kind):
+            raise SystemExit(f"train log {path}: field '{k}' is missing or not a{'n' if kind is int else ''} "
+                             f"{kind.__name__}")
+    steps = {h.get("step") for h in log["history"] if isinstance(h, dict)}
+    if log["best"].get("step") not in steps:
+        raise SystemExit(f"train log {path}: best.step {log['best'].get('step')} is not a step of its history")
+    return log
+
+
+def selected_validation(best: dict, history: list, averaged_from=None):
+    """(step label, validation record) of the network a run selected: the history entry of its
+    best step, or that entry's weight average (step shown as `mean FROM-STEP`)."""
+    val = {h["step"]: h for h in history}.get(best["step"], {})
+    if averaged_from is not None:
+        return f"mean {averaged_from}-{best['step']}", val.get("average", {})
+    return best["step"], val
+
+
+def validation_only_rows(path: Path) -> list:
+    """Rows (recipe, step label, validation record) of a train log: its `best.pt`, and where the run
+    also averaged weights and its best was a single step, the best average beside it. A run stopped
+    before its iterations says so in its name."""
+    log = read_train_log(path)
+    name = Path(path).name.removesuffix(".json")
+    total = log["config"].get("iterations")
+    if isinstance(total, int) and log["step"] < total:
+        name += f" (stopped at {log['step']} of {total})"
+    best = log["best"]
+    rows = [(name, *selected_validation(best, log["history"], best.get("average_from")))]
+    avg = [h for h in log["history"] if isinstance(h.get("average"), dict)]
+    if avg and "average_from" not in best:
+        b = min(avg, key=lambda h: h["average"]["val_score"])
+        rows.append((f"{name}, weight average", *selected_validation(b, avg, b["average"]["from"])))
+    return rows
+
+
 def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, command: str, note: str = "",
-                    name: str = "") -> Path:
+                    name: str = "", validation_only: list = ()) -> Path:
     """One table: each checkpoint's validation metrics at its selected step (train side only) and its
     streaming test metrics on the split, in the order given (a ladder of recipes at equal budget), written
-    to `<name>.md` (default `ablation-<split>`)."""
+    to `<name>.md` (default `ablation-<split>`). `validation_only`: train logs (read_train_log) of recipes
+    tried and not chosen, listed after them with their validation columns alone: they are never scored
+    on the test side."""
     from .train import load_checkpoint
     rows = []
     for ck in checkpoints:
         ck = Path(ck)
         state = load_checkpoint(ck)
-        hist = {h["step"]: h for h in state.get("history", [])}
-        val = hist.get(state["step"], {})
-        step = state["step"]
-        if state.get("averaged"):            # best.pt is the mean of the weights from step `from` on
-            val, step = val.get("average", {}), f"mean {state['averaged']['from']}-{step}"
+        averaged = state.get("averaged")     # best.pt is the mean of the weights from step `from` on
+        step, val = selected_validation({"step": state["step"]}, state.get("history", []),
+                                        averaged["from"] if averaged else None)
         cfg = state.get("config", {})
         head_world = cfg.get("frame") == "head-world"
         res = evaluate(ds, ck, split, ck if head_world else None, log=lambda *_: None, windowed=False,
                        noisy=False)
         method = res["methods"]["baseline-head-world-streaming" if head_world else "geopose-streaming"]
         rows.append((ck.stem, step, val, method["all"], method["per_dataset"]))
+    for log in validation_only:
+        rows += [(recipe, step, val, None, None) for recipe, step, val in validation_only_rows(log)]
     name = name or f"ablation-{split}"
     md = [f"# {name}: recipes on split `{split}` (streaming)", "", note, "", "Produced by:", "", "```", command, "```", "",
           "Validation: the checkpoint-selection runs of the train side (never the test side); test: the split's "
-          "test trials. Lower is better.", "",
+          "test trials. Lower is better." + (" A row with no test columns was tried on validation only and never "
+                                             "scored on the test side." if validation_only else ""), "",
           "| recipe | step | val score | val MPJPE | val MPJRE | val rootPE | val rootRE | test MPJPE cm | test MPJRE deg "
           "| test rootPE cm | test rootRE deg | test MPJRE (aa) deg | test jitter m/s^3 | test foot sliding cm/frame |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for recipe, step, v, t, _ in rows:
         md.append(f"| {recipe} | {step} | {v.get('val_score', float('nan')):.3f} | "
                   + " | ".join(f"{v.get('val_' + k, float('nan')):.2f}" for k in HEADLINE) + " | "
-                  + " | ".join(f"{t[k]:.2f}" for k in HEADLINE + ("mpjre_aa", "jitter", "foot_sliding")) + " |")
-    md += per_dataset_table([(recipe, per) for recipe, *_, per in rows])
+                  + " | ".join("-" if t is None else f"{t[k]:.2f}"
+                               for k in HEADLINE + ("mpjre_aa", "jitter", "foot_sliding")) + " |")
+    md += per_dataset_table([(recipe, per) for recipe, *_, per in rows if per is not None])
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{name}.md"
     path.write_text("\n".join(md) + "\n")

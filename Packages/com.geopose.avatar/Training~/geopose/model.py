@@ -60,9 +60,9 @@ class Unit(nn.Module):
         self.lstm = nn.LSTM(n_in, cfg.lstm_hidden, batch_first=True)
         self.fc = nn.Sequential(nn.Linear(cfg.lstm_hidden, cfg.unit_fc), nn.ReLU(), nn.Linear(cfg.unit_fc, n_out))
 
-    def forward(self, x, h, c):
+    def forward(self, x, h, c, dropout: float = 0.0):
         out, (h, c) = self.lstm(x, (h, c))
-        return self.fc(out), h, c
+        return self.fc(nn.functional.dropout(out, dropout, self.training)), h, c
 
 
 class GeoPoseNet(nn.Module):
@@ -70,6 +70,7 @@ class GeoPoseNet(nn.Module):
         super().__init__()
         self.cfg = cfg or ModelConfig()
         self.window = None   # frames of a windowed input: the training window, set by train / model_from_checkpoint
+        self.dropout = 0.0   # on each unit's LSTM output in train() mode only (TrainConfig.dropout)
         slices = sk.unit_slices()
         self.out_dims = [len(s) for s in slices]
         for k, s in enumerate(slices):
@@ -102,7 +103,7 @@ class GeoPoseNet(nn.Module):
         outs, hs, cs = [], [], []
         for k, unit in enumerate(self.units):
             inp = torch.cat([xn] + [outs[j] for j in cue_sources(k)], dim=-1)
-            o, h, c = unit(inp, h0[k:k + 1], c0[k:k + 1])
+            o, h, c = unit(inp, h0[k:k + 1], c0[k:k + 1], self.dropout)
             outs.append(o)
             hs.append(h)
             cs.append(c)

@@ -74,6 +74,8 @@ class TrainConfig:
     noise_m: float = 0.0          # tracker noise std per frame, position (m)
     noise_deg: float = 0.0        # ... and rotation (deg)
     weight_decay: float = 0.0     # Adam weight decay (L2)
+    dropout: float = 0.0          # dropout on each unit's LSTM output while training (a regulariser: the
+                                  # validation, evaluation and exported networks run without it)
     arms: dict = field(default_factory=dict)   # arm composition (augment.ArmConfig): {"p", "still_m_per_s"}
     heading_history_s: list = field(default_factory=list)   # time constants (s): X also carries the
                                   # heading's history over each (features.heading_history)
@@ -102,6 +104,8 @@ class TrainConfig:
             raise ValueError(f"TrainConfig.lr must be in (0, 1], got {self.lr}")
         if not 0 < self.lr_decay <= 1:
             raise ValueError(f"TrainConfig.lr_decay must be in (0, 1], got {self.lr_decay}")
+        if not 0 <= self.dropout < 1:                             # also NaN
+            raise ValueError(f"TrainConfig.dropout must be in [0, 1), got {self.dropout}")
         if not 0 <= self.val_fraction < 1:        # 0 only for looking at the runs: train() refuses it
             raise ValueError(f"TrainConfig.val_fraction must be in [0, 1), got {self.val_fraction}")
         if self.sampler not in ("cover", "full"):
@@ -288,6 +292,7 @@ def train(dataset: Path, out: Path, cfg: TrainConfig, progress: bool = True, log
     data = data_record(dataset)
     model = GeoPoseNet(model_cfg)
     model.window = cfg.window
+    model.dropout = cfg.dropout
     with torch.no_grad():
         xs, ys = x_all[train_idx], y_all[train_idx]
         if cfg.mirror:

@@ -66,6 +66,29 @@ def test_streaming_export_module_is_the_network_stepped():
         torch.testing.assert_close(Windowed(net)(x), y_seq[:, -1], rtol=1e-5, atol=1e-5)
 
 
+def test_dropout_masks_the_lstm_outputs_in_training_only():
+    torch.manual_seed(2)
+    net = GeoPoseNet()
+    x = torch.randn(4, 30, 27)
+    seen = []
+    hook = net.units[0].fc.register_forward_pre_hook(lambda _m, a: seen.append(a[0]))   # unit 0 reads X alone
+    with torch.no_grad():
+        y_plain, _ = net.eval()(x)
+        net.dropout = 0.25
+        y_eval, _ = net(x)
+        net.train()
+        y_a, _ = net(x)
+        y_b, _ = net(x)
+    hook.remove()
+    torch.testing.assert_close(y_eval, y_plain, rtol=0, atol=0)   # evaluation and export: no dropout
+    assert not torch.allclose(y_a, y_b)                          # a fresh mask per call
+    plain, masked = seen[0], seen[2]
+    # an LSTM output (o * tanh(c)) is never exactly 0, so the zeros are the mask: about a quarter of them
+    drop = masked == 0
+    assert not (plain == 0).any() and 0.22 < float(drop.float().mean()) < 0.28
+    torch.testing.assert_close(masked[~drop], plain[~drop] / 0.75)   # the rest scaled by 1 / (1 - p)
+
+
 def test_config_rejects_unknown_or_bad_fields():
     with pytest.raises(ValueError, match="unknown fields"):
         TrainConfig.from_dict({"iterations": 3, "itterations": 4})
@@ -73,6 +96,8 @@ def test_config_rejects_unknown_or_bad_fields():
         TrainConfig(mode="batched")
     with pytest.raises(ValueError, match="batch"):
         TrainConfig(batch=0)
+    with pytest.raises(ValueError, match="dropout"):
+        TrainConfig(dropout=1.0)
 
 
 def _smoke_cfg(**kw):
