@@ -3,6 +3,7 @@
 Unit k (the GeoPose paper's p-LSTM chain; Documentation~/conventions.md for the joint grouping):
   input  = X (normalised) ++ pose cue from earlier units
   LSTM(100) -> FC(150) -> ReLU -> Linear -> the unit's joints (in normalised Y units)
+  (while training, TrainConfig.dropout may drop LSTM outputs before the FC; never at inference)
 Pose cue: concatenation along units 1-5 and 6-9; elimination between 5 and 6 drops the upper-body
 rotations (units 2-5), so the legs see the trackers and the pelvis only. The final FC (256) sees
 X and every unit's output (the last cue plus the upper body the elimination dropped, because it
