@@ -207,23 +207,25 @@ heading-history: setup-python prepare
 	  $(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split $$s --report "$(REPORT)" --name heading-history-$$s --command "make heading-history" --note "$(NOTE_HISTORY)" --models "$(SHIP_CKPT)/geopose-tracker-only.pt" "$(SHIP_CKPT)/geopose-heading-history.pt" "$(SHIP_CKPT)/geopose.pt" || exit 1; done
 	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name heading-history-cross-dataset --command "make heading-history" --note "$(NOTE_HISTORY_CROSS)" --models "$(SHIP_CKPT)/geopose-tracker-only-cross-dataset.pt" "$(SHIP_CKPT)/geopose-heading-history-cross-dataset.pt" "$(SHIP_CKPT)/geopose-cross-dataset.pt"
 
-# Recipes tried against the shipped ones on validation and not chosen (Documentation~/evaluation/
-# candidates-*.md): each trained at the shipped budget from configs/candidates/, its train log kept in
-# checkpoints/validation-only/ (the runs that were stopped early say so there); the table scores the
-# shipped network alone on the test side.
+# Recipes tried against the shipped ones on validation (Documentation~/evaluation/candidates-*.md):
+# each trained at the shipped budget from configs/candidates/, its train log kept in
+# checkpoints/validation-only/ (the runs that were stopped early say so there). The tables score the
+# shipped networks and the finalist (the candidate that validated best, and its cross-dataset twin) on
+# the test side, the rest on validation only.
 NOTE_CANDIDATES = The shipped network (configs/geopose.json) and the recipes tried against it on validation at the same budget (3100 iterations of 256 on the shipped split), from configs/candidates/: geopose-fast-decay, the learning rate times 0.8 every 300 iterations instead of 0.99 (a tenth at the end) and twice the weight on the pelvis rotation (l2 2); geopose-heading-history-8s, the heading history over 0.5, 2 and 8 s; geopose-average, weight averaging from step 1500 (TrainConfig.average_from; its single steps repeat the shipped run's, so its best single step is the shipped network); geopose-dropout-0.1 and -0.2, dropout on each unit's LSTM output while training (TrainConfig.dropout). Each row is the network its run selected on validation. geopose-dropout-0.1 validated best, so it is the finalist and is scored on the test side beside the shipped network (checkpoints/geopose-dropout-0.1.pt); the rows without test columns were never scored there. One seed each.
 NOTE_CANDIDATES_CROSS = The shipped cross-dataset network (configs/geopose-cross-dataset.json, trained without HDM05, scored on HDM05) and the same recipes as candidates-people.md tried against it on validation, without HDM05 (configs/candidates/): geopose-fast-decay-cross-dataset, geopose-average-cross-dataset and geopose-dropout-0.1-cross-dataset, the finalist's twin, scored on the test side beside it (checkpoints/geopose-dropout-0.1-cross-dataset.pt); the rows without test columns were never scored there. One seed each.
 CANDIDATES = geopose-fast-decay geopose-heading-history-8s geopose-average geopose-dropout-0.1 geopose-dropout-0.2
 CANDIDATES_CROSS = geopose-fast-decay-cross-dataset geopose-average-cross-dataset geopose-dropout-0.1-cross-dataset
+FINALIST = geopose-dropout-0.1
 candidates: setup-python prepare
 	mkdir -p "$(SHIP_CKPT)/validation-only"
 	for n in $(CANDIDATES) $(CANDIDATES_CROSS); do \
 	  $(GEOPOSE) train --dataset "$(DATASET_ALL)" --out "$(TRAINED)/$$n" --config configs/candidates/$$n.json && \
 	  cp "$(TRAINED)/$$n/train-log.json" "$(SHIP_CKPT)/validation-only/$$n.json" || exit 1; done
-	for n in geopose-dropout-0.1 geopose-dropout-0.1-cross-dataset; do \
+	for n in $(FINALIST) $(FINALIST)-cross-dataset; do \
 	  $(GEOPOSE) ship --checkpoint "$(TRAINED)/$$n/best.pt" --out "$(SHIP_CKPT)/$$n.pt" --dataset "$(DATASET_ALL)" || exit 1; done
-	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split people --report "$(REPORT)" --name candidates-people --command "make candidates" --note "$(NOTE_CANDIDATES)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/geopose-dropout-0.1.pt" --validation-only $(foreach n,$(filter-out geopose-dropout-0.1,$(CANDIDATES)),"$(SHIP_CKPT)/validation-only/$(n).json")
-	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name candidates-cross-dataset --command "make candidates" --note "$(NOTE_CANDIDATES_CROSS)" --models "$(SHIP_CKPT)/geopose-cross-dataset.pt" "$(SHIP_CKPT)/geopose-dropout-0.1-cross-dataset.pt" --validation-only $(foreach n,$(filter-out geopose-dropout-0.1-cross-dataset,$(CANDIDATES_CROSS)),"$(SHIP_CKPT)/validation-only/$(n).json")
+	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split people --report "$(REPORT)" --name candidates-people --command "make candidates" --note "$(NOTE_CANDIDATES)" --models "$(SHIP_CKPT)/geopose.pt" "$(SHIP_CKPT)/$(FINALIST).pt" --validation-only $(foreach n,$(filter-out $(FINALIST),$(CANDIDATES)),"$(SHIP_CKPT)/validation-only/$(n).json")
+	$(GEOPOSE) ablation --dataset "$(DATASET_ALL)" --split cross-dataset --report "$(REPORT)" --name candidates-cross-dataset --command "make candidates" --note "$(NOTE_CANDIDATES_CROSS)" --models "$(SHIP_CKPT)/geopose-cross-dataset.pt" "$(SHIP_CKPT)/$(FINALIST)-cross-dataset.pt" --validation-only $(foreach n,$(filter-out $(FINALIST)-cross-dataset,$(CANDIDATES_CROSS)),"$(SHIP_CKPT)/validation-only/$(n).json")
 
 # The arm-composition augmentation at the ablation budget (Documentation~/evaluation/arms-composition-heldout.md):
 # grip offsets + tracker noise, without and with arm composition, one seed each.

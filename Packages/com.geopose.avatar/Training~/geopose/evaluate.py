@@ -591,13 +591,13 @@ def read_train_log(path: Path) -> dict:
     return log
 
 
-def selected_validation(best: dict, history: list, averaged_from=None):
+def selected_validation(step: int, history: list, averaged_from=None):
     """(step label, validation record) of the network a run selected: the history entry of its
-    best step, or that entry's weight average (step shown as `mean FROM-STEP`)."""
-    val = {h["step"]: h for h in history}.get(best["step"], {})
+    step, or that entry's weight average (step shown as `mean FROM-STEP`)."""
+    val = {h["step"]: h for h in history}.get(step, {})
     if averaged_from is not None:
-        return f"mean {averaged_from}-{best['step']}", val.get("average", {})
-    return best["step"], val
+        return f"mean {averaged_from}-{step}", val.get("average", {})
+    return step, val
 
 
 def validation_only_rows(path: Path) -> list:
@@ -610,11 +610,11 @@ def validation_only_rows(path: Path) -> list:
     if isinstance(total, int) and log["step"] < total:
         name += f" (stopped at {log['step']} of {total})"
     best = log["best"]
-    rows = [(name, *selected_validation(best, log["history"], best.get("average_from")))]
+    rows = [(name, *selected_validation(best["step"], log["history"], best.get("average_from")))]
     avg = [h for h in log["history"] if isinstance(h.get("average"), dict)]
     if avg and "average_from" not in best:
         b = min(avg, key=lambda h: h["average"]["val_score"])
-        rows.append((f"{name}, weight average", *selected_validation(b, avg, b["average"]["from"])))
+        rows.append((f"{name}, weight average", *selected_validation(b["step"], avg, b["average"]["from"])))
     return rows
 
 
@@ -631,7 +631,7 @@ def ablation_report(ds: Dataset, checkpoints: list, split: str, out: Path, comma
         ck = Path(ck)
         state = load_checkpoint(ck)
         averaged = state.get("averaged")     # best.pt is the mean of the weights from step `from` on
-        step, val = selected_validation({"step": state["step"]}, state.get("history", []),
+        step, val = selected_validation(state["step"], state.get("history", []),
                                         averaged["from"] if averaged else None)
         cfg = state.get("config", {})
         head_world = cfg.get("frame") == "head-world"

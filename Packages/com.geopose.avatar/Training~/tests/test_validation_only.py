@@ -1,7 +1,7 @@
 """Rows of validation only in the ablation tables: recipes tried and not chosen, read from their
 train logs and never scored on the test side."""
 import json
-from dataclasses import asdict, fields
+from dataclasses import asdict
 from pathlib import Path
 
 import pytest
@@ -86,7 +86,7 @@ def test_every_config_reads_and_each_kept_train_log_is_a_run_of_its_candidate_co
         read_config(path)
     logs = sorted((REPO / "checkpoints" / "validation-only").glob("*.json"))
     assert logs, "checkpoints/validation-only holds no train log"
-    defaults = {f.name: getattr(TrainConfig(), f.name) for f in fields(TrainConfig)}
+    defaults = asdict(TrainConfig())
     for path in logs:
         ran = read_train_log(path)["config"]
         want = asdict(read_config(TRAINING / "configs" / "candidates" / path.name))
